@@ -30,8 +30,57 @@ struct JsonPath {
   }
 };
 
+// Exact built-in types are read with the CPython API directly (a map of a few hundred
+// rectangles is mostly floats, lists and short strings); subclasses and numpy scalars take
+// pybind11's casts.
+std::string utf8(PyObject* o, const JsonPath& at) {
+  Py_ssize_t n = 0;
+  const char* c = PyUnicode_AsUTF8AndSize(o, &n);
+  if (c == nullptr) {
+    PyErr_Clear();
+    throw py::value_error(at.str() + ": the string is not valid UTF-8");
+  }
+  return std::string(c, static_cast<std::size_t>(n));
+}
+
 nlohmann::json toJsonAt(const py::handle& obj, const JsonPath& at) {
-  if (obj.is_none()) return nullptr;
+  PyObject* o = obj.ptr();
+  if (PyFloat_CheckExact(o)) return PyFloat_AS_DOUBLE(o);
+  if (PyList_CheckExact(o) || PyTuple_CheckExact(o)) {
+    const bool list = PyList_CheckExact(o);
+    const Py_ssize_t n = list ? PyList_GET_SIZE(o) : PyTuple_GET_SIZE(o);
+    nlohmann::json j = nlohmann::json::array();
+    j.get_ref<nlohmann::json::array_t&>().reserve(static_cast<std::size_t>(n));
+    for (Py_ssize_t i = 0; i < n; ++i) {
+      const JsonPath child{&at, false, {}, static_cast<std::size_t>(i), {}};
+      j.push_back(toJsonAt(list ? PyList_GET_ITEM(o, i) : PyTuple_GET_ITEM(o, i), child));
+    }
+    return j;
+  }
+  if (PyUnicode_CheckExact(o)) return utf8(o, at);
+  if (o == Py_None) return nullptr;
+  if (PyBool_Check(o)) return o == Py_True;
+  if (PyLong_CheckExact(o)) {
+    int overflow = 0;
+    const long long v = PyLong_AsLongLongAndOverflow(o, &overflow);
+    if (overflow == 0) return static_cast<std::int64_t>(v);
+    return obj.cast<double>();  // beyond 64 bits: as a number (the core checks its range)
+  }
+  if (PyDict_CheckExact(o)) {
+    nlohmann::json j = nlohmann::json::object();
+    PyObject* k = nullptr;
+    PyObject* v = nullptr;
+    Py_ssize_t pos = 0;
+    while (PyDict_Next(o, &pos, &k, &v)) {
+      if (!PyUnicode_Check(k)) throw py::value_error(at.str() + ": keys must be strings");
+      std::string key = utf8(k, at);
+      const JsonPath child{&at, true, key, 0, {}};
+      nlohmann::json value = toJsonAt(v, child);
+      j.emplace(std::move(key), std::move(value));
+    }
+    return j;
+  }
+  // Subclasses of the built-in types, numpy scalars and other numbers.
   if (py::isinstance<py::bool_>(obj)) return obj.cast<bool>();
   if (py::isinstance<py::int_>(obj)) return obj.cast<std::int64_t>();
   if (py::isinstance<py::float_>(obj)) return obj.cast<double>();
@@ -55,8 +104,21 @@ nlohmann::json toJsonAt(const py::handle& obj, const JsonPath& at) {
     }
     return j;
   }
-  // numpy scalars and other numbers
-  if (py::hasattr(obj, "__float__")) return obj.cast<double>();
+  if (PyIndex_Check(o)) {  // numpy integers
+    PyObject* i = PyNumber_Index(o);
+    if (i != nullptr) {
+      int overflow = 0;
+      const long long v = PyLong_AsLongLongAndOverflow(i, &overflow);
+      Py_DECREF(i);
+      if (overflow == 0 && !(v == -1 && PyErr_Occurred())) return static_cast<std::int64_t>(v);
+    }
+    PyErr_Clear();
+  }
+  if (py::hasattr(obj, "__float__")) {
+    const double v = PyFloat_AsDouble(o);  // numpy floating scalars; fails for arrays
+    if (!(v == -1.0 && PyErr_Occurred())) return v;
+    PyErr_Clear();
+  }
   throw py::value_error(at.str() + ": " + std::string(py::str(py::type::handle_of(obj).attr("__name__"))) +
                         " is not a JSON value");
 }
@@ -175,6 +237,17 @@ void bindMap(py::module_& m) {
       .def("label_names", &Decomposition::labelNames, py::arg("cell"))
       .def("letters", [](const Decomposition& d) { return mapLetters(d); },
            "Distinct cell labels (lists of region names) plus the empty letter.")
+      .def_property_readonly("alphabet_key", [](const Decomposition& d) {
+        // Region names are identifiers, so ',', ';' and '|' separate them unambiguously.
+        std::string k;
+        for (const Region& r : d.map().regions) k += r.name + ",";
+        k += "|";
+        for (const auto& letter : mapLetters(d)) {
+          for (const auto& name : letter) k += name + ",";
+          k += ";";
+        }
+        return k;
+      }, "One string naming the map's regions and cell letters: what a task's DFA depends on.")
       .def("regions_without_cells", &Decomposition::regionsWithoutCells)
       .def("first_collision", [](const Decomposition& d, const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
                                  double margin) -> py::object {

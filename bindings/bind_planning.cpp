@@ -214,16 +214,19 @@ void bindPlanning(py::module_& m) {
         return d;
       });
 
-  m.def("plan", [](const Decomposition& d, const Dfa& dfa, const std::string& options_json, bool handle_sigint) {
-    PlanOptions o = PlanOptions::fromJson(parseJson(options_json, "options"));
+  m.def("plan", [](const Decomposition& d, const Dfa& dfa, const py::object& options, bool handle_sigint) {
+    // Options as a dict (converted without going through text) or as JSON text.
+    PlanOptions o = PlanOptions::fromJson(py::isinstance<py::str>(options)
+                                              ? parseJson(options.cast<std::string>(), "options")
+                                              : toJson(options, "options"));
     o.cancel = std::make_shared<std::atomic<bool>>(false);
     // Ctrl-C while the GIL is released: a C-level SIGINT handler raises the cancel flag, the
     // planners stop at their next check, and the caller sees status "cancelled".
     SigintToFlag guard(handle_sigint ? o.cancel.get() : nullptr);
     py::gil_scoped_release release;
     return plan(d, dfa, o);
-  }, py::arg("decomposition"), py::arg("dfa"), py::arg("options_json") = "{}", py::arg("handle_sigint") = false,
-     "Plan with options given as JSON text (keys as in the JSON config). With handle_sigint (main "
+  }, py::arg("decomposition"), py::arg("dfa"), py::arg("options") = py::dict(), py::arg("handle_sigint") = false,
+     "Plan with options given as a dict or JSON text (keys as in the JSON config). With handle_sigint (main "
      "thread only), Ctrl-C stops planning and the result has status \"cancelled\".");
 
   m.def("planner_names", &samplingPlannerNames, "Low-level planners this build offers.");

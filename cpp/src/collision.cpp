@@ -48,6 +48,9 @@ CollisionChecker::CollisionChecker(std::vector<Rect> obstacles, double robot_rad
     : obstacles_(std::move(obstacles)), radius_(robot_radius), bounds_(bounds) {
   if (!(radius_ >= 0.0) || !std::isfinite(radius_)) throw std::invalid_argument("robot_radius must be >= 0");
   manager_ = std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
+  // Build the tree from Morton codes (FCL's init level 2) instead of the recursive top-down
+  // split: a few times faster to build, same queries.
+  manager_->tree_init_level = 2;
   std::vector<fcl::CollisionObjectd*> raw;
   for (std::size_t i = 0; i < obstacles_.size(); ++i) {
     auto obj = makeBox(obstacles_[i]);

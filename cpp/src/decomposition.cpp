@@ -34,7 +34,7 @@ struct Item {
 struct Interval {
   double ymin;
   double ymax;
-  bool blocked;
+  int blocked;  // 0 or 1 (an int, not a bool: no partial-register stores in the hot loop)
   int labels;
   int zones;
 };
@@ -125,7 +125,7 @@ void Decomposition::buildMerged() {
     global_ys.push_back(it.rect.ymax);
   }
   sortUnique(&xs_);
-  sortUnique(&global_ys);
+  if (!merge) sortUnique(&global_ys);  // the grid cuts every slab at every y
   const int num_slabs = static_cast<int>(xs_.size()) - 1;
 
   std::vector<std::vector<int>> starts(static_cast<std::size_t>(num_slabs) + 1);
@@ -137,8 +137,6 @@ void Decomposition::buildMerged() {
     ends[static_cast<std::size_t>(items[i].ix1)].push_back(static_cast<int>(i));
   }
 
-  std::vector<int> active;
-  std::vector<int> active_pos(items.size(), -1);
   struct OpenCell {
     Interval iv;
     int cell;
@@ -152,43 +150,44 @@ void Decomposition::buildMerged() {
     int kind;  // 0 = remove (at ymax), 1 = add (at ymin)
     int item;
   };
+  // Events of the active items, kept sorted by (y, kind, item) as items enter and leave.
   std::vector<Event> events;
+  auto eventLess = [](const Event& a, const Event& b) {
+    return std::tie(a.y, a.kind, a.item) < std::tie(b.y, b.kind, b.item);
+  };
+  auto insertEvent = [&](const Event& e) { events.insert(std::upper_bound(events.begin(), events.end(), e, eventLess), e); };
+  auto eraseEvent = [&](const Event& e) {
+    const auto it = std::lower_bound(events.begin(), events.end(), e, eventLess);
+    if (it != events.end() && it->item == e.item && it->kind == e.kind) events.erase(it);
+  };
   Interner interner;
   Interner zone_interner;
   std::vector<double> bps;
-  std::vector<Interval> raw;
   std::vector<Interval> merged;
 
   for (int k = 0; k < num_slabs; ++k) {
     for (int id : ends[static_cast<std::size_t>(k)]) {
-      const int pos = active_pos[static_cast<std::size_t>(id)];
-      const int last = active.back();
-      active[static_cast<std::size_t>(pos)] = last;
-      active_pos[static_cast<std::size_t>(last)] = pos;
-      active.pop_back();
-      active_pos[static_cast<std::size_t>(id)] = -1;
+      const Item& it = items[static_cast<std::size_t>(id)];
+      eraseEvent({it.rect.ymin, 1, id});
+      eraseEvent({it.rect.ymax, 0, id});
     }
     for (int id : starts[static_cast<std::size_t>(k)]) {
-      active_pos[static_cast<std::size_t>(id)] = static_cast<int>(active.size());
-      active.push_back(id);
-    }
-    events.clear();
-    for (int id : active) {
       const Item& it = items[static_cast<std::size_t>(id)];
-      events.push_back({it.rect.ymin, 1, id});
-      events.push_back({it.rect.ymax, 0, id});
+      insertEvent({it.rect.ymin, 1, id});
+      insertEvent({it.rect.ymax, 0, id});
     }
-    std::sort(events.begin(), events.end(), [](const Event& a, const Event& b) {
-      return std::tie(a.y, a.kind, a.item) < std::tie(b.y, b.kind, b.item);
-    });
     if (merge) {
-      bps = {cb.ymin, cb.ymax};
-      for (const Event& e : events) bps.push_back(e.y);
-      sortUnique(&bps);
+      // Items are clipped to the bounds, so every event lies in [cb.ymin, cb.ymax].
+      bps.clear();
+      bps.push_back(cb.ymin);
+      for (const Event& e : events) {
+        if (e.y != bps.back()) bps.push_back(e.y);
+      }
+      if (bps.back() != cb.ymax) bps.push_back(cb.ymax);
     } else {
       bps = global_ys;
     }
-    raw.clear();
+    merged.clear();
     int blocked = 0;
     std::vector<int> regions;
     std::vector<int> zones;
@@ -216,10 +215,7 @@ void Decomposition::buildMerged() {
       }
       if (labels_changed) label_id = interner.id(regions);
       if (zones_changed) zone_id = zone_interner.id(zones);
-      raw.push_back({bps[j], bps[j + 1], blocked > 0, label_id, zone_id});
-    }
-    merged.clear();
-    for (const Interval& iv : raw) {
+      const Interval iv{bps[j], bps[j + 1], blocked > 0 ? 1 : 0, label_id, zone_id};
       if (merge && !merged.empty() && sameState(merged.back(), iv) && merged.back().ymax == iv.ymin) {
         merged.back().ymax = iv.ymax;
       } else {
@@ -256,66 +252,63 @@ void Decomposition::buildMerged() {
 }
 
 void Decomposition::buildAdjacency() {
-  struct SideEntry {
-    double key;  // the shared coordinate
-    double lo;
-    double hi;
-    int cell;
+  // Read off the slab index: two cells are adjacent across x = xs_[k+1] when one ends there
+  // and the other starts there with overlapping y-ranges (both slabs' entries are sorted by y),
+  // and adjacent across y when they are consecutive, touching entries of a slab. Cells are
+  // rectangles, so each pair shares one interval; it is recorded once, from the final rects.
+  auto addPair = [this](int from, int to, bool vertical, double at, double lo, double hi) {
+    CellEdge fwd;
+    fwd.from = from;
+    fwd.to = to;
+    fwd.side = vertical ? Side::Right : Side::Top;
+    fwd.a = vertical ? Vec2(at, lo) : Vec2(lo, at);
+    fwd.b = vertical ? Vec2(at, hi) : Vec2(hi, at);
+    CellEdge back = fwd;
+    back.from = to;
+    back.to = from;
+    back.side = vertical ? Side::Left : Side::Bottom;
+    edges_.push_back(fwd);
+    edges_.push_back(back);
   };
-  auto sweep = [this](std::vector<SideEntry>& low, std::vector<SideEntry>& high, bool vertical) {
-    // `low` holds cells whose max side lies at `key`, `high` those whose min side does.
-    auto cmp = [](const SideEntry& a, const SideEntry& b) { return std::tie(a.key, a.lo) < std::tie(b.key, b.lo); };
-    std::sort(low.begin(), low.end(), cmp);
-    std::sort(high.begin(), high.end(), cmp);
-    std::size_t i = 0;
-    std::size_t j = 0;
-    while (i < low.size() && j < high.size()) {
-      if (low[i].key < high[j].key) { ++i; continue; }
-      if (high[j].key < low[i].key) { ++j; continue; }
-      const double lo = std::max(low[i].lo, high[j].lo);
-      const double hi = std::min(low[i].hi, high[j].hi);
-      if (hi > lo) {
-        const double x = low[i].key;
-        CellEdge fwd;
-        fwd.from = low[i].cell;
-        fwd.to = high[j].cell;
-        fwd.side = vertical ? Side::Right : Side::Top;
-        fwd.a = vertical ? Vec2(x, lo) : Vec2(lo, x);
-        fwd.b = vertical ? Vec2(x, hi) : Vec2(hi, x);
-        CellEdge back = fwd;
-        back.from = fwd.to;
-        back.to = fwd.from;
-        back.side = vertical ? Side::Left : Side::Bottom;
-        edges_.push_back(fwd);
-        edges_.push_back(back);
-      }
-      // Advance the interval that ends first (both lists are disjoint within a key).
-      if (low[i].hi < high[j].hi) {
+  const int num_slabs = static_cast<int>(slab_offsets_.size()) - 1;
+  auto entry = [this](int i) -> const SlabEntry& { return slab_entries_[static_cast<std::size_t>(i)]; };
+  auto rect = [this](int cell) -> const Rect& { return cells_[static_cast<std::size_t>(cell)].rect; };
+  for (int k = 0; k < num_slabs; ++k) {
+    const int b = slab_offsets_[static_cast<std::size_t>(k)];
+    const int e = slab_offsets_[static_cast<std::size_t>(k) + 1];
+    const double x0 = xs_[static_cast<std::size_t>(k)];
+    // Across y: consecutive touching entries; recorded in the first slab both cells span.
+    for (int i = b; i + 1 < e; ++i) {
+      if (entry(i).ymax != entry(i + 1).ymin) continue;
+      const Rect& lo_r = rect(entry(i).cell);
+      const Rect& hi_r = rect(entry(i + 1).cell);
+      const double lo = std::max(lo_r.xmin, hi_r.xmin);
+      if (lo != x0) continue;
+      addPair(entry(i).cell, entry(i + 1).cell, false, lo_r.ymax, lo, std::min(lo_r.xmax, hi_r.xmax));
+    }
+    // Across x = xs_[k+1]: cells ending there against cells starting there.
+    if (k + 1 >= num_slabs) continue;
+    const double x = xs_[static_cast<std::size_t>(k) + 1];
+    int i = b;
+    int j = slab_offsets_[static_cast<std::size_t>(k) + 1];
+    const int je = slab_offsets_[static_cast<std::size_t>(k) + 2];
+    while (i < e && j < je) {
+      if (rect(entry(i).cell).xmax != x) { ++i; continue; }
+      if (rect(entry(j).cell).xmin != x) { ++j; continue; }
+      const double lo = std::max(entry(i).ymin, entry(j).ymin);
+      const double hi = std::min(entry(i).ymax, entry(j).ymax);
+      if (hi > lo) addPair(entry(i).cell, entry(j).cell, true, x, lo, hi);
+      // Advance the interval that ends first (entries are disjoint within a slab).
+      if (entry(i).ymax < entry(j).ymax) {
         ++i;
-      } else if (high[j].hi < low[i].hi) {
+      } else if (entry(j).ymax < entry(i).ymax) {
         ++j;
       } else {
         ++i;
         ++j;
       }
     }
-  };
-  std::vector<SideEntry> low;
-  std::vector<SideEntry> high;
-  low.reserve(cells_.size());
-  high.reserve(cells_.size());
-  for (const Cell& c : cells_) {
-    low.push_back({c.rect.xmax, c.rect.ymin, c.rect.ymax, c.id});
-    high.push_back({c.rect.xmin, c.rect.ymin, c.rect.ymax, c.id});
   }
-  sweep(low, high, true);
-  low.clear();
-  high.clear();
-  for (const Cell& c : cells_) {
-    low.push_back({c.rect.ymax, c.rect.xmin, c.rect.xmax, c.id});
-    high.push_back({c.rect.ymin, c.rect.xmin, c.rect.xmax, c.id});
-  }
-  sweep(low, high, false);
 
   // One-way zones remove the edges that point against their direction.
   const auto& zones = map_->one_way;
@@ -333,12 +326,19 @@ void Decomposition::buildAdjacency() {
                                 }),
                  edges_.end());
   }
-  std::sort(edges_.begin(), edges_.end(), [](const CellEdge& a, const CellEdge& b) {
-    return std::tie(a.from, a.to) < std::tie(b.from, b.to);
-  });
+  // Edges grouped by `from` (counting sort), each group ordered by `to`: the order a sort by
+  // (from, to) gives, without sorting all edges.
   out_offsets_.assign(cells_.size() + 1, 0);
   for (const CellEdge& e : edges_) ++out_offsets_[static_cast<std::size_t>(e.from) + 1];
   for (std::size_t i = 0; i < cells_.size(); ++i) out_offsets_[i + 1] += out_offsets_[i];
+  std::vector<CellEdge> grouped(edges_.size());
+  std::vector<int> fill(out_offsets_.begin(), out_offsets_.end() - 1);
+  for (const CellEdge& e : edges_) grouped[static_cast<std::size_t>(fill[static_cast<std::size_t>(e.from)]++)] = e;
+  for (std::size_t i = 0; i < cells_.size(); ++i) {
+    std::sort(grouped.begin() + out_offsets_[i], grouped.begin() + out_offsets_[i + 1],
+              [](const CellEdge& a, const CellEdge& b) { return a.to < b.to; });
+  }
+  edges_ = std::move(grouped);
 }
 
 void Decomposition::finish() {

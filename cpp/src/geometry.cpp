@@ -25,7 +25,7 @@ std::string Rect::str() const {
 double pointRectDistance(const Vec2& p, const Rect& r) {
   const double dx = std::max({r.xmin - p.x(), 0.0, p.x() - r.xmax});
   const double dy = std::max({r.ymin - p.y(), 0.0, p.y() - r.ymax});
-  return std::hypot(dx, dy);
+  return std::sqrt(dx * dx + dy * dy);  // not std::hypot: map coordinates are far from overflow
 }
 
 double pointSegmentDistance(const Vec2& p, const Vec2& a, const Vec2& b) {

@@ -153,25 +153,27 @@ Map Map::fromJson(const nlohmann::json& j) {
   if (j.contains("regions")) {
     const auto& rs = j.at("regions");
     if (!rs.is_array()) fail("regions", "must be an array of {\"name\", \"rect\"} objects");
+    m.regions.reserve(rs.size());
     for (std::size_t i = 0; i < rs.size(); ++i) {
-      const std::string where = "regions[" + std::to_string(i) + "]";
+      // Field names are only built for an error message.
+      auto where = [i] { return "regions[" + std::to_string(i) + "]"; };
       const auto& r = rs[i];
-      if (!r.is_object()) fail(where, "must be an object with \"name\" and \"rect\"");
-      json_util::rejectUnknownKeys(r, kRegionKeys, where);
+      if (!r.is_object()) fail(where(), "must be an object with \"name\" and \"rect\"");
+      json_util::rejectUnknownKeysLazy(r, kRegionKeys, where);
       Region reg;
-      if (!r.contains("name")) fail(where + ".name", "is missing");
-      reg.name = json_util::getString(r.at("name"), where + ".name");
-      if (!r.contains("rect")) fail(where + ".rect", "is missing");
-      reg.rect = json_util::getRect(r.at("rect"), where + ".rect");
+      if (!r.contains("name")) fail(where() + ".name", "is missing");
+      reg.name = json_util::getStringLazy(r.at("name"), [&] { return where() + ".name"; });
+      if (!r.contains("rect")) fail(where() + ".rect", "is missing");
+      reg.rect = json_util::getRectLazy(r.at("rect"), [&] { return where() + ".rect"; });
       if (r.contains("description")) {
-        reg.description = json_util::getString(r.at("description"), where + ".description");
+        reg.description = json_util::getStringLazy(r.at("description"), [&] { return where() + ".description"; });
       }
       if (r.contains("aliases")) {
         const auto& al = r.at("aliases");
-        if (!al.is_array()) fail(where + ".aliases", "must be an array of strings");
+        if (!al.is_array()) fail(where() + ".aliases", "must be an array of strings");
         for (std::size_t k = 0; k < al.size(); ++k) {
           reg.aliases.push_back(
-              json_util::getString(al[k], where + ".aliases[" + std::to_string(k) + "]"));
+              json_util::getStringLazy(al[k], [&] { return where() + ".aliases[" + std::to_string(k) + "]"; }));
         }
       }
       m.regions.push_back(std::move(reg));
@@ -180,23 +182,24 @@ Map Map::fromJson(const nlohmann::json& j) {
   if (j.contains("obstacles")) {
     const auto& os = j.at("obstacles");
     if (!os.is_array()) fail("obstacles", "must be an array of {\"rect\"} objects");
+    m.obstacles.reserve(os.size());
     for (std::size_t i = 0; i < os.size(); ++i) {
-      const std::string where = "obstacles[" + std::to_string(i) + "]";
+      auto where = [i] { return "obstacles[" + std::to_string(i) + "]"; };
       const auto& o = os[i];
-      if (!o.is_object()) fail(where, "must be an object with \"rect\"");
-      json_util::rejectUnknownKeys(o, kObstacleKeys, where);
+      if (!o.is_object()) fail(where(), "must be an object with \"rect\"");
+      json_util::rejectUnknownKeysLazy(o, kObstacleKeys, where);
       Obstacle ob;
-      ob.name = o.contains("name") ? json_util::getString(o.at("name"), where + ".name")
+      ob.name = o.contains("name") ? json_util::getStringLazy(o.at("name"), [&] { return where() + ".name"; })
                                    : "obstacle_" + std::to_string(i);
       std::string type = "rect";
-      if (o.contains("type")) type = json_util::getString(o.at("type"), where + ".type");
+      if (o.contains("type")) type = json_util::getStringLazy(o.at("type"), [&] { return where() + ".type"; });
       if (type == "polygon" || o.contains("polygon")) {
-        fail(where, "polygon obstacles are not supported yet; describe the obstacle as one or more "
-                    "rectangles (\"rect\": [xmin, ymin, xmax, ymax]; overlapping rectangles are fine)");
+        fail(where(), "polygon obstacles are not supported yet; describe the obstacle as one or more "
+                      "rectangles (\"rect\": [xmin, ymin, xmax, ymax]; overlapping rectangles are fine)");
       }
-      if (type != "rect") fail(where + ".type", "is '" + type + "'; the supported type is \"rect\"");
-      if (!o.contains("rect")) fail(where + ".rect", "is missing");
-      ob.rect = json_util::getRect(o.at("rect"), where + ".rect");
+      if (type != "rect") fail(where() + ".type", "is '" + type + "'; the supported type is \"rect\"");
+      if (!o.contains("rect")) fail(where() + ".rect", "is missing");
+      ob.rect = json_util::getRectLazy(o.at("rect"), [&] { return where() + ".rect"; });
       m.obstacles.push_back(std::move(ob));
     }
   }
@@ -204,21 +207,21 @@ Map Map::fromJson(const nlohmann::json& j) {
     const auto& zs = j.at("one_way");
     if (!zs.is_array()) fail("one_way", "must be an array of {\"rect\", \"direction\"} objects");
     for (std::size_t i = 0; i < zs.size(); ++i) {
-      const std::string where = "one_way[" + std::to_string(i) + "]";
+      auto where = [i] { return "one_way[" + std::to_string(i) + "]"; };
       const auto& z = zs[i];
-      if (!z.is_object()) fail(where, "must be an object with \"rect\" and \"direction\"");
-      json_util::rejectUnknownKeys(z, kZoneKeys, where);
+      if (!z.is_object()) fail(where(), "must be an object with \"rect\" and \"direction\"");
+      json_util::rejectUnknownKeysLazy(z, kZoneKeys, where);
       OneWayZone zone;
-      zone.name = z.contains("name") ? json_util::getString(z.at("name"), where + ".name")
+      zone.name = z.contains("name") ? json_util::getStringLazy(z.at("name"), [&] { return where() + ".name"; })
                                      : "one_way_" + std::to_string(i);
-      if (!z.contains("rect")) fail(where + ".rect", "is missing");
-      zone.rect = json_util::getRect(z.at("rect"), where + ".rect");
-      if (!z.contains("direction")) fail(where + ".direction", "is missing (\"+x\", \"-x\", \"+y\" or \"-y\")");
-      const std::string d = json_util::getString(z.at("direction"), where + ".direction");
+      if (!z.contains("rect")) fail(where() + ".rect", "is missing");
+      zone.rect = json_util::getRectLazy(z.at("rect"), [&] { return where() + ".rect"; });
+      if (!z.contains("direction")) fail(where() + ".direction", "is missing (\"+x\", \"-x\", \"+y\" or \"-y\")");
+      const std::string d = json_util::getStringLazy(z.at("direction"), [&] { return where() + ".direction"; });
       try {
         zone.direction = directionFromString(d);
       } catch (const std::invalid_argument& e) {
-        fail(where + ".direction", e.what());
+        fail(where() + ".direction", e.what());
       }
       m.one_way.push_back(std::move(zone));
     }
@@ -284,32 +287,32 @@ void Map::validate() {
   }
   std::set<std::string> names;
   for (std::size_t i = 0; i < regions.size(); ++i) {
-    const std::string where = "regions[" + std::to_string(i) + "]";
+    auto where = [i] { return "regions[" + std::to_string(i) + "]"; };  // for error messages
     const Region& r = regions[i];
     if (!isIdentifier(r.name)) {
-      fail(where + ".name", "'" + r.name +
+      fail(where() + ".name", "'" + r.name +
                                 "' is not a valid proposition name; use lowercase letters, digits "
                                 "and '_', starting with a letter or '_' (e.g. \"g1\", \"blue_room\")");
     }
     if (r.name == "true" || r.name == "false") {
-      fail(where + ".name", "'" + r.name + "' is reserved in LTL; choose another name");
+      fail(where() + ".name", "'" + r.name + "' is reserved in LTL; choose another name");
     }
-    if (!names.insert(r.name).second) fail(where + ".name", "duplicate region name '" + r.name + "'");
-    if (!r.rect.isValid()) fail(where + ".rect", "must be finite with xmin < xmax and ymin < ymax");
+    if (!names.insert(r.name).second) fail(where() + ".name", "duplicate region name '" + r.name + "'");
+    if (!r.rect.isValid()) fail(where() + ".rect", "must be finite with xmin < xmax and ymin < ymax");
     if (!workspace.containsRect(r.rect)) {
-      fail(where + ".rect", r.rect.str() + " is outside the workspace " + workspace.str());
+      fail(where() + ".rect", r.rect.str() + " is outside the workspace " + workspace.str());
     }
   }
   std::set<std::string> obstacle_names;
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
-    const std::string where = "obstacles[" + std::to_string(i) + "]";
+    auto where = [i] { return "obstacles[" + std::to_string(i) + "]"; };
     const Obstacle& o = obstacles[i];
     if (!obstacle_names.insert(o.name).second) {
-      fail(where + ".name", "duplicate obstacle name '" + o.name + "'");
+      fail(where() + ".name", "duplicate obstacle name '" + o.name + "'");
     }
-    if (!o.rect.isValid()) fail(where + ".rect", "must be finite with xmin < xmax and ymin < ymax");
+    if (!o.rect.isValid()) fail(where() + ".rect", "must be finite with xmin < xmax and ymin < ymax");
     if (!workspace.containsRect(o.rect)) {
-      fail(where + ".rect", o.rect.str() + " is outside the workspace " + workspace.str());
+      fail(where() + ".rect", o.rect.str() + " is outside the workspace " + workspace.str());
     }
     if (pointRectDistance(start, o.rect) <= robot_radius) {
       fail("start", o.rect.containsStrict(start) || robot_radius == 0.0
@@ -327,13 +330,13 @@ void Map::validate() {
   }
   std::set<std::string> zone_names;
   for (std::size_t i = 0; i < one_way.size(); ++i) {
-    const std::string where = "one_way[" + std::to_string(i) + "]";
+    auto where = [i] { return "one_way[" + std::to_string(i) + "]"; };
     if (!zone_names.insert(one_way[i].name).second) {
-      fail(where + ".name", "duplicate one-way zone name '" + one_way[i].name + "'");
+      fail(where() + ".name", "duplicate one-way zone name '" + one_way[i].name + "'");
     }
-    if (!one_way[i].rect.isValid()) fail(where + ".rect", "must be finite with xmin < xmax and ymin < ymax");
+    if (!one_way[i].rect.isValid()) fail(where() + ".rect", "must be finite with xmin < xmax and ymin < ymax");
     if (!workspace.containsRect(one_way[i].rect)) {
-      fail(where + ".rect", one_way[i].rect.str() + " is outside the workspace " + workspace.str());
+      fail(where() + ".rect", one_way[i].rect.str() + " is outside the workspace " + workspace.str());
     }
   }
 }

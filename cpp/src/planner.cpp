@@ -64,12 +64,12 @@ void PlanOptions::validate() const {
 PlanOptions PlanOptions::fromJson(const nlohmann::json& j) {
   using json_util::getDouble;
   if (!j.is_object()) json_util::fail("options", "must be a JSON object");
-  json_util::rejectUnknownKeys(j,
-                               {"planner", "high_level", "seed", "step_size", "goal_bias", "max_iterations",
-                                "num_samples", "k_neighbors", "nearest_neighbors", "record_graph", "anytime_iterations", "clearance",
-                                "corridor", "timeout_s", "portal_step", "max_expansions", "shorten", "shorten_iterations",
-                                "max_replans"},
-                               "options");
+  static const std::set<std::string> kKeys = {
+      "planner", "high_level", "seed", "step_size", "goal_bias", "max_iterations",
+      "num_samples", "k_neighbors", "nearest_neighbors", "record_graph", "anytime_iterations", "clearance",
+      "corridor", "timeout_s", "portal_step", "max_expansions", "shorten", "shorten_iterations",
+      "max_replans"};
+  json_util::rejectUnknownKeys(j, kKeys, "options");
   PlanOptions o;
   auto str = [&](const char* k) { return json_util::getString(j.at(k), k); };
   if (j.contains("planner")) o.planner = str("planner");

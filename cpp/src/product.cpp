@@ -7,7 +7,6 @@
 #include <deque>
 #include <limits>
 #include <map>
-#include <queue>
 #include <set>
 #include <stdexcept>
 #include <unordered_map>
@@ -226,6 +225,49 @@ class ProgressHeuristic {
   std::vector<Kind> kind_;
 };
 
+/// A 4-ary min-heap: half the depth of a binary heap, so a push or pop touches fewer cache
+/// lines. Pops in the order of T's operator< (a total order here), as std::priority_queue would.
+template <typename T>
+class QuadHeap {
+ public:
+  bool empty() const { return v_.empty(); }
+  const T& top() const { return v_.front(); }
+  void push(const T& x) {
+    std::size_t i = v_.size();
+    v_.push_back(x);
+    while (i > 0) {
+      const std::size_t parent = (i - 1) / 4;
+      if (!(x < v_[parent])) break;
+      v_[i] = v_[parent];
+      i = parent;
+    }
+    v_[i] = x;
+  }
+  void pop() {
+    const T last = v_.back();
+    v_.pop_back();
+    const std::size_t n = v_.size();
+    if (n == 0) return;
+    std::size_t i = 0;
+    for (;;) {
+      const std::size_t first = 4 * i + 1;
+      if (first >= n) break;
+      std::size_t best = first;
+      const std::size_t end = std::min(first + 4, n);
+      for (std::size_t k = first + 1; k < end; ++k) {
+        if (v_[k] < v_[best]) best = k;
+      }
+      if (!(v_[best] < last)) break;
+      v_[i] = v_[best];
+      i = best;
+    }
+    v_[i] = last;
+  }
+
+ private:
+  std::vector<T> v_;
+};
+
 bool overBudget(const SearchOptions& o, std::size_t expanded, const Clock::time_point& t0) {
   if (o.max_expansions != 0 && expanded >= o.max_expansions) return true;
   if (o.cancel != nullptr && (expanded & 1023U) == 0U && o.cancel->load(std::memory_order_relaxed)) return true;
@@ -370,9 +412,9 @@ Route searchProduct(const TransitionSystem& ts, const SearchOptions& options) {
     double f;
     double g;
     std::uint64_t s;
-    bool operator>(const Item& o) const { return f > o.f || (f == o.f && s > o.s); }
+    bool operator<(const Item& o) const { return f < o.f || (f == o.f && s < o.s); }
   };
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
+  QuadHeap<Item> heap;
   const Vec2 start_point = custom_start ? options.start_point : d.map().start;
   const std::uint64_t s0 = static_cast<std::uint64_t>(q0);
   table.set(s0, StateTable::kRoot, 0.0);

@@ -70,29 +70,56 @@ class PlanResult:
         Per-stage results (path, iterations, samples, motion checks, tree/roadmap size).
     route
         High-level route as ``(cell, dfa_state)`` pairs (empty for goal scheduling).
+    route_stages, route_cost
+        The route split into stages (cells per DFA state) and its cost.
     timings
         Seconds per phase: ``decomposition_s``, ``dfa_s``, ``product_search_s``,
         ``low_level_s``, ``total_s`` (and ``tracking_s`` with ``verify=True``).
+    counts
+        Iterations, samples, motion checks, graph nodes, product states expanded/generated.
     tracking
         The :class:`~ltlplan.control.TrackingReport` when ``verify=True``.
+
+    The core's result is converted to Python objects on first access of each attribute.
     """
 
     status: PlanStatus
     message: str
-    path: np.ndarray
-    stages: list[Any]
-    route: list[tuple[int, int]]
-    route_stages: list[Any]
-    route_cost: float
     timings: dict[str, float]
-    counts: dict[str, int]
-    options_json: str
     map: Map
     decomposition: _core.Decomposition
     dfa: _core.Dfa
+    core: _core.PlanResult = field(repr=False)
     formula: str | None = None
     tracking: TrackingReport | None = None
-    core: _core.PlanResult | None = field(default=None, repr=False)
+
+    @functools.cached_property
+    def path(self) -> np.ndarray:
+        return self.core.path
+
+    @functools.cached_property
+    def stages(self) -> list[Any]:
+        return list(self.core.stages)
+
+    @functools.cached_property
+    def route(self) -> list[tuple[int, int]]:
+        return list(self.core.route.steps)
+
+    @functools.cached_property
+    def route_stages(self) -> list[Any]:
+        return list(self.core.route.stages)
+
+    @functools.cached_property
+    def route_cost(self) -> float:
+        return self.core.route.cost
+
+    @functools.cached_property
+    def counts(self) -> dict[str, int]:
+        return dict(self.core.counts)
+
+    @functools.cached_property
+    def options_json(self) -> str:
+        return self.core.options_json
 
     @functools.cached_property
     def options(self) -> dict[str, Any]:
@@ -114,7 +141,7 @@ class PlanResult:
         return label_trace(self.decomposition, self.path)
 
     def to_dict(self) -> dict[str, Any]:
-        d: dict[str, Any] = json.loads(self.core.to_json_text()) if self.core is not None else {}
+        d: dict[str, Any] = json.loads(self.core.to_json_text())
         d["status"] = self.status.value
         d["message"] = self.message
         d["formula"] = self.formula
@@ -150,15 +177,23 @@ def resolve_task(task: Any, m: Map, decomposition: _core.Decomposition) -> tuple
         return task, None
     if isinstance(task, dict):
         return _core.Dfa.from_json_text(json.dumps(task)), None
+    if isinstance(task, str):
+        if not task.strip():
+            raise ValueError("task: the formula is empty")
+        # Memoised on the text and the map's alphabet (region names and cell letters, one
+        # string from the core): planning the same task on the same map skips parsing.
+        key = (task, decomposition.alphabet_key)
+        hit = _TEXT_DFAS.get(key)
+        if hit is None:
+            hit = _text_dfa(task, tuple(m.region_names), _letters(decomposition))
+            if len(_TEXT_DFAS) >= _TEXT_DFAS_MAX:
+                _TEXT_DFAS.pop(next(iter(_TEXT_DFAS)))
+            _TEXT_DFAS[key] = hit
+        return hit
     from . import ltl  # the LTL package; imported here so the core loads without it
 
     if isinstance(task, ltl.Dfa):
         return _core.Dfa.from_json_text(task.to_json()), None
-    letters = _letters(decomposition)
-    if isinstance(task, str):
-        if not task.strip():
-            raise ValueError("task: the formula is empty")
-        return _text_dfa(task, tuple(m.region_names), letters)
     if isinstance(task, ltl.Formula):
         formula = task
     else:
@@ -167,18 +202,21 @@ def resolve_task(task: Any, m: Map, decomposition: _core.Decomposition) -> tuple
             f"a DFA table dict or an ltlplan._core.Dfa; got {type(task).__name__}"
         )
     ltl.check_propositions(formula, m.region_names)
-    return _formula_dfa(str(formula), letters), str(formula)
+    return _formula_dfa(str(formula), _letters(decomposition)), str(formula)
+
+
+_TEXT_DFAS: dict[tuple[str, str], tuple[_core.Dfa, str]] = {}
+_TEXT_DFAS_MAX = 256
 
 
 def _letters(decomposition: _core.Decomposition) -> tuple[tuple[str, ...], ...]:
     return tuple(sorted(tuple(letter) for letter in decomposition.letters()))
 
 
-@functools.lru_cache(maxsize=256)
 def _text_dfa(
     text: str, regions: tuple[str, ...], letters: tuple[tuple[str, ...], ...]
 ) -> tuple[_core.Dfa, str]:
-    """Formula text -> (DFA over the map's letters, printed formula); memoised."""
+    """Formula text -> (DFA over the map's letters, printed formula)."""
     from . import ltl
 
     formula = ltl.parse(text)
@@ -257,34 +295,22 @@ def plan(
     dfa, formula = resolve_task(task, m, decomposition)
     dfa_s = time.perf_counter() - t_dfa
     opts = {"planner": planner, "high_level": high_level, "seed": seed, **options}
-    try:
-        options_json = json.dumps(opts, allow_nan=False)
-    except (TypeError, ValueError) as e:
-        raise ValueError(f"options: {e}") from None
     in_main = threading.current_thread() is threading.main_thread()
-    core_result = _core.plan(decomposition, dfa, options_json, in_main)
+    core_result = _core.plan(decomposition, dfa, opts, in_main)
     if core_result.status == "cancelled" and in_main:
         raise KeyboardInterrupt("planning was interrupted")
-    timings = dict(core_result.timings)
+    timings = core_result.timings
     timings["decomposition_s"] = dec_s
     timings["dfa_s"] = dfa_s
-    route = core_result.route
     result = PlanResult(
         status=PlanStatus(core_result.status),
         message=core_result.message,
-        path=core_result.path,
-        stages=list(core_result.stages),
-        route=list(route.steps),
-        route_stages=list(route.stages),
-        route_cost=route.cost,
         timings=timings,
-        counts=dict(core_result.counts),
-        options_json=core_result.options_json,
         map=m,
         decomposition=decomposition,
         dfa=dfa,
-        formula=formula,
         core=core_result,
+        formula=formula,
     )
     if verify and result.solved:
         from .control import track_and_verify

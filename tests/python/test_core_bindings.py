@@ -151,8 +151,10 @@ def test_plan_option_errors(paper_map):
         ltlplan.plan(paper_map, SEQUENTIAL_DFA, planner="rrtx")
     with pytest.raises(ValueError, match="clearance"):
         ltlplan.plan(paper_map, SEQUENTIAL_DFA, clearance=-1.0)
-    with pytest.raises(ValueError, match="options"):
+    with pytest.raises(ValueError, match="timeout_s: must be a finite number"):
         ltlplan.plan(paper_map, SEQUENTIAL_DFA, timeout_s=float("inf"))
+    with pytest.raises(ValueError, match=r"options.seed: ndarray is not a JSON value"):
+        ltlplan.plan(paper_map, SEQUENTIAL_DFA, seed=np.zeros(2))
     bad = copy.deepcopy(SEQUENTIAL_DFA)
     bad["transitions"][0] = [0, 1]
     with pytest.raises(ValueError, match=r"dfa.transitions\[0\]"):
