@@ -169,6 +169,7 @@ class PortalPieces {
         const double t = (static_cast<double>(i) + 0.5) / static_cast<double>(k);
         mid_.push_back(edge.a + t * (edge.b - edge.a));
         cell_.push_back(edge.to);
+        from_.push_back(edge.from);
       }
       first_.push_back(static_cast<std::int64_t>(mid_.size()));
     }
@@ -178,11 +179,14 @@ class PortalPieces {
   const Vec2& midpoint(std::int64_t piece) const { return mid_[static_cast<std::size_t>(piece)]; }
   /// The cell a piece's portal leads into.
   int cell(std::int64_t piece) const { return cell_[static_cast<std::size_t>(piece)]; }
+  /// The cell a piece's portal leaves.
+  int fromCell(std::int64_t piece) const { return from_[static_cast<std::size_t>(piece)]; }
 
  private:
   std::vector<std::int64_t> first_;
   std::vector<Vec2> mid_;
   std::vector<int> cell_;
+  std::vector<int> from_;
 };
 
 /// Distance from a point to the nearest cell whose letter moves the DFA out of state q
@@ -437,10 +441,19 @@ Route searchProduct(const TransitionSystem& ts, const SearchOptions& options) {
       route.message = "product search stopped at its budget after " + std::to_string(route.expanded) + " expansions";
       return finish(route);
     }
-    ++route.expanded;
     const int c = slot == 0 ? start : pieces.cell(slot - 1);
     const Vec2 here = slot == 0 ? start_point : pieces.midpoint(slot - 1);
     const double penalty = options.cell_penalty.empty() ? 1.0 : options.cell_penalty[static_cast<std::size_t>(c)];
+    ++route.expanded;
+    // Stepping straight back into the cell this state was entered from, in the same DFA state,
+    // is dominated: the parent (expanded, in that cell and DFA state) reached every entry point
+    // the detour could, at no more cost (triangle inequality; needs this cell's penalty >= that
+    // cell's). Skipping it keeps the search exact and halves the states it pushes.
+    int back_cell = -1;
+    if (slot != 0) {
+      const std::int64_t ps = table.parent(s);
+      if (ps >= 0 && static_cast<int>(ps % nq) == q) back_cell = pieces.fromCell(slot - 1);
+    }
     const auto [eb, ee] = d.outEdgeRange(c);
     for (int ei = eb; ei < ee; ++ei) {
       ++route.generated;
@@ -448,6 +461,10 @@ Route searchProduct(const TransitionSystem& ts, const SearchOptions& options) {
       if (blocked(e.to)) continue;
       const int q2 = dfa.step(q, ts.cellLetter(e.to));
       if (q2 == trap) continue;
+      if (e.to == back_cell && q2 == q &&
+          (options.cell_penalty.empty() || penalty >= options.cell_penalty[static_cast<std::size_t>(e.to)])) {
+        continue;
+      }
       for (std::int64_t piece = pieces.first(ei); piece < pieces.first(ei + 1); ++piece) {
         const std::uint64_t s2 = (static_cast<std::uint64_t>(piece) + 1) * nq + q2;
         const double nd = dist + penalty * (pieces.midpoint(piece) - here).norm();
