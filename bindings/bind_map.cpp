@@ -123,6 +123,190 @@ nlohmann::json toJsonAt(const py::handle& obj, const JsonPath& at) {
                         " is not a JSON value");
 }
 
+// A map dict read straight into a Map when it has exactly the expected shape (built-in types,
+// known keys, valid rectangles): the common case, without building a JSON document. Anything
+// else returns false and the caller takes the general path (JSON document -> Map::fromJson),
+// which names the offending field. Both paths end in Map::validate(); a test checks that they
+// agree on every map of the test corpus and on mutations of it.
+class FastMapReader {
+ public:
+  static bool read(PyObject* d, Map* out) {
+    Map m;
+    bool version = false;
+    bool workspace = false;
+    bool start = false;
+    PyObject* k = nullptr;
+    PyObject* v = nullptr;
+    Py_ssize_t pos = 0;
+    while (PyDict_Next(d, &pos, &k, &v)) {
+      std::string_view key;
+      if (!view(k, &key)) return false;
+      if (key == "schema_version") {
+        long long x = 0;
+        if (!integer(v, &x) || x != Map::kSchemaVersion) return false;
+        version = true;
+      } else if (key == "name") {
+        if (!string(v, &m.name)) return false;
+      } else if (key == "note" || key == "description") {
+        if (!PyUnicode_CheckExact(v)) return false;
+      } else if (key == "workspace") {
+        if (!PyDict_CheckExact(v) || PyDict_Size(v) != 1) return false;
+        PyObject* r = PyDict_GetItemString(v, "rect");
+        if (r == nullptr || !rect(r, &m.workspace)) return false;
+        workspace = true;
+      } else if (key == "start") {
+        if (!point(v, &m.start)) return false;
+        start = true;
+      } else if (key == "robot_radius") {
+        if (!number(v, &m.robot_radius)) return false;
+      } else if (key == "regions") {
+        if (!PyList_CheckExact(v)) return false;
+        m.regions.resize(static_cast<std::size_t>(PyList_GET_SIZE(v)));
+        for (Py_ssize_t i = 0; i < PyList_GET_SIZE(v); ++i) {
+          if (!region(PyList_GET_ITEM(v, i), &m.regions[static_cast<std::size_t>(i)])) return false;
+        }
+      } else if (key == "obstacles") {
+        if (!PyList_CheckExact(v)) return false;
+        m.obstacles.resize(static_cast<std::size_t>(PyList_GET_SIZE(v)));
+        for (Py_ssize_t i = 0; i < PyList_GET_SIZE(v); ++i) {
+          if (!obstacle(PyList_GET_ITEM(v, i), static_cast<std::size_t>(i), &m.obstacles[static_cast<std::size_t>(i)])) {
+            return false;
+          }
+        }
+      } else if (key == "tasks") {
+        if (!PyDict_CheckExact(v)) return false;
+        try {
+          m.tasks = toJson(py::handle(v), "tasks");
+        } catch (const py::value_error&) {
+          return false;
+        }
+      } else {
+        return false;  // one_way zones and unknown keys take the general path
+      }
+    }
+    if (!version || !workspace || !start) return false;
+    m.validate();  // the general path's checks and messages
+    *out = std::move(m);
+    return true;
+  }
+
+ private:
+  static bool view(PyObject* o, std::string_view* out) {
+    if (!PyUnicode_CheckExact(o)) return false;
+    Py_ssize_t n = 0;
+    const char* c = PyUnicode_AsUTF8AndSize(o, &n);
+    if (c == nullptr) {
+      PyErr_Clear();
+      return false;
+    }
+    *out = std::string_view(c, static_cast<std::size_t>(n));
+    return true;
+  }
+  static bool string(PyObject* o, std::string* out) {
+    std::string_view s;
+    if (!view(o, &s)) return false;
+    out->assign(s.data(), s.size());
+    return true;
+  }
+  static bool integer(PyObject* o, long long* out) {
+    if (!PyLong_CheckExact(o)) return false;
+    int overflow = 0;
+    *out = PyLong_AsLongLongAndOverflow(o, &overflow);
+    if (overflow != 0 || (*out == -1 && PyErr_Occurred())) {
+      PyErr_Clear();
+      return false;
+    }
+    return true;
+  }
+  static bool number(PyObject* o, double* out) {
+    if (PyFloat_CheckExact(o)) {
+      *out = PyFloat_AS_DOUBLE(o);
+    } else {
+      long long x = 0;
+      if (!integer(o, &x)) return false;
+      *out = static_cast<double>(x);
+    }
+    return std::isfinite(*out);
+  }
+  static bool numbers(PyObject* o, Py_ssize_t n, double* out) {
+    const bool list = PyList_CheckExact(o);
+    if (!list && !PyTuple_CheckExact(o)) return false;
+    if ((list ? PyList_GET_SIZE(o) : PyTuple_GET_SIZE(o)) != n) return false;
+    for (Py_ssize_t i = 0; i < n; ++i) {
+      if (!number(list ? PyList_GET_ITEM(o, i) : PyTuple_GET_ITEM(o, i), &out[i])) return false;
+    }
+    return true;
+  }
+  static bool rect(PyObject* o, Rect* out) {
+    double c[4];
+    if (!numbers(o, 4, c) || !(c[0] < c[2]) || !(c[1] < c[3])) return false;
+    *out = Rect(c[0], c[1], c[2], c[3]);
+    return true;
+  }
+  static bool point(PyObject* o, Vec2* out) {
+    double c[2];
+    if (!numbers(o, 2, c)) return false;
+    *out = Vec2(c[0], c[1]);
+    return true;
+  }
+  static bool region(PyObject* o, Region* out) {
+    if (!PyDict_CheckExact(o)) return false;
+    bool name = false;
+    bool r = false;
+    PyObject* k = nullptr;
+    PyObject* v = nullptr;
+    Py_ssize_t pos = 0;
+    while (PyDict_Next(o, &pos, &k, &v)) {
+      std::string_view key;
+      if (!view(k, &key)) return false;
+      if (key == "name") {
+        if (!string(v, &out->name)) return false;
+        name = true;
+      } else if (key == "rect") {
+        if (!rect(v, &out->rect)) return false;
+        r = true;
+      } else if (key == "description") {
+        if (!string(v, &out->description)) return false;
+      } else if (key == "aliases") {
+        if (!PyList_CheckExact(v)) return false;
+        out->aliases.resize(static_cast<std::size_t>(PyList_GET_SIZE(v)));
+        for (Py_ssize_t i = 0; i < PyList_GET_SIZE(v); ++i) {
+          if (!string(PyList_GET_ITEM(v, i), &out->aliases[static_cast<std::size_t>(i)])) return false;
+        }
+      } else {
+        return false;
+      }
+    }
+    return name && r;
+  }
+  static bool obstacle(PyObject* o, std::size_t index, Obstacle* out) {
+    if (!PyDict_CheckExact(o)) return false;
+    bool name = false;
+    bool r = false;
+    PyObject* k = nullptr;
+    PyObject* v = nullptr;
+    Py_ssize_t pos = 0;
+    while (PyDict_Next(o, &pos, &k, &v)) {
+      std::string_view key;
+      if (!view(k, &key)) return false;
+      if (key == "name") {
+        if (!string(v, &out->name)) return false;
+        name = true;
+      } else if (key == "rect") {
+        if (!rect(v, &out->rect)) return false;
+        r = true;
+      } else if (key == "type") {
+        std::string_view type;
+        if (!view(v, &type) || type != "rect") return false;
+      } else {
+        return false;  // "polygon" and unknown keys
+      }
+    }
+    if (!name) out->name = "obstacle_" + std::to_string(index);
+    return r;
+  }
+};
+
 }  // namespace
 
 nlohmann::json toJson(const py::handle& obj, const std::string& where) {
@@ -149,8 +333,13 @@ void bindMap(py::module_& m) {
   py::class_<Map, std::shared_ptr<Map>>(m, "Map")
       .def_static("from_json_text", [](const std::string& text) { return std::make_shared<Map>(Map::fromJsonText(text)); },
                   py::arg("text"), "Parse and validate a map from JSON text (raises ValueError).")
-      .def_static("from_dict", [](const py::dict& d) { return std::make_shared<Map>(Map::fromJson(toJson(d, "map"))); },
-                  py::arg("data"), "Parse and validate a map from a dict (raises ValueError).")
+      .def_static("from_dict", [](const py::dict& d, bool fast) {
+        auto m = std::make_shared<Map>();
+        if (!fast || !FastMapReader::read(d.ptr(), m.get())) *m = Map::fromJson(toJson(d, "map"));
+        return m;
+      }, py::arg("data"), py::arg("fast") = true,
+      "Parse and validate a map from a dict (raises ValueError). fast: read a well-formed dict "
+      "directly (False: always through a JSON document; the result is the same).")
       .def("to_json_text", [](const Map& self) { return self.toJson().dump(1); })
       .def_readonly("name", &Map::name)
       .def_property_readonly("workspace", [](const Map& self) { return rectTuple(self.workspace); })
@@ -160,6 +349,7 @@ void bindMap(py::module_& m) {
       .def_readonly("obstacles", &Map::obstacles)
       .def_readonly("one_way", &Map::one_way)
       .def_readonly("warnings", &Map::warnings)
+      .def_property_readonly("has_warnings", [](const Map& m) { return !m.warnings.empty(); })
       .def_property_readonly("tasks_json", [](const Map& self) { return self.tasks.dump(); })
       .def("region_names", &Map::regionNames);
 

@@ -44,31 +44,38 @@ bool collectCandidate(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void
 
 }  // namespace
 
-CollisionChecker::CollisionChecker(std::vector<Rect> obstacles, double robot_radius, const Rect& bounds)
+CollisionChecker::CollisionChecker(std::vector<Rect> obstacles, double robot_radius, const Rect& bounds,
+                                   std::size_t fcl_min_obstacles)
     : obstacles_(std::move(obstacles)), radius_(robot_radius), bounds_(bounds) {
   if (!(radius_ >= 0.0) || !std::isfinite(radius_)) throw std::invalid_argument("robot_radius must be >= 0");
+  if (obstacles_.empty() || obstacles_.size() < fcl_min_obstacles) return;  // linear scan
   manager_ = std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
   // Build the tree from Morton codes (FCL's init level 2) instead of the recursive top-down
   // split: a few times faster to build, same queries.
   manager_->tree_init_level = 2;
   std::vector<fcl::CollisionObjectd*> raw;
+  raw.reserve(obstacles_.size());
+  objects_.reserve(obstacles_.size());
   for (std::size_t i = 0; i < obstacles_.size(); ++i) {
     auto obj = makeBox(obstacles_[i]);
     obj->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i + 1)));
     raw.push_back(obj.get());
     objects_.push_back(std::move(obj));
   }
-  if (!raw.empty()) {
-    manager_->registerObjects(raw);
-    manager_->setup();
-  }
+  manager_->registerObjects(raw);
+  manager_->setup();
 }
 
 CollisionChecker::~CollisionChecker() = default;
 
 void CollisionChecker::candidates(const Rect& box, std::vector<int>* out) const {
   out->clear();
-  if (objects_.empty()) return;
+  if (!manager_) {
+    for (std::size_t i = 0; i < obstacles_.size(); ++i) {
+      if (obstacles_[i].intersects(box)) out->push_back(static_cast<int>(i));
+    }
+    return;
+  }
   // One query box per thread, resized in place: a query allocates nothing. The broadphase
   // only reads the query's AABB (the callback does no narrowphase).
   thread_local std::shared_ptr<fcl::Boxd> geom;
@@ -128,7 +135,8 @@ bool CollisionChecker::fclSegmentCollides(const Vec2& a, const Vec2& b) const {
   }
   fcl::CollisionObjectd robot(capsule, tf);
   robot.setUserData(nullptr);
-  for (const auto& obj : objects_) {
+  for (const Rect& r : obstacles_) {
+    const auto obj = makeBox(r);
     fcl::CollisionRequestd request;
     fcl::CollisionResultd result;
     fcl::collide(&robot, obj.get(), request, result);

@@ -106,6 +106,7 @@ void Decomposition::buildMerged() {
   const bool merge = options_.merge;
 
   std::vector<Item> items;
+  items.reserve(m.obstacles.size() + m.regions.size() + m.one_way.size());
   auto add = [&](const Rect& r, ItemKind kind, int index) {
     if (!r.overlapsInterior(cb)) return;
     items.push_back({r.intersection(cb), kind, index, 0, 0});
@@ -116,25 +117,47 @@ void Decomposition::buildMerged() {
   for (std::size_t i = 0; i < m.regions.size(); ++i) add(m.regions[i].rect, ItemKind::Region, static_cast<int>(i));
   for (std::size_t i = 0; i < m.one_way.size(); ++i) add(m.one_way[i].rect, ItemKind::Zone, static_cast<int>(i));
 
+  xs_.reserve(2 * items.size() + 2);
   xs_ = {cb.xmin, cb.xmax};
-  std::vector<double> global_ys = {cb.ymin, cb.ymax};
   for (const Item& it : items) {
     xs_.push_back(it.rect.xmin);
     xs_.push_back(it.rect.xmax);
-    global_ys.push_back(it.rect.ymin);
-    global_ys.push_back(it.rect.ymax);
   }
   sortUnique(&xs_);
-  if (!merge) sortUnique(&global_ys);  // the grid cuts every slab at every y
+  std::vector<double> global_ys;  // the grid cuts every slab at every y
+  if (!merge) {
+    global_ys = {cb.ymin, cb.ymax};
+    for (const Item& it : items) {
+      global_ys.push_back(it.rect.ymin);
+      global_ys.push_back(it.rect.ymax);
+    }
+    sortUnique(&global_ys);
+  }
   const int num_slabs = static_cast<int>(xs_.size()) - 1;
 
-  std::vector<std::vector<int>> starts(static_cast<std::size_t>(num_slabs) + 1);
-  std::vector<std::vector<int>> ends(static_cast<std::size_t>(num_slabs) + 1);
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    items[i].ix0 = indexOf(xs_, items[i].rect.xmin);
-    items[i].ix1 = indexOf(xs_, items[i].rect.xmax);
-    starts[static_cast<std::size_t>(items[i].ix0)].push_back(static_cast<int>(i));
-    ends[static_cast<std::size_t>(items[i].ix1)].push_back(static_cast<int>(i));
+  // Items starting / ending at each slab boundary, grouped by boundary (counting sort).
+  const auto slots = static_cast<std::size_t>(num_slabs) + 2;
+  std::vector<int> start_at(slots, 0);
+  std::vector<int> end_at(slots, 0);
+  for (Item& it : items) {
+    it.ix0 = indexOf(xs_, it.rect.xmin);
+    it.ix1 = indexOf(xs_, it.rect.xmax);
+    ++start_at[static_cast<std::size_t>(it.ix0) + 1];
+    ++end_at[static_cast<std::size_t>(it.ix1) + 1];
+  }
+  for (std::size_t k = 1; k < slots; ++k) {
+    start_at[k] += start_at[k - 1];
+    end_at[k] += end_at[k - 1];
+  }
+  std::vector<int> starts(items.size());
+  std::vector<int> ends(items.size());
+  {
+    std::vector<int> fs(start_at.begin(), start_at.end() - 1);
+    std::vector<int> fe(end_at.begin(), end_at.end() - 1);
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      starts[static_cast<std::size_t>(fs[static_cast<std::size_t>(items[i].ix0)]++)] = static_cast<int>(i);
+      ends[static_cast<std::size_t>(fe[static_cast<std::size_t>(items[i].ix1)]++)] = static_cast<int>(i);
+    }
   }
 
   struct OpenCell {
@@ -143,7 +166,10 @@ void Decomposition::buildMerged() {
   };
   std::vector<OpenCell> prev_open;
   std::vector<OpenCell> cur_open;
+  slab_offsets_.reserve(static_cast<std::size_t>(num_slabs) + 1);
   slab_offsets_.assign(1, 0);
+  cells_.reserve(2 * items.size() + 1);
+  slab_entries_.reserve(4 * items.size() + 1);
 
   struct Event {
     double y;
@@ -162,16 +188,22 @@ void Decomposition::buildMerged() {
   };
   Interner interner;
   Interner zone_interner;
+  const int empty_labels = interner.id({});
+  const int empty_zones = zone_interner.id({});
+  std::vector<int> regions;  // regions / zones covering the current interval, sorted
+  std::vector<int> zones;
   std::vector<double> bps;
   std::vector<Interval> merged;
 
   for (int k = 0; k < num_slabs; ++k) {
-    for (int id : ends[static_cast<std::size_t>(k)]) {
+    for (int n = end_at[static_cast<std::size_t>(k)]; n < end_at[static_cast<std::size_t>(k) + 1]; ++n) {
+      const int id = ends[static_cast<std::size_t>(n)];
       const Item& it = items[static_cast<std::size_t>(id)];
       eraseEvent({it.rect.ymin, 1, id});
       eraseEvent({it.rect.ymax, 0, id});
     }
-    for (int id : starts[static_cast<std::size_t>(k)]) {
+    for (int n = start_at[static_cast<std::size_t>(k)]; n < start_at[static_cast<std::size_t>(k) + 1]; ++n) {
+      const int id = starts[static_cast<std::size_t>(n)];
       const Item& it = items[static_cast<std::size_t>(id)];
       insertEvent({it.rect.ymin, 1, id});
       insertEvent({it.rect.ymax, 0, id});
@@ -189,10 +221,10 @@ void Decomposition::buildMerged() {
     }
     merged.clear();
     int blocked = 0;
-    std::vector<int> regions;
-    std::vector<int> zones;
-    int label_id = interner.id(regions);
-    int zone_id = zone_interner.id(zones);
+    regions.clear();
+    zones.clear();
+    int label_id = empty_labels;
+    int zone_id = empty_zones;
     std::size_t ev = 0;
     for (std::size_t j = 0; j + 1 < bps.size(); ++j) {
       bool labels_changed = false;
@@ -271,6 +303,7 @@ void Decomposition::buildAdjacency() {
     edges_.push_back(back);
   };
   const int num_slabs = static_cast<int>(slab_offsets_.size()) - 1;
+  edges_.reserve(6 * cells_.size());
   auto entry = [this](int i) -> const SlabEntry& { return slab_entries_[static_cast<std::size_t>(i)]; };
   auto rect = [this](int cell) -> const Rect& { return cells_[static_cast<std::size_t>(cell)].rect; };
   for (int k = 0; k < num_slabs; ++k) {

@@ -94,7 +94,29 @@ const std::set<std::string> kMapKeys = {"schema_version", "name", "note", "descr
 
 }  // namespace
 
+namespace {
+
+/// Index of the first item whose name repeats an earlier item's, or npos (one sort, no set).
+template <class T>
+std::size_t firstDuplicateName(const std::vector<T>& items) {
+  if (items.size() < 2) return std::string::npos;
+  std::vector<std::size_t> order(items.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return items[a].name < items[b].name; });
+  std::size_t first = std::string::npos;
+  for (std::size_t k = 1; k < order.size(); ++k) {
+    if (items[order[k]].name == items[order[k - 1]].name) first = std::min(first, order[k]);
+  }
+  return first;
+}
+
+}  // namespace
+
 bool regionFullyBlocked(const Rect& area, const std::vector<Rect>& blocks) {
+  // Most regions meet no obstacle: answer that without allocating.
+  if (std::none_of(blocks.begin(), blocks.end(), [&](const Rect& b) { return b.overlapsInterior(area); })) {
+    return false;
+  }
   std::vector<const Rect*> near;
   std::vector<double> xs = {area.xmin, area.xmax};
   std::vector<double> ys = {area.ymin, area.ymax};
@@ -285,7 +307,7 @@ void Map::validate() {
   if (!configurationBounds().contains(start)) {
     fail("start", "is closer than robot_radius to the workspace boundary; move it inwards");
   }
-  std::set<std::string> names;
+  const std::size_t region_dup = firstDuplicateName(regions);
   for (std::size_t i = 0; i < regions.size(); ++i) {
     auto where = [i] { return "regions[" + std::to_string(i) + "]"; };  // for error messages
     const Region& r = regions[i];
@@ -297,17 +319,17 @@ void Map::validate() {
     if (r.name == "true" || r.name == "false") {
       fail(where() + ".name", "'" + r.name + "' is reserved in LTL; choose another name");
     }
-    if (!names.insert(r.name).second) fail(where() + ".name", "duplicate region name '" + r.name + "'");
+    if (i == region_dup) fail(where() + ".name", "duplicate region name '" + r.name + "'");
     if (!r.rect.isValid()) fail(where() + ".rect", "must be finite with xmin < xmax and ymin < ymax");
     if (!workspace.containsRect(r.rect)) {
       fail(where() + ".rect", r.rect.str() + " is outside the workspace " + workspace.str());
     }
   }
-  std::set<std::string> obstacle_names;
+  const std::size_t obstacle_dup = firstDuplicateName(obstacles);
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
     auto where = [i] { return "obstacles[" + std::to_string(i) + "]"; };
     const Obstacle& o = obstacles[i];
-    if (!obstacle_names.insert(o.name).second) {
+    if (i == obstacle_dup) {
       fail(where() + ".name", "duplicate obstacle name '" + o.name + "'");
     }
     if (!o.rect.isValid()) fail(where() + ".rect", "must be finite with xmin < xmax and ymin < ymax");
@@ -328,10 +350,10 @@ void Map::validate() {
                          "; no task can visit it");
     }
   }
-  std::set<std::string> zone_names;
+  const std::size_t zone_dup = firstDuplicateName(one_way);
   for (std::size_t i = 0; i < one_way.size(); ++i) {
     auto where = [i] { return "one_way[" + std::to_string(i) + "]"; };
-    if (!zone_names.insert(one_way[i].name).second) {
+    if (i == zone_dup) {
       fail(where() + ".name", "duplicate one-way zone name '" + one_way[i].name + "'");
     }
     if (!one_way[i].rect.isValid()) fail(where() + ".rect", "must be finite with xmin < xmax and ymin < ymax");

@@ -159,12 +159,20 @@ class PortalPieces {
  public:
   PortalPieces(const Decomposition& d, double step, int max_pieces) {
     const auto& edges = d.edges();
+    auto count = [&](const CellEdge& edge) {
+      std::int64_t k = step > 0.0 ? std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(edge.width() / step))) : 1;
+      return max_pieces > 0 ? std::min<std::int64_t>(k, max_pieces) : k;
+    };
+    std::size_t total = 0;
+    for (const CellEdge& edge : edges) total += static_cast<std::size_t>(count(edge));
     first_.reserve(edges.size() + 1);
+    mid_.reserve(total);
+    cell_.reserve(total);
+    from_.reserve(total);
     first_.push_back(0);
     for (std::size_t e = 0; e < edges.size(); ++e) {
       const CellEdge& edge = edges[e];
-      std::int64_t k = step > 0.0 ? std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(edge.width() / step))) : 1;
-      if (max_pieces > 0) k = std::min<std::int64_t>(k, max_pieces);
+      const std::int64_t k = count(edge);
       for (std::int64_t i = 0; i < k; ++i) {
         const double t = (static_cast<double>(i) + 0.5) / static_cast<double>(k);
         mid_.push_back(edge.a + t * (edge.b - edge.a));

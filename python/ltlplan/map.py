@@ -56,8 +56,9 @@ class Map:
         self._core = core
         self.source = source
         self._decompositions: dict[bool, _core.Decomposition] = {}
-        for w in core.warnings:
-            warnings.warn(w, MapWarning, stacklevel=3)
+        if core.has_warnings:
+            for w in core.warnings:
+                warnings.warn(w, MapWarning, stacklevel=3)
 
     # construction -------------------------------------------------------------------------
     @classmethod

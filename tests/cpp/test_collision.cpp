@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "ltlplan/collision.hpp"
@@ -20,23 +21,47 @@ std::vector<Rect> randomRects(std::mt19937& rng, int n) {
 }
 
 TEST(Collision, BroadPhaseMatchesLinearScan) {
-  std::mt19937 rng(3);
-  const auto rects = randomRects(rng, 200);
-  const CollisionChecker cc(rects, 0.0, Rect(0, 0, 10, 10));
-  std::uniform_real_distribution<double> u(-1, 11);
-  std::vector<int> got;
-  for (int i = 0; i < 500; ++i) {
-    const double x = u(rng);
-    const double y = u(rng);
-    const Rect box(x, y, x + 0.7, y + 0.3);
-    cc.candidates(box, &got);
-    std::vector<int> expect;
-    for (std::size_t k = 0; k < rects.size(); ++k) {
-      if (rects[k].overlapsInterior(box)) expect.push_back(static_cast<int>(k));
+  // Both broad phases: FCL's tree (built from 0 obstacles on) and the linear scan (never FCL).
+  for (const std::size_t fcl_min : {std::size_t{0}, std::size_t{1000000}}) {
+    std::mt19937 rng(3);
+    const auto rects = randomRects(rng, 200);
+    const CollisionChecker cc(rects, 0.0, Rect(0, 0, 10, 10), fcl_min);
+    std::uniform_real_distribution<double> u(-1, 11);
+    std::vector<int> got;
+    for (int i = 0; i < 500; ++i) {
+      const double x = u(rng);
+      const double y = u(rng);
+      const Rect box(x, y, x + 0.7, y + 0.3);
+      cc.candidates(box, &got);
+      std::vector<int> expect;
+      for (std::size_t k = 0; k < rects.size(); ++k) {
+        if (rects[k].overlapsInterior(box)) expect.push_back(static_cast<int>(k));
+      }
+      // The tests are closed (touching boxes count), so they may report extra touching boxes.
+      EXPECT_TRUE(std::is_sorted(got.begin(), got.end()));
+      for (int k : expect) EXPECT_TRUE(std::binary_search(got.begin(), got.end(), k)) << "fcl_min " << fcl_min;
+      for (int k : got) EXPECT_TRUE(rects[static_cast<std::size_t>(k)].intersects(box)) << "fcl_min " << fcl_min;
     }
-    // FCL's AABB test is closed (touching boxes count), so it may report extra touching boxes.
-    for (int k : expect) EXPECT_TRUE(std::binary_search(got.begin(), got.end(), k));
-    for (int k : got) EXPECT_TRUE(rects[static_cast<std::size_t>(k)].intersects(box));
+  }
+}
+
+TEST(Collision, LinearScanAndFclTreeGiveTheSameAnswers) {
+  std::mt19937 rng(5);
+  const auto rects = randomRects(rng, 60);
+  for (double radius : {0.0, 0.2}) {
+    const CollisionChecker tree(rects, radius, Rect(-100, -100, 100, 100), 0);
+    const CollisionChecker scan(rects, radius, Rect(-100, -100, 100, 100), 1000000);
+    std::uniform_real_distribution<double> u(0, 10);
+    int collisions = 0;
+    for (int i = 0; i < 3000; ++i) {
+      const Vec2 a(u(rng), u(rng));
+      const Vec2 b = a + Vec2(u(rng) - 5, u(rng) - 5) * 0.4;
+      const int t = tree.firstCollision(a, b);
+      EXPECT_EQ(t, scan.firstCollision(a, b));
+      collisions += t >= 0 ? 1 : 0;
+    }
+    EXPECT_GT(collisions, 300);  // the comparison covered both outcomes
+    EXPECT_LT(collisions, 2700);
   }
 }
 

@@ -1,9 +1,11 @@
 #pragma once
 // Exact collision checks of a disc robot against rectangular obstacles.
 //
-// FCL's dynamic AABB tree is the broad phase; the narrow phase is the closed-form
-// segment-to-rectangle distance, which is exact (FCL's capsule-box test goes through GJK and
-// carries its tolerance). fclSegmentCollides() runs FCL's own narrow phase for comparison.
+// FCL's dynamic AABB tree is the broad phase (below kFclMinObstacles obstacles a linear scan
+// of the boxes is cheaper than building the tree, and is used instead); the narrow phase is the
+// closed-form segment-to-rectangle distance, which is exact (FCL's capsule-box test goes
+// through GJK and carries its tolerance). fclSegmentCollides() runs FCL's own narrow phase for
+// comparison.
 
 #include <memory>
 #include <vector>
@@ -21,8 +23,13 @@ namespace ltlplan {
 
 class CollisionChecker {
  public:
+  /// Maps with fewer obstacles scan them linearly instead of building FCL's tree.
+  static constexpr std::size_t kFclMinObstacles = 24;
+
   /// `bounds` is the box the robot's centre must stay in (the workspace shrunk by the radius).
-  CollisionChecker(std::vector<Rect> obstacles, double robot_radius, const Rect& bounds);
+  /// `fcl_min_obstacles`: build FCL's broad phase from this many obstacles on (0 = always).
+  CollisionChecker(std::vector<Rect> obstacles, double robot_radius, const Rect& bounds,
+                   std::size_t fcl_min_obstacles = kFclMinObstacles);
   ~CollisionChecker();
   CollisionChecker(const CollisionChecker&) = delete;
   CollisionChecker& operator=(const CollisionChecker&) = delete;
@@ -40,7 +47,7 @@ class CollisionChecker {
   double segmentDistance(const Vec2& a, const Vec2& b) const;
   /// Index of the first obstacle the swept robot touches, or -1.
   int firstCollision(const Vec2& a, const Vec2& b, double margin = 0.0) const;
-  /// Obstacles whose box meets `box` (FCL broad phase), sorted.
+  /// Obstacles whose box meets `box` (closed test; FCL broad phase or linear scan), sorted.
   void candidates(const Rect& box, std::vector<int>* out) const;
 
   /// Same question as segmentValid, answered by FCL's capsule-vs-box narrow phase (radius > 0).
@@ -51,7 +58,7 @@ class CollisionChecker {
   double radius_;
   Rect bounds_;
   std::vector<std::unique_ptr<fcl::CollisionObject<double>>> objects_;
-  std::unique_ptr<fcl::DynamicAABBTreeCollisionManager<double>> manager_;
+  std::unique_ptr<fcl::DynamicAABBTreeCollisionManager<double>> manager_;  // null: linear scan
 };
 
 }  // namespace ltlplan
