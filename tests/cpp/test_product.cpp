@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <functional>
+#include <random>
 #include <limits>
 
 #include "ltlplan/product.hpp"
@@ -157,38 +158,51 @@ TEST_P(ProductOracle, PortalPiecesMatchTheDynamicProgram) {
   };
   const Dfa dfa = sequencing();
   const TransitionSystem ts(*d, dfa);
-  double best = std::numeric_limits<double>::infinity();
-  const int max_moves = 6;
-  std::function<void(int, int, std::vector<std::pair<Vec2, double>>, int)> walk =
-      [&](int c, int q, std::vector<std::pair<Vec2, double>> front, int moves) {
-        if (dfa.isAccepting(q)) {
-          for (const auto& f : front) best = std::min(best, f.second);
-          return;
-        }
-        if (moves == max_moves) return;
-        const auto [b, e] = d->outEdgeRange(c);
-        for (int i = b; i < e; ++i) {
-          const CellEdge& edge = d->edges()[static_cast<std::size_t>(i)];
-          std::vector<std::pair<Vec2, double>> next;
-          for (const Vec2& p : pieces(edge)) {
-            double cost = std::numeric_limits<double>::infinity();
-            for (const auto& f : front) cost = std::min(cost, f.second + (p - f.first).norm());
-            next.push_back({p, cost});
+  // Without and with cell penalties (the search's pruning of steps straight back depends on
+  // them): the walk's cost inside a cell is multiplied by that cell's penalty.
+  std::mt19937 rng(static_cast<unsigned>(seed));
+  std::uniform_real_distribution<double> pen(1.0, 4.0);
+  for (const bool penalised : {false, true}) {
+    std::vector<double> penalty(static_cast<std::size_t>(d->numCells()), 1.0);
+    if (penalised) {
+      for (double& p : penalty) p = pen(rng);
+    }
+    double best = std::numeric_limits<double>::infinity();
+    const int max_moves = 6;
+    std::function<void(int, int, std::vector<std::pair<Vec2, double>>, int)> walk =
+        [&](int c, int q, std::vector<std::pair<Vec2, double>> front, int moves) {
+          if (dfa.isAccepting(q)) {
+            for (const auto& f : front) best = std::min(best, f.second);
+            return;
           }
-          walk(edge.to, dfa.step(q, ts.cellLetter(edge.to)), next, moves + 1);
-        }
-      };
-  walk(d->startCell(), ts.initialDfaState(), {{m->start, 0.0}}, 0);
-  SearchOptions o;
-  o.portal_step = step;
-  const Route r = searchProduct(ts, o);
-  if (r.status != SearchStatus::Solved) {
-    EXPECT_FALSE(std::isfinite(best));
-    return;
+          if (moves == max_moves) return;
+          const auto [b, e] = d->outEdgeRange(c);
+          for (int i = b; i < e; ++i) {
+            const CellEdge& edge = d->edges()[static_cast<std::size_t>(i)];
+            std::vector<std::pair<Vec2, double>> next;
+            for (const Vec2& p : pieces(edge)) {
+              double cost = std::numeric_limits<double>::infinity();
+              for (const auto& f : front) {
+                cost = std::min(cost, f.second + penalty[static_cast<std::size_t>(c)] * (p - f.first).norm());
+              }
+              next.push_back({p, cost});
+            }
+            walk(edge.to, dfa.step(q, ts.cellLetter(edge.to)), next, moves + 1);
+          }
+        };
+    walk(d->startCell(), ts.initialDfaState(), {{m->start, 0.0}}, 0);
+    SearchOptions o;
+    o.portal_step = step;
+    if (penalised) o.cell_penalty = penalty;
+    const Route r = searchProduct(ts, o);
+    if (r.status != SearchStatus::Solved) {
+      EXPECT_FALSE(std::isfinite(best));
+      continue;
+    }
+    checkRoute(*d, ts, r);
+    EXPECT_LE(r.cost, best + 1e-9) << "penalised " << penalised;
+    if (r.steps.size() - 1 <= static_cast<std::size_t>(max_moves)) EXPECT_NEAR(r.cost, best, 1e-9) << "penalised " << penalised;
   }
-  checkRoute(*d, ts, r);
-  EXPECT_LE(r.cost, best + 1e-9);
-  if (r.steps.size() - 1 <= static_cast<std::size_t>(max_moves)) EXPECT_NEAR(r.cost, best, 1e-9);
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, ProductOracle, ::testing::Range(0, 30));
