@@ -135,55 +135,53 @@ class FastMapReader {
     bool version = false;
     bool workspace = false;
     bool start = false;
-    PyObject* k = nullptr;
-    PyObject* v = nullptr;
-    Py_ssize_t pos = 0;
-    while (PyDict_Next(d, &pos, &k, &v)) {
-      std::string_view key;
-      if (!view(k, &key)) return false;
+    const bool ok = fields(d, [&](std::string_view key, PyObject* v) {
       if (key == "schema_version") {
         long long x = 0;
-        if (!integer(v, &x) || x != Map::kSchemaVersion) return false;
-        version = true;
-      } else if (key == "name") {
-        if (!string(v, &m.name)) return false;
-      } else if (key == "note" || key == "description") {
-        if (!PyUnicode_CheckExact(v)) return false;
-      } else if (key == "workspace") {
+        version = integer(v, &x) && x == Map::kSchemaVersion;
+        return version;
+      }
+      if (key == "name") return string(v, &m.name);
+      if (key == "note" || key == "description") return static_cast<bool>(PyUnicode_CheckExact(v));
+      if (key == "workspace") {
         if (!PyDict_CheckExact(v) || PyDict_Size(v) != 1) return false;
         PyObject* r = PyDict_GetItemString(v, "rect");
-        if (r == nullptr || !rect(r, &m.workspace)) return false;
-        workspace = true;
-      } else if (key == "start") {
-        if (!point(v, &m.start)) return false;
-        start = true;
-      } else if (key == "robot_radius") {
-        if (!number(v, &m.robot_radius)) return false;
-      } else if (key == "regions") {
+        workspace = r != nullptr && rect(r, &m.workspace);
+        return workspace;
+      }
+      if (key == "start") {
+        start = point(v, &m.start);
+        return start;
+      }
+      if (key == "robot_radius") return number(v, &m.robot_radius);
+      if (key == "regions") {
         if (!PyList_CheckExact(v)) return false;
         m.regions.resize(static_cast<std::size_t>(PyList_GET_SIZE(v)));
         for (Py_ssize_t i = 0; i < PyList_GET_SIZE(v); ++i) {
           if (!region(PyList_GET_ITEM(v, i), &m.regions[static_cast<std::size_t>(i)])) return false;
         }
-      } else if (key == "obstacles") {
+        return true;
+      }
+      if (key == "obstacles") {
         if (!PyList_CheckExact(v)) return false;
         m.obstacles.resize(static_cast<std::size_t>(PyList_GET_SIZE(v)));
         for (Py_ssize_t i = 0; i < PyList_GET_SIZE(v); ++i) {
-          if (!obstacle(PyList_GET_ITEM(v, i), static_cast<std::size_t>(i), &m.obstacles[static_cast<std::size_t>(i)])) {
-            return false;
-          }
+          const auto k = static_cast<std::size_t>(i);
+          if (!obstacle(PyList_GET_ITEM(v, i), k, &m.obstacles[k])) return false;
         }
-      } else if (key == "tasks") {
-        if (!PyDict_CheckExact(v)) return false;
+        return true;
+      }
+      if (key == "tasks" && PyDict_CheckExact(v)) {
         try {
           m.tasks = toJson(py::handle(v), "tasks");
+          return true;
         } catch (const py::value_error&) {
           return false;
         }
-      } else {
-        return false;  // one_way zones and unknown keys take the general path
       }
-    }
+      return false;  // one_way zones and unknown keys take the general path
+    });
+    if (!ok) return false;
     if (!version || !workspace || !start) return false;
     m.validate();  // the general path's checks and messages
     *out = std::move(m);
@@ -249,59 +247,50 @@ class FastMapReader {
     *out = Vec2(c[0], c[1]);
     return true;
   }
-  static bool region(PyObject* o, Region* out) {
+  /// Calls field(key, value) for every item of an exact dict with exact-str keys; false when
+  /// it is not one or field returns false.
+  template <class Field>
+  static bool fields(PyObject* o, const Field& field) {
     if (!PyDict_CheckExact(o)) return false;
-    bool name = false;
-    bool r = false;
     PyObject* k = nullptr;
     PyObject* v = nullptr;
     Py_ssize_t pos = 0;
     while (PyDict_Next(o, &pos, &k, &v)) {
       std::string_view key;
-      if (!view(k, &key)) return false;
-      if (key == "name") {
-        if (!string(v, &out->name)) return false;
-        name = true;
-      } else if (key == "rect") {
-        if (!rect(v, &out->rect)) return false;
-        r = true;
-      } else if (key == "description") {
-        if (!string(v, &out->description)) return false;
-      } else if (key == "aliases") {
-        if (!PyList_CheckExact(v)) return false;
-        out->aliases.resize(static_cast<std::size_t>(PyList_GET_SIZE(v)));
-        for (Py_ssize_t i = 0; i < PyList_GET_SIZE(v); ++i) {
-          if (!string(PyList_GET_ITEM(v, i), &out->aliases[static_cast<std::size_t>(i)])) return false;
-        }
-      } else {
-        return false;
-      }
+      if (!view(k, &key) || !field(key, v)) return false;
     }
-    return name && r;
+    return true;
+  }
+  /// The "name" or "rect" item of a region or obstacle; records that it was seen.
+  template <class Item>
+  static bool nameOrRect(std::string_view key, PyObject* v, Item* out, bool* name, bool* r) {
+    if (key == "name") return *name = string(v, &out->name);
+    return *r = rect(v, &out->rect);
+  }
+  static bool region(PyObject* o, Region* out) {
+    bool name = false;
+    bool r = false;
+    const bool ok = fields(o, [&](std::string_view key, PyObject* v) {
+      if (key == "name" || key == "rect") return nameOrRect(key, v, out, &name, &r);
+      if (key == "description") return string(v, &out->description);
+      if (key != "aliases" || !PyList_CheckExact(v)) return false;
+      out->aliases.resize(static_cast<std::size_t>(PyList_GET_SIZE(v)));
+      for (Py_ssize_t i = 0; i < PyList_GET_SIZE(v); ++i) {
+        if (!string(PyList_GET_ITEM(v, i), &out->aliases[static_cast<std::size_t>(i)])) return false;
+      }
+      return true;
+    });
+    return ok && name && r;
   }
   static bool obstacle(PyObject* o, std::size_t index, Obstacle* out) {
-    if (!PyDict_CheckExact(o)) return false;
     bool name = false;
     bool r = false;
-    PyObject* k = nullptr;
-    PyObject* v = nullptr;
-    Py_ssize_t pos = 0;
-    while (PyDict_Next(o, &pos, &k, &v)) {
-      std::string_view key;
-      if (!view(k, &key)) return false;
-      if (key == "name") {
-        if (!string(v, &out->name)) return false;
-        name = true;
-      } else if (key == "rect") {
-        if (!rect(v, &out->rect)) return false;
-        r = true;
-      } else if (key == "type") {
-        std::string_view type;
-        if (!view(v, &type) || type != "rect") return false;
-      } else {
-        return false;  // "polygon" and unknown keys
-      }
-    }
+    const bool ok = fields(o, [&](std::string_view key, PyObject* v) {
+      if (key == "name" || key == "rect") return nameOrRect(key, v, out, &name, &r);
+      std::string_view type;
+      return key == "type" && view(v, &type) && type == "rect";  // not "polygon", no unknown keys
+    });
+    if (!ok) return false;
     if (!name) out->name = "obstacle_" + std::to_string(index);
     return r;
   }
