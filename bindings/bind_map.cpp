@@ -1,5 +1,6 @@
 // Map, decomposition, collision checks and geometry.
 
+#include <algorithm>
 #include <string_view>
 
 #include "common.hpp"
@@ -417,12 +418,22 @@ void bindMap(py::module_& m) {
       .def("letters", [](const Decomposition& d) { return mapLetters(d); },
            "Distinct cell labels (lists of region names) plus the empty letter.")
       .def_property_readonly("alphabet_key", [](const Decomposition& d) {
-        // Region names are identifiers, so ',', ';' and '|' separate them unambiguously.
+        // The region names (identifiers, so ',' separates them), then the distinct label sets
+        // of the cells as region indices, sorted, plus the empty one (as in letters()).
         std::string k;
         for (const Region& r : d.map().regions) k += r.name + ",";
-        k += "|";
-        for (const auto& letter : mapLetters(d)) {
-          for (const auto& name : letter) k += name + ",";
+        k += "|;";  // the empty letter
+        std::vector<const std::vector<int>*> sets;
+        sets.reserve(d.cells().size());
+        for (const Cell& c : d.cells()) {
+          if (!c.labels.empty()) sets.push_back(&c.labels);
+        }
+        std::sort(sets.begin(), sets.end(), [](const auto* a, const auto* b) { return *a < *b; });
+        const std::vector<int>* last = nullptr;
+        for (const auto* s : sets) {
+          if (last != nullptr && *s == *last) continue;
+          last = s;
+          for (int r : *s) k += std::to_string(r) + ",";
           k += ";";
         }
         return k;

@@ -1,9 +1,11 @@
 #include "ltlplan/planner.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <set>
 #include <stdexcept>
+#include <string_view>
 
 #include "ltlplan/json_util.hpp"
 #include "ltlplan/path_shortening.hpp"
@@ -63,34 +65,56 @@ void PlanOptions::validate() const {
 
 PlanOptions PlanOptions::fromJson(const nlohmann::json& j) {
   using json_util::getDouble;
+  using json_util::getUInt64;
   if (!j.is_object()) json_util::fail("options", "must be a JSON object");
-  static const std::set<std::string> kKeys = {
+  // The keys in the order they are read (and checked).
+  enum Key {
+    kPlanner, kHighLevel, kSeed, kStepSize, kGoalBias, kMaxIterations, kNumSamples, kKNeighbors,
+    kNearestNeighbors, kRecordGraph, kAnytimeIterations, kClearance, kCorridor, kTimeout, kPortalStep,
+    kMaxExpansions, kShorten, kShortenIterations, kMaxReplans, kNumKeys
+  };
+  static constexpr std::array<std::string_view, kNumKeys> kNames = {
       "planner", "high_level", "seed", "step_size", "goal_bias", "max_iterations",
       "num_samples", "k_neighbors", "nearest_neighbors", "record_graph", "anytime_iterations", "clearance",
       "corridor", "timeout_s", "portal_step", "max_expansions", "shorten", "shorten_iterations",
       "max_replans"};
-  json_util::rejectUnknownKeys(j, kKeys, "options");
+  // One pass over the given keys (an options object has a handful of them).
+  std::array<const nlohmann::json*, kNumKeys> given{};
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string_view key = it.key();
+    const auto k = static_cast<std::size_t>(std::find(kNames.begin(), kNames.end(), key) - kNames.begin());
+    if (k == kNumKeys) {
+      static const std::set<std::string> kKeys(kNames.begin(), kNames.end());
+      json_util::rejectUnknownKeys(j, kKeys, "options");  // throws, suggesting the closest key
+      json_util::fail("options", "unknown key '" + it.key() + "'");
+    }
+    given[k] = &it.value();
+  }
+  auto at = [&](Key k) { return given[static_cast<std::size_t>(k)]; };
+  auto name = [&](Key k) { return std::string(kNames[static_cast<std::size_t>(k)]); };
+  auto str = [&](Key k) { return json_util::getString(*at(k), name(k)); };
   PlanOptions o;
-  auto str = [&](const char* k) { return json_util::getString(j.at(k), k); };
-  if (j.contains("planner")) o.planner = str("planner");
-  if (j.contains("high_level")) o.high_level = highLevelFromString(str("high_level"));
-  if (j.contains("seed")) o.seed = json_util::getUInt64(j.at("seed"), "seed");
-  if (j.contains("step_size")) o.sampling.step_size = getDouble(j.at("step_size"), "step_size");
-  if (j.contains("goal_bias")) o.sampling.goal_bias = getDouble(j.at("goal_bias"), "goal_bias");
-  if (j.contains("max_iterations")) o.sampling.max_iterations = json_util::getUInt64(j.at("max_iterations"), "max_iterations");
-  if (j.contains("num_samples")) o.sampling.num_samples = json_util::getUInt64(j.at("num_samples"), "num_samples");
-  if (j.contains("k_neighbors")) o.sampling.k_neighbors = json_util::getInt(j.at("k_neighbors"), "k_neighbors");
-  if (j.contains("nearest_neighbors")) o.sampling.nearest_neighbors = nearestNeighborsTypeFromString(str("nearest_neighbors"));
-  if (j.contains("record_graph")) o.sampling.record_graph = json_util::getBool(j.at("record_graph"), "record_graph");
-  if (j.contains("anytime_iterations")) o.sampling.anytime_iterations = json_util::getUInt64(j.at("anytime_iterations"), "anytime_iterations");
-  if (j.contains("clearance")) o.clearance = getDouble(j.at("clearance"), "clearance");
-  if (j.contains("corridor")) o.corridor = corridorFromString(str("corridor"));
-  if (j.contains("timeout_s")) o.timeout_s = getDouble(j.at("timeout_s"), "timeout_s");
-  if (j.contains("portal_step")) o.portal_step = getDouble(j.at("portal_step"), "portal_step");
-  if (j.contains("max_expansions")) o.max_expansions = json_util::getUInt64(j.at("max_expansions"), "max_expansions");
-  if (j.contains("shorten")) o.shorten = json_util::getBool(j.at("shorten"), "shorten");
-  if (j.contains("shorten_iterations")) o.shorten_iterations = json_util::getUInt64(j.at("shorten_iterations"), "shorten_iterations");
-  if (j.contains("max_replans")) o.max_replans = json_util::getInt(j.at("max_replans"), "max_replans");
+  if (at(kPlanner)) o.planner = str(kPlanner);
+  if (at(kHighLevel)) o.high_level = highLevelFromString(str(kHighLevel));
+  if (at(kSeed)) o.seed = getUInt64(*at(kSeed), name(kSeed));
+  if (at(kStepSize)) o.sampling.step_size = getDouble(*at(kStepSize), name(kStepSize));
+  if (at(kGoalBias)) o.sampling.goal_bias = getDouble(*at(kGoalBias), name(kGoalBias));
+  if (at(kMaxIterations)) o.sampling.max_iterations = getUInt64(*at(kMaxIterations), name(kMaxIterations));
+  if (at(kNumSamples)) o.sampling.num_samples = getUInt64(*at(kNumSamples), name(kNumSamples));
+  if (at(kKNeighbors)) o.sampling.k_neighbors = json_util::getInt(*at(kKNeighbors), name(kKNeighbors));
+  if (at(kNearestNeighbors)) o.sampling.nearest_neighbors = nearestNeighborsTypeFromString(str(kNearestNeighbors));
+  if (at(kRecordGraph)) o.sampling.record_graph = json_util::getBool(*at(kRecordGraph), name(kRecordGraph));
+  if (at(kAnytimeIterations)) {
+    o.sampling.anytime_iterations = getUInt64(*at(kAnytimeIterations), name(kAnytimeIterations));
+  }
+  if (at(kClearance)) o.clearance = getDouble(*at(kClearance), name(kClearance));
+  if (at(kCorridor)) o.corridor = corridorFromString(str(kCorridor));
+  if (at(kTimeout)) o.timeout_s = getDouble(*at(kTimeout), name(kTimeout));
+  if (at(kPortalStep)) o.portal_step = getDouble(*at(kPortalStep), name(kPortalStep));
+  if (at(kMaxExpansions)) o.max_expansions = getUInt64(*at(kMaxExpansions), name(kMaxExpansions));
+  if (at(kShorten)) o.shorten = json_util::getBool(*at(kShorten), name(kShorten));
+  if (at(kShortenIterations)) o.shorten_iterations = getUInt64(*at(kShortenIterations), name(kShortenIterations));
+  if (at(kMaxReplans)) o.max_replans = json_util::getInt(*at(kMaxReplans), name(kMaxReplans));
   o.validate();
   return o;
 }

@@ -226,3 +226,21 @@ def test_every_planner_and_corridor_solves_the_paper_task(paper_map, planner, co
     assert res.solved, res.message
     assert dfa.accepts([sorted(x) for x in res.label_trace()])
     assert res.decomposition.first_collision(res.path, 0.1) is None
+
+
+def test_text_tasks_are_memoised_per_alphabet(paper_map_path):
+    data = json.loads(paper_map_path.read_text())
+    a = ltlplan.plan(copy.deepcopy(data), "F g2 & G !us", planner="rrtconnect")
+    b = ltlplan.plan(copy.deepcopy(data), "F g2 & G !us", planner="rrtconnect")
+    assert a.dfa is b.dfa  # same text, same alphabet: the DFA is reused
+    assert a.decomposition.alphabet_key == b.decomposition.alphabet_key
+    # g2 overlapping us adds the letter {g2, us}: another alphabet, another DFA, still exact.
+    other = copy.deepcopy(data)
+    us = next(r for r in other["regions"] if r["name"] == "us")["rect"]
+    g2 = next(r for r in other["regions"] if r["name"] == "g2")
+    g2["rect"] = [us[0], us[1], us[0] + 0.5, us[1] + 0.5]
+    c = ltlplan.plan(other, "F g2 & G !us", planner="rrtconnect")
+    assert c.decomposition.alphabet_key != a.decomposition.alphabet_key
+    assert c.dfa is not a.dfa
+    assert c.status == ltlplan.PlanStatus.UNSATISFIABLE  # g2 now lies inside us
+    assert a.solved and b.solved
