@@ -4,6 +4,7 @@
 #include <map>
 #include <random>
 #include <set>
+#include <tuple>
 
 #include "ltlplan/decomposition.hpp"
 #include "test_util.hpp"
@@ -150,6 +151,19 @@ TEST_P(RandomMaps, AdjacencyMatchesBruteForce) {
       ASSERT_TRUE(d->cell(e.from).rect.contains(e.a) && d->cell(e.from).rect.contains(e.b));
       ASSERT_TRUE(d->cell(e.to).rect.contains(e.a) && d->cell(e.to).rect.contains(e.b));
       ASSERT_GE(d->findEdge(e.to, e.from), 0) << "adjacency must be symmetric without one-way zones";
+      // The portal is the whole shared interval of the two rectangles.
+      const Rect& p = d->cell(e.from).rect;
+      const Rect& q = d->cell(e.to).rect;
+      const Vec2 lo(std::max(p.xmin, q.xmin), std::max(p.ymin, q.ymin));
+      const Vec2 hi(std::min(p.xmax, q.xmax), std::min(p.ymax, q.ymax));
+      EXPECT_EQ(e.a, lo);
+      EXPECT_EQ(e.b, hi);
+    }
+    // Edges are grouped by `from` and ordered by `to` (the CSR order outEdgeRange relies on).
+    for (std::size_t i = 1; i < d->edges().size(); ++i) {
+      const CellEdge& a = d->edges()[i - 1];
+      const CellEdge& b = d->edges()[i];
+      ASSERT_TRUE(std::tie(a.from, a.to) < std::tie(b.from, b.to));
     }
     EXPECT_EQ(got, expect);
   }
