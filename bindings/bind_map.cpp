@@ -1,6 +1,5 @@
 // Map, decomposition, collision checks and geometry.
 
-#include <algorithm>
 #include <string_view>
 
 #include "common.hpp"
@@ -31,9 +30,8 @@ struct JsonPath {
   }
 };
 
-// Exact built-in types are read with the CPython API directly (a map of a few hundred
-// rectangles is mostly floats, lists and short strings); subclasses and numpy scalars take
-// pybind11's casts.
+// Built-in types (and their subclasses) are read with the CPython API directly: a map of a few
+// hundred rectangles is mostly floats, lists and short strings.
 std::string utf8(PyObject* o, const JsonPath& at) {
   Py_ssize_t n = 0;
   const char* c = PyUnicode_AsUTF8AndSize(o, &n);
@@ -46,9 +44,9 @@ std::string utf8(PyObject* o, const JsonPath& at) {
 
 nlohmann::json toJsonAt(const py::handle& obj, const JsonPath& at) {
   PyObject* o = obj.ptr();
-  if (PyFloat_CheckExact(o)) return PyFloat_AS_DOUBLE(o);
-  if (PyList_CheckExact(o) || PyTuple_CheckExact(o)) {
-    const bool list = PyList_CheckExact(o);
+  if (PyFloat_Check(o)) return PyFloat_AS_DOUBLE(o);  // numpy float64 too
+  if (PyList_Check(o) || PyTuple_Check(o)) {
+    const bool list = PyList_Check(o);
     const Py_ssize_t n = list ? PyList_GET_SIZE(o) : PyTuple_GET_SIZE(o);
     nlohmann::json j = nlohmann::json::array();
     j.get_ref<nlohmann::json::array_t&>().reserve(static_cast<std::size_t>(n));
@@ -58,16 +56,10 @@ nlohmann::json toJsonAt(const py::handle& obj, const JsonPath& at) {
     }
     return j;
   }
-  if (PyUnicode_CheckExact(o)) return utf8(o, at);
+  if (PyUnicode_Check(o)) return utf8(o, at);
   if (o == Py_None) return nullptr;
   if (PyBool_Check(o)) return o == Py_True;
-  if (PyLong_CheckExact(o)) {
-    int overflow = 0;
-    const long long v = PyLong_AsLongLongAndOverflow(o, &overflow);
-    if (overflow == 0) return static_cast<std::int64_t>(v);
-    return obj.cast<double>();  // beyond 64 bits: as a number (the core checks its range)
-  }
-  if (PyDict_CheckExact(o)) {
+  if (PyDict_Check(o)) {
     nlohmann::json j = nlohmann::json::object();
     PyObject* k = nullptr;
     PyObject* v = nullptr;
@@ -81,42 +73,20 @@ nlohmann::json toJsonAt(const py::handle& obj, const JsonPath& at) {
     }
     return j;
   }
-  // Subclasses of the built-in types, numpy scalars and other numbers.
-  if (py::isinstance<py::bool_>(obj)) return obj.cast<bool>();
-  if (py::isinstance<py::int_>(obj)) return obj.cast<std::int64_t>();
-  if (py::isinstance<py::float_>(obj)) return obj.cast<double>();
-  if (py::isinstance<py::str>(obj)) return obj.cast<std::string>();
-  if (py::isinstance<py::dict>(obj)) {
-    nlohmann::json j = nlohmann::json::object();
-    for (const auto& [k, v] : py::reinterpret_borrow<py::dict>(obj)) {
-      if (!py::isinstance<py::str>(k)) throw py::value_error(at.str() + ": keys must be strings");
-      std::string key = k.cast<std::string>();
-      const JsonPath child{&at, true, key, 0, {}};
-      j[key] = toJsonAt(v, child);
-    }
-    return j;
-  }
-  if (py::isinstance<py::list>(obj) || py::isinstance<py::tuple>(obj)) {
-    nlohmann::json j = nlohmann::json::array();
-    std::size_t i = 0;
-    for (const auto& v : obj) {
-      const JsonPath child{&at, false, {}, i++, {}};
-      j.push_back(toJsonAt(v, child));
-    }
-    return j;
-  }
-  if (PyIndex_Check(o)) {  // numpy integers
+  if (PyIndex_Check(o)) {  // int and its subclasses, numpy integers
     PyObject* i = PyNumber_Index(o);
     if (i != nullptr) {
       int overflow = 0;
       const long long v = PyLong_AsLongLongAndOverflow(i, &overflow);
+      const double big = overflow != 0 ? PyLong_AsDouble(i) : 0.0;  // beyond 64 bits: a number
       Py_DECREF(i);
       if (overflow == 0 && !(v == -1 && PyErr_Occurred())) return static_cast<std::int64_t>(v);
+      if (overflow != 0 && !(big == -1.0 && PyErr_Occurred())) return big;  // the core checks its range
     }
     PyErr_Clear();
   }
   if (py::hasattr(obj, "__float__")) {
-    const double v = PyFloat_AsDouble(o);  // numpy floating scalars; fails for arrays
+    const double v = PyFloat_AsDouble(o);  // other floating scalars; fails for arrays
     if (!(v == -1.0 && PyErr_Occurred())) return v;
     PyErr_Clear();
   }
@@ -339,7 +309,6 @@ void bindMap(py::module_& m) {
       .def_readonly("obstacles", &Map::obstacles)
       .def_readonly("one_way", &Map::one_way)
       .def_readonly("warnings", &Map::warnings)
-      .def_property_readonly("has_warnings", [](const Map& m) { return !m.warnings.empty(); })
       .def_property_readonly("tasks_json", [](const Map& self) { return self.tasks.dump(); })
       .def("region_names", &Map::regionNames);
 
@@ -417,27 +386,8 @@ void bindMap(py::module_& m) {
       .def("label_names", &Decomposition::labelNames, py::arg("cell"))
       .def("letters", [](const Decomposition& d) { return mapLetters(d); },
            "Distinct cell labels (lists of region names) plus the empty letter.")
-      .def_property_readonly("alphabet_key", [](const Decomposition& d) {
-        // The region names (identifiers, so ',' separates them), then the distinct label sets
-        // of the cells as region indices, sorted, plus the empty one (as in letters()).
-        std::string k;
-        for (const Region& r : d.map().regions) k += r.name + ",";
-        k += "|;";  // the empty letter
-        std::vector<const std::vector<int>*> sets;
-        sets.reserve(d.cells().size());
-        for (const Cell& c : d.cells()) {
-          if (!c.labels.empty()) sets.push_back(&c.labels);
-        }
-        std::sort(sets.begin(), sets.end(), [](const auto* a, const auto* b) { return *a < *b; });
-        const std::vector<int>* last = nullptr;
-        for (const auto* s : sets) {
-          if (last != nullptr && *s == *last) continue;
-          last = s;
-          for (int r : *s) k += std::to_string(r) + ",";
-          k += ";";
-        }
-        return k;
-      }, "One string naming the map's regions and cell letters: what a task's DFA depends on.")
+      .def_property_readonly("alphabet_key", &alphabetKey,
+                             "One string naming the map's regions and cell letters: what a task's DFA depends on.")
       .def("regions_without_cells", &Decomposition::regionsWithoutCells)
       .def("first_collision", [](const Decomposition& d, const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
                                  double margin) -> py::object {

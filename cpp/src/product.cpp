@@ -97,6 +97,27 @@ std::vector<std::vector<std::string>> mapLetters(const Decomposition& decomposit
   return out;
 }
 
+std::string alphabetKey(const Decomposition& decomposition) {
+  // Region names are identifiers, so ',', ';' and '|' separate them unambiguously.
+  std::string k;
+  for (const Region& r : decomposition.map().regions) k += r.name + ",";
+  k += "|;";  // the empty letter
+  std::vector<const std::vector<int>*> sets;
+  sets.reserve(decomposition.cells().size());
+  for (const Cell& c : decomposition.cells()) {
+    if (!c.labels.empty()) sets.push_back(&c.labels);
+  }
+  std::sort(sets.begin(), sets.end(), [](const auto* a, const auto* b) { return *a < *b; });
+  const std::vector<int>* last = nullptr;
+  for (const auto* s : sets) {
+    if (last != nullptr && *s == *last) continue;
+    last = s;
+    for (int r : *s) k += std::to_string(r) + ",";
+    k += ";";
+  }
+  return k;
+}
+
 std::vector<Stage> splitStages(const std::vector<RouteStep>& steps) {
   std::vector<Stage> stages;
   for (const RouteStep& s : steps) {
@@ -456,7 +477,8 @@ Route searchProduct(const TransitionSystem& ts, const SearchOptions& options) {
     // Stepping straight back into the cell this state was entered from, in the same DFA state,
     // is dominated: the parent (expanded, in that cell and DFA state) reached every entry point
     // the detour could, at no more cost (triangle inequality; needs this cell's penalty >= that
-    // cell's). Skipping it keeps the search exact and halves the states it pushes.
+    // cell's). Skipping it keeps the search exact (on the clutter benchmark map's first leg:
+    // 1,897 instead of 2,693 expansions).
     int back_cell = -1;
     if (slot != 0) {
       const std::int64_t ps = table.parent(s);

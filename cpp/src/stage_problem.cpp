@@ -180,7 +180,6 @@ RegionStageProblem::RegionStageProblem(const Decomposition& decomposition, const
   start_clearance_ = std::max(start_clearance_, 0.0);
 }
 
-
 Vec2 RegionStageProblem::sampleFree(Rng& rng) const {
   return {rng.uniform(bounds_.xmin, bounds_.xmax), rng.uniform(bounds_.ymin, bounds_.ymax)};
 }

@@ -56,9 +56,8 @@ class Map:
         self._core = core
         self.source = source
         self._decompositions: dict[bool, _core.Decomposition] = {}
-        if core.has_warnings:
-            for w in core.warnings:
-                warnings.warn(w, MapWarning, stacklevel=3)
+        for w in core.warnings:
+            warnings.warn(w, MapWarning, stacklevel=3)
 
     # construction -------------------------------------------------------------------------
     @classmethod

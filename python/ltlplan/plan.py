@@ -180,16 +180,9 @@ def resolve_task(task: Any, m: Map, decomposition: _core.Decomposition) -> tuple
     if isinstance(task, str):
         if not task.strip():
             raise ValueError("task: the formula is empty")
-        # Memoised on the text and the map's alphabet (region names and cell letters, one
+        # Memoised on the text and the map's alphabet key (region names and cell letters, one
         # string from the core): planning the same task on the same map skips parsing.
-        key = (task, decomposition.alphabet_key)
-        hit = _TEXT_DFAS.get(key)
-        if hit is None:
-            hit = _text_dfa(task, tuple(m.region_names), _letters(decomposition))
-            if len(_TEXT_DFAS) >= _TEXT_DFAS_MAX:
-                _TEXT_DFAS.pop(next(iter(_TEXT_DFAS)))
-            _TEXT_DFAS[key] = hit
-        return hit
+        return _text_dfa(task, decomposition.alphabet_key)
     from . import ltl  # the LTL package; imported here so the core loads without it
 
     if isinstance(task, ltl.Dfa):
@@ -205,20 +198,27 @@ def resolve_task(task: Any, m: Map, decomposition: _core.Decomposition) -> tuple
     return _formula_dfa(str(formula), _letters(decomposition)), str(formula)
 
 
-_TEXT_DFAS: dict[tuple[str, str], tuple[_core.Dfa, str]] = {}
-_TEXT_DFAS_MAX = 256
-
-
 def _letters(decomposition: _core.Decomposition) -> tuple[tuple[str, ...], ...]:
     return tuple(sorted(tuple(letter) for letter in decomposition.letters()))
 
 
-def _text_dfa(
-    text: str, regions: tuple[str, ...], letters: tuple[tuple[str, ...], ...]
-) -> tuple[_core.Dfa, str]:
-    """Formula text -> (DFA over the map's letters, printed formula)."""
+def _alphabet(key: str) -> tuple[tuple[str, ...], tuple[tuple[str, ...], ...]]:
+    """(region names, letters as in ``_letters``) read back from ``Decomposition.alphabet_key``:
+    ``"name,name,...|;i,j,;k,;"`` (region names, then label sets as region indices)."""
+    names, sets = key.split("|")
+    regions = tuple(n for n in names.split(",") if n)
+    letters = tuple(
+        sorted(tuple(sorted(regions[int(i)] for i in s.split(",") if i)) for s in sets.split(";")[:-1])
+    )
+    return regions, letters
+
+
+@functools.lru_cache(maxsize=256)
+def _text_dfa(text: str, alphabet_key: str) -> tuple[_core.Dfa, str]:
+    """Formula text -> (DFA over the map's letters, printed formula); memoised."""
     from . import ltl
 
+    regions, letters = _alphabet(alphabet_key)
     formula = ltl.parse(text)
     ltl.check_propositions(formula, list(regions))
     return _formula_dfa(str(formula), letters), str(formula)

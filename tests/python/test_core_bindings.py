@@ -5,6 +5,7 @@ from __future__ import annotations
 import copy
 import json
 import threading
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,6 +13,9 @@ from conftest import CHOICE_DFA, SEQUENTIAL_DFA
 
 import ltlplan
 from ltlplan import _core
+from ltlplan.plan import _alphabet, _letters
+
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def paper_dict(paper_map_path):
@@ -234,6 +238,8 @@ def test_text_tasks_are_memoised_per_alphabet(paper_map_path):
     b = ltlplan.plan(copy.deepcopy(data), "F g2 & G !us", planner="rrtconnect")
     assert a.dfa is b.dfa  # same text, same alphabet: the DFA is reused
     assert a.decomposition.alphabet_key == b.decomposition.alphabet_key
+    # The key reads back as the map's region names and letters.
+    assert _alphabet(a.decomposition.alphabet_key) == (tuple(a.map.region_names), _letters(a.decomposition))
     # g2 overlapping us adds the letter {g2, us}: another alphabet, another DFA, still exact.
     other = copy.deepcopy(data)
     us = next(r for r in other["regions"] if r["name"] == "us")["rect"]
@@ -242,5 +248,16 @@ def test_text_tasks_are_memoised_per_alphabet(paper_map_path):
     c = ltlplan.plan(other, "F g2 & G !us", planner="rrtconnect")
     assert c.decomposition.alphabet_key != a.decomposition.alphabet_key
     assert c.dfa is not a.dfa
+    assert _alphabet(c.decomposition.alphabet_key) == (tuple(c.map.region_names), _letters(c.decomposition))
     assert c.status == ltlplan.PlanStatus.UNSATISFIABLE  # g2 now lies inside us
     assert a.solved and b.solved
+
+
+@pytest.mark.parametrize(
+    "path", ["examples/paper.json", "benchmarks/maps/clutter.json", "benchmarks/maps/maze.json"]
+)
+@pytest.mark.parametrize("merge", [True, False])
+def test_alphabet_key_reads_back_as_the_letters(path, merge):
+    m = ltlplan.Map.from_json(ROOT / path)
+    d = m.decompose(merge=merge)
+    assert _alphabet(d.alphabet_key) == (tuple(m.region_names), _letters(d))

@@ -37,6 +37,11 @@ class TransitionSystem {
 /// empty letter: the alphabet to build a task's DFA over.
 std::vector<std::vector<std::string>> mapLetters(const Decomposition& decomposition);
 
+/// One string that determines a task's DFA on this map: the region names in map order, then the
+/// distinct label sets of the cells (region indices, sorted) and the empty one. Two
+/// decompositions with the same key have the same mapLetters().
+std::string alphabetKey(const Decomposition& decomposition);
+
 enum class SearchAlgorithm { Bfs, Dijkstra };
 std::string toString(SearchAlgorithm a);
 SearchAlgorithm searchAlgorithmFromString(const std::string& s);  // "bfs" | "dijkstra"
