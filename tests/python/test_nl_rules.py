@@ -323,3 +323,46 @@ def test_short_names_that_are_words_need_context() -> None:
     # "us" is a region only where a place is expected
     tr = translate("let us go to g1, and do not enter us", REGIONS, embeddings=False)
     assert equivalent(tr.formula, parse("F g1 & G !us"))
+
+
+# -- inputs that once crashed the translator ---------------------------------------------
+@pytest.mark.parametrize(
+    "text, ltl",
+    [
+        ("visit g1 equal or less than twice", "!F(g1 & F(!g1 & F(g1 & F(!g1 & F g1))))"),
+        ("go to g2 equal or more than twice", "F(g2 & F(!g2 & F g2))"),
+    ],
+)
+def test_or_more_or_fewer_before_the_number(text: str, ltl: str) -> None:
+    assert equivalent(translate(text, REGIONS, embeddings=False).formula, parse(ltl))
+
+
+def test_zero_counts_are_refused() -> None:
+    with pytest.raises(TranslationError):
+        translate("visit g1 exactly zero times", REGIONS, embeddings=False)
+
+
+@pytest.mark.parametrize("text", ["go to g1 first,", "go to g1 first and", "visit g3, then first or"])
+def test_list_cut_off_at_the_end_with_ordinal_names(text: str) -> None:
+    regions = ["g1", "g3", "first_floor", "second_floor", "third_floor"]
+    try:
+        tr = translate(text, regions, embeddings=False)
+    except (TranslationError, AmbiguousReferenceError, UnknownReferenceError):
+        return
+    assert "g1" in tr.ltl or "g3" in tr.ltl
+
+
+def test_only_documented_errors() -> None:
+    regions = ["g1", "g2", "first", "second", "first_floor"]
+    for text in [
+        "go to g1 first,",
+        "visit g1 equal or less than twice",
+        "visit g2 or more or fewer",
+        "first, second, and",
+        "g1 g2 or or , , first",
+        "never never not g1 until until",
+    ]:
+        try:
+            translate(text, regions, embeddings=False)
+        except (TranslationError, AmbiguousReferenceError, UnknownReferenceError):
+            pass

@@ -15,12 +15,13 @@ from .grounding import (
     UnknownReferenceError,
     coerce_regions,
 )
-from .rules import TranslationError
+from .rules import AmbiguousTaskError, TranslationError
 from .translation import METHODS, Translation, translate
 
 __all__ = [
     "METHODS",
     "AmbiguousReferenceError",
+    "AmbiguousTaskError",
     "Grounding",
     "GroundingError",
     "RegionInfo",

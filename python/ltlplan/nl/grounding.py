@@ -462,7 +462,9 @@ class RegionIndex:
     # -- matching --------------------------------------------------------------------------
     def _match_at(self, toks: Sequence[str], i: int) -> list[tuple[int, _Pattern, float, bool]]:
         """Candidate matches at position ``i``: (end, pattern, score, head_consumed)."""
-        out = []
+        out: list[tuple[int, _Pattern, float, bool]] = []
+        if i >= len(toks):  # a list cut off at the end of the text ("go to g1 first,")
+            return out
         for p in self.patterns.get(toks[i], ()):
             n = len(p.tokens)
             if tuple(toks[i : i + n]) != p.tokens:

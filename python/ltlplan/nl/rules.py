@@ -47,6 +47,7 @@ from .logic import at_least, at_most, conj, disj, exactly, sequence
 from .normalize import number_value
 
 __all__ = [
+    "AmbiguousTaskError",
     "Arg",
     "Clause",
     "Entry",
@@ -65,6 +66,30 @@ __all__ = [
 
 class TranslationError(ValueError):
     """The command could not be read as a task (no place, or no pattern recognised)."""
+
+
+class AmbiguousTaskError(TranslationError):
+    """The command has several readings that mean different things, or words the
+    translator could not place: it refuses rather than guess.
+
+    Attributes
+    ----------
+    candidates : list of (str, str)
+        The candidate formulas (Spot syntax) with their English readings, most likely
+        first; empty when no reading used every word.
+    unused : list of str
+        Content words no reading used.
+    """
+
+    def __init__(
+        self,
+        message: str,
+        candidates: Sequence[tuple[str, str]] = (),
+        unused: Sequence[str] = (),
+    ) -> None:
+        super().__init__(message)
+        self.candidates = list(candidates)
+        self.unused = list(unused)
 
 
 # ---------------------------------------------------------------------------------------
@@ -733,6 +758,9 @@ class _ClauseParser:
                     pending_count = c
             elif c == "NUM":
                 mode = pending_count or ("EXACTLY" if "ONLY" in cur.markers else "ATLEAST")
+                # "n or more" reads the number first; "or more/less than n" ("equal or
+                # less than twice") puts the bound's direction before it
+                mode = {"ORMORE": "ATLEAST", "ORFEWER": "ATMOST"}.get(mode, mode)
                 v = t.value or 0
                 if mode == "MORETHAN":
                     mode, v = "ATLEAST", v + 1
@@ -947,6 +975,13 @@ def clause_semantics(cl: Clause, containers: frozenset[str] = frozenset()) -> Se
         fns = {"ATLEAST": at_least, "ATMOST": at_most, "EXACTLY": exactly}
         drop = []
         for it, (mode, n) in counted:
+            if mode not in fns:
+                raise TranslationError(f"could not read the count of visits of {it.goal} in the command")
+            if n <= 0 and mode != "ATMOST":
+                raise TranslationError(
+                    f"a count of visits must be at least 1 (got {n} for {it.goal}); "
+                    "to forbid a place say 'never go to' it"
+                )
             sem.counts.append(fns[mode](it.goal, n))
             if mode == "ATMOST":
                 drop.append(it.goal)

@@ -9,6 +9,7 @@ from typing import Any
 from ..ltl.formula import Formula
 from .grounding import (
     Grounding,
+    GroundingError,
     Mention,
     RegionIndex,
     ambiguous_error,
@@ -178,7 +179,16 @@ def translate_with_rules(
         toks, changes = index.speller.correct_tokens(toks)
         notes.extend(f"read '{a}' as '{b}'" for a, b in changes)
     resolver = _PhraseResolver(index, embeddings, fuzzy_threshold, margin, notes)
-    res = translate_rules(toks, index, resolver)
+    try:
+        res = translate_rules(toks, index, resolver)
+    except (GroundingError, TranslationError):
+        raise
+    except (ValueError, KeyError, IndexError, TypeError, AttributeError, RecursionError) as exc:
+        # a defect of the translator, not of the command: refuse with the documented error
+        raise TranslationError(
+            f"the translator could not read this command ({type(exc).__name__}: {exc}); "
+            "rephrase it, or give the formula with --ltl"
+        ) from exc
     notes.extend(res.notes)
     f = res.formula
     return Translation(
