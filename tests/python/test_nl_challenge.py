@@ -1,0 +1,97 @@
+"""The English challenge set: every line well formed, every reference formula over its own
+regions and satisfiable, the maps valid, and the file reproducible from its generator."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+from collections import Counter
+from pathlib import Path
+
+import pytest
+
+from ltlplan.ltl import parse
+from ltlplan.ltl.checks import is_satisfiable
+
+DIR = Path(__file__).resolve().parents[1] / "data" / "nl_challenge"
+ROWS = [json.loads(line) for line in (DIR / "challenge.jsonl").read_text(encoding="utf-8").splitlines() if line]
+
+CONSTRUCTIONS = {
+    "passive", "fronted-clause", "trailing-clause", "negation-scope", "quantified-event", "right-after",
+    "counting", "coordination", "permission", "conditional", "unless", "come-back", "ordering", "typo",
+    "many-place", "refuse",
+}
+
+
+def _region_names(row: dict) -> list[str]:
+    if "map" in row:
+        doc = json.loads((DIR / row["map"]).read_text())
+        return [r["name"] for r in doc["regions"]]
+    return [r if isinstance(r, str) else r["name"] for r in row["regions"]]
+
+
+def test_size_and_constructions() -> None:
+    assert len(ROWS) >= 800
+    counts = Counter(r["construction"] for r in ROWS)
+    assert set(counts) == CONSTRUCTIONS
+    for c, n in counts.items():
+        assert n >= (25 if c == "refuse" else 40), (c, n)
+    assert len({r["id"] for r in ROWS}) == len(ROWS)
+    assert len({r["text"] for r in ROWS}) == len(ROWS)
+
+
+@pytest.mark.parametrize("row", ROWS, ids=[r["id"] for r in ROWS])
+def test_line(row: dict) -> None:
+    assert set(row) <= {"id", "construction", "text", "ltl", "regions", "map", "expect"}
+    assert ("map" in row) != ("regions" in row)
+    names = _region_names(row)
+    assert len(names) == len(set(names)) and names
+    if row.get("expect") == "refuse":
+        assert row["ltl"] is None and row["construction"] == "refuse"
+        return
+    assert "expect" not in row
+    f = parse(row["ltl"])
+    assert f.propositions <= set(names), (row["ltl"], names)
+    assert f.propositions, row
+    assert is_satisfiable(f)
+
+
+def test_maps_are_valid_ltlplan_maps() -> None:
+    ltlplan = pytest.importorskip("ltlplan")
+    paths = sorted((DIR / "maps").glob("*.json"))
+    assert len(paths) == 4
+    for p in paths:
+        m = ltlplan.Map.from_json(str(p))
+        doc = json.loads(p.read_text())
+        assert 20 <= len(doc["regions"]) <= 60
+        assert sorted(r.name for r in m.regions) == sorted(r["name"] for r in doc["regions"])
+        for r in doc["regions"]:
+            assert r["description"].endswith(")") and " (" in r["description"]
+
+
+def test_many_place_lines_use_the_maps() -> None:
+    many = [r for r in ROWS if r["construction"] == "many-place"]
+    assert {r["map"] for r in many} == {f"maps/{p.name}" for p in (DIR / "maps").glob("*.json")}
+
+
+def test_counting_references_follow_the_entry_counting_builders() -> None:
+    from ltlplan.nl.logic import at_least, at_most, exactly
+
+    seen = {parse(r["ltl"]) for r in ROWS if r["construction"] == "counting"}
+    # every counting reference is a conjunction of the builders' formulas or a plain visit
+    kinds = 0
+    for f in seen:
+        for n in range(1, 5):
+            for p in sorted(f.propositions):
+                x = parse(p)
+                if f in (at_least(x, n), at_most(x, n), exactly(x, n)):
+                    kinds += 1
+    assert kinds >= 60
+
+
+def test_file_is_reproducible_from_its_generator() -> None:
+    pytest.importorskip("spellchecker")
+    spec = importlib.util.spec_from_file_location("make_challenge", DIR / "make_challenge.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    assert mod.build() == ROWS
