@@ -14,12 +14,27 @@ from ltlplan.ltl import parse
 from ltlplan.ltl.checks import is_satisfiable
 
 DIR = Path(__file__).resolve().parents[1] / "data" / "nl_challenge"
-ROWS = [json.loads(line) for line in (DIR / "challenge.jsonl").read_text(encoding="utf-8").splitlines() if line]
+ROWS = [
+    json.loads(line) for line in (DIR / "challenge.jsonl").read_text(encoding="utf-8").splitlines() if line
+]
 
 CONSTRUCTIONS = {
-    "passive", "fronted-clause", "trailing-clause", "negation-scope", "quantified-event", "right-after",
-    "counting", "coordination", "permission", "conditional", "unless", "come-back", "ordering", "typo",
-    "many-place", "refuse",
+    "passive",
+    "fronted-clause",
+    "trailing-clause",
+    "negation-scope",
+    "quantified-event",
+    "right-after",
+    "counting",
+    "coordination",
+    "permission",
+    "conditional",
+    "unless",
+    "come-back",
+    "ordering",
+    "typo",
+    "many-place",
+    "refuse",
 }
 
 

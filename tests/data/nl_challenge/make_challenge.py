@@ -24,8 +24,8 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parents[2] / "python"))
 
-from ltlplan.nl.logic import at_least, at_most, exactly  # noqa: E402
 from ltlplan.ltl import parse  # noqa: E402
+from ltlplan.nl.logic import at_least, at_most, exactly  # noqa: E402
 
 # ---------------------------------------------------------------------------------------
 # place vocabularies: (proposition, how a sentence names it)
@@ -173,7 +173,10 @@ P["trailing-clause"] = [
     ("Reach {a} while staying out of {b} the whole time.", "F {a} & G !{b}"),
     ("Go to {a} without ever going through {b}.", "F {a} & G !{b}"),
     ("Patrol {a} for as long as the task runs.", "G F {a}"),
-    ("Visit {a}, then {b}, and never enter {c} after you have been to {b}.", "F({a} & F {b}) & G({b} -> G !{c})"),
+    (
+        "Visit {a}, then {b}, and never enter {c} after you have been to {b}.",
+        "F({a} & F {b}) & G({b} -> G !{c})",
+    ),
     ("Go to {b}, as long as you have been to {a} first.", "(!{b} U {a}) & F {b}"),
     ("Enter {a} and never leave it again.", "F G {a}"),
 ]
@@ -228,8 +231,14 @@ P["quantified-event"] = [
 
 P["right-after"] = [
     ("Go to {b} right after {a}, and only then.", "G(({a} -> X {b}) & (X {b} -> {a}))"),
-    ("Visit {b} immediately after every visit to {a}, and at no other time.", "G(({a} -> X {b}) & (X {b} -> {a}))"),
-    ("Enter {b} only directly after {a}, and always directly after {a}.", "G(({a} -> X {b}) & (X {b} -> {a}))"),
+    (
+        "Visit {b} immediately after every visit to {a}, and at no other time.",
+        "G(({a} -> X {b}) & (X {b} -> {a}))",
+    ),
+    (
+        "Enter {b} only directly after {a}, and always directly after {a}.",
+        "G(({a} -> X {b}) & (X {b} -> {a}))",
+    ),
     (
         "Every time you are in {a}, move straight into {b}; never enter {b} otherwise.",
         "G(({a} -> X {b}) & (X {b} -> {a}))",
@@ -239,15 +248,22 @@ P["right-after"] = [
         "Whenever you visit {a}, go to {b} next, and go to {b} only when coming straight from {a}.",
         "G(({a} -> X {b}) & (X {b} -> {a}))",
     ),
-    ("Go straight from {a} to {b} every time, and reach {b} in no other way.", "G(({a} -> X {b}) & (X {b} -> {a}))"),
+    (
+        "Go straight from {a} to {b} every time, and reach {b} in no other way.",
+        "G(({a} -> X {b}) & (X {b} -> {a}))",
+    ),
     ("Right after {a} comes {b}, and {b} comes only right after {a}.", "G(({a} -> X {b}) & (X {b} -> {a}))"),
     ("Whenever you reach {a}, go to {b} immediately.", "G({a} -> X {b})"),
     ("If you ever visit {a}, visit {b} right away.", "G({a} -> X {b})"),
     ("Go to {b} immediately after each visit to {a}.", "G({a} -> X {b})"),
 ]
 
-_N = {1: ["once", "one time", "1 time"], 2: ["twice", "two times", "2 times"], 3: ["three times", "3 times"],
-      4: ["four times", "4 times"]}
+_N = {
+    1: ["once", "one time", "1 time"],
+    2: ["twice", "two times", "2 times"],
+    3: ["three times", "3 times"],
+    4: ["four times", "4 times"],
+}
 _NN = {1: ["one", "1"], 2: ["two", "2"], 3: ["three", "3"], 4: ["four", "4"]}
 
 
@@ -283,9 +299,15 @@ def _count_phrasings() -> list[tuple[str, Ltl, int]]:
 
 P["counting"] = []  # filled from _count_phrasings() and the combinations below
 COUNT_COMBOS: list[tuple[str, Ltl]] = [
-    ("Visit {a} at least twice and {b} at most once.", lambda a, b, **_: f"{cnt('least', a, 2)} & {cnt('most', b, 1)}"),
+    (
+        "Visit {a} at least twice and {b} at most once.",
+        lambda a, b, **_: f"{cnt('least', a, 2)} & {cnt('most', b, 1)}",
+    ),
     ("Go to {a} exactly twice, and avoid {b}.", lambda a, b, **_: f"{cnt('exactly', a, 2)} & G !{b}"),
-    ("Visit {a} three or more times and {b} exactly once.", lambda a, b, **_: f"{cnt('least', a, 3)} & {cnt('exactly', b, 1)}"),
+    (
+        "Visit {a} three or more times and {b} exactly once.",
+        lambda a, b, **_: f"{cnt('least', a, 3)} & {cnt('exactly', b, 1)}",
+    ),
     ("Go to {b}, and enter {a} no more than once.", lambda a, b, **_: f"F {b} & {cnt('most', a, 1)}"),
 ]
 
@@ -395,7 +417,8 @@ P["ordering"] = [
         "(!{b} U {a}) & F {b} & (!{a} U ({a} U (!{a} U {b})))",
     ),
     (
-        "First {a}, then {b}, each only once before the next: no {b} before {a}, and no second visit to {a} before {b}.",
+        "First {a}, then {b}, each only once before the next: "
+        "no {b} before {a}, and no second visit to {a} before {b}.",
         "(!{b} U {a}) & F {b} & (!{a} U ({a} U (!{a} U {b})))",
     ),
     (
@@ -576,7 +599,9 @@ def write_maps() -> dict[str, list[dict[str, str]]]:
         for k, (name, proper, kind) in enumerate(places):
             i, j = k % cols, k // cols
             x, y = 1.0 + 2.0 * i, 1.0 + 2.0 * j
-            regions.append({"name": name, "rect": [x, y, x + 1.0, y + 1.0], "description": f"{proper} ({kind})"})
+            regions.append(
+                {"name": name, "rect": [x, y, x + 1.0, y + 1.0], "description": f"{proper} ({kind})"}
+            )
         doc = {
             "schema_version": 1,
             "name": mname,
@@ -597,11 +622,43 @@ def _kind_counts(places: list[tuple[str, str, str]]) -> dict[str, int]:
     return c
 
 
-_SUFFIXES = (" Hotel", " Coffee Roasters", " Pharmacy", " Pub", " Books", " Maritime Museum", " Lighthouse",
-             " Church", " Park", " Primary School", " Cinema", " Taqueria", " Grocers", " Savings Bank",
-             " Gallery", " Sushi Bar", " Brewery", " Florist", " Boutique", " Library", " Hall", " Center",
-             " Gymnasium", " Auditorium", " Observatory", " Tea House", " Noodle House", " Grill",
-             " Toys", " Electronics", " Jewellers", " Arcade", " Supermarket", " Stationery", " Salon")
+_SUFFIXES = (
+    " Hotel",
+    " Coffee Roasters",
+    " Pharmacy",
+    " Pub",
+    " Books",
+    " Maritime Museum",
+    " Lighthouse",
+    " Church",
+    " Park",
+    " Primary School",
+    " Cinema",
+    " Taqueria",
+    " Grocers",
+    " Savings Bank",
+    " Gallery",
+    " Sushi Bar",
+    " Brewery",
+    " Florist",
+    " Boutique",
+    " Library",
+    " Hall",
+    " Center",
+    " Gymnasium",
+    " Auditorium",
+    " Observatory",
+    " Tea House",
+    " Noodle House",
+    " Grill",
+    " Toys",
+    " Electronics",
+    " Jewellers",
+    " Arcade",
+    " Supermarket",
+    " Stationery",
+    " Salon",
+)
 
 
 def place_phrases(places: list[tuple[str, str, str]]) -> dict[str, list[str]]:
@@ -667,9 +724,14 @@ REFUSE: list[tuple[str, list[str] | str]] = [
     ("Visit g1 at least zero times.", ["g1", "g2"]),
     ("Go to the kitchen at most 0 times.", ["kitchen", "office"]),
     ("Enter aisle 3 zero times or more.", ["aisle_3", "aisle_4"]),
-    ("Go to the lab.", [{"name": "lab_a", "description": "chemistry lab"},
-                        {"name": "lab_b", "description": "biology lab"}]),
-    ("Visit the big room.", [{"name": "r1", "description": "big room"}, {"name": "r2", "description": "big room"}]),
+    (
+        "Go to the lab.",
+        [{"name": "lab_a", "description": "chemistry lab"}, {"name": "lab_b", "description": "biology lab"}],
+    ),
+    (
+        "Visit the big room.",
+        [{"name": "r1", "description": "big room"}, {"name": "r2", "description": "big room"}],
+    ),
     ("Find the treasure.", ["g1", "g2", "g3"]),
     ("Go to the second floor.", ["kitchen", "office"]),
     ("Pick up the red box and bring it here.", ["kitchen", "office"]),
@@ -713,13 +775,23 @@ def build() -> list[dict]:
     rows: list[dict] = []
     seen: set[str] = set()
 
-    def emit(construction: str, text: str, ltl: str | None, regions: list | None = None,
-             map_name: str | None = None, **extra) -> None:
+    def emit(
+        construction: str,
+        text: str,
+        ltl: str | None,
+        regions: list | None = None,
+        map_name: str | None = None,
+        **extra,
+    ) -> None:
         if text in seen:
             return
         seen.add(text)
-        row = {"id": f"{construction}-{sum(r['construction'] == construction for r in rows) + 1:03d}",
-               "construction": construction, "text": text, "ltl": ltl}
+        row = {
+            "id": f"{construction}-{sum(r['construction'] == construction for r in rows) + 1:03d}",
+            "construction": construction,
+            "text": text,
+            "ltl": ltl,
+        }
         if map_name is not None:
             row["map"] = f"maps/{map_name}.json"
         else:
@@ -733,7 +805,7 @@ def build() -> list[dict]:
             for pool_name in used_pools:
                 pool = POOLS[pool_name]
                 picks = rng.sample(pool, 6)
-                slots = dict(zip("abcd", picks[:4]))
+                slots = dict(zip("abcd", picks[:4], strict=True))
                 start = STARTS[(k + len(rows)) % len(STARTS)]
                 surf = {x: s for x, (_n, s) in slots.items()}
                 surf.update({x.upper(): cap(s) for x, s in list(surf.items())})
@@ -749,7 +821,7 @@ def build() -> list[dict]:
                 names["s"] = start[0]
                 formula = _fill(ltl, names)
                 used = [n for x, (n, _s) in slots.items() if "{" + x in text or "{" + x.upper() in text]
-                regions: list = list(dict.fromkeys(used + [picks[4][0], picks[5][0]]))
+                regions: list = list(dict.fromkeys([*used, picks[4][0], picks[5][0]]))
                 rng.shuffle(regions)
                 if "{s}" in (ltl if isinstance(ltl, str) else ""):
                     regions.append({"name": start[0], "description": start[2]})
@@ -782,12 +854,12 @@ def build() -> list[dict]:
             for rep in range(2 if mname != "distribution_center" else 1):
                 picks = rng.sample(usable, 3)
                 surf = {}
-                for x, n in zip("abc", picks):
+                for x, n in zip("abc", picks, strict=True):
                     options = phrases[n]
                     surf[x] = options[(k + rep + len(n)) % len(options)]
                     surf[x.upper()] = cap(surf[x])
                 sentence = text.format(**surf)
-                names = dict(zip("abc", picks))
+                names = dict(zip("abc", picks, strict=True))
                 emit("many-place", cap(sentence), _fill(ltl, names), map_name=mname)
 
     for text, regs in REFUSE:
