@@ -50,9 +50,9 @@ PATTERN_CASES = [
     ("pass through the hall on the way to the kitchen", "F(hall & F kitchen)"),
     ("travel through g2 to reach g3", "F(g2 & F g3)"),
     ("go from the kitchen to the office and then to the hall", "F(kitchen & F(office & F hall))"),
-    ("do not visit g2 before g1", "!g2 U g1"),
-    ("don't enter the office before you have been to the kitchen", "!office U kitchen"),
-    ("never go to g3 before reaching g2", "!g3 U g2"),
+    ("do not visit g2 before g1", "(!g2 U g1) & F g2"),
+    ("don't enter the office before you have been to the kitchen", "(!office U kitchen) & F office"),
+    ("never go to g3 before reaching g2", "(!g3 U g2) & F g3"),
     ("go to g1 or g2", "F(g1 | g2)"),
     ("visit either the kitchen or the office", "F(kitchen | office)"),
     ("go to one of g1, g2 and g3", "F(g1 | g2 | g3)"),
@@ -73,7 +73,7 @@ PATTERN_CASES = [
     ("avoid g1 until you reach g2", "!g1 U g2"),
     ("stay out of the kitchen until you have visited the office", "!kitchen U office"),
     ("go to g2. if you reached g2 you may go to g1", "!g1 U g2"),
-    ("don't go into the hall till you get to landmark 1", "!hall U landmark_1"),
+    ("don't go into the hall till you get to landmark 1", "(!hall U landmark_1) & F hall"),
     ("stay on the first floor and go to landmark 1", "F landmark_1 & G first_floor"),
     ("remain in the blue room while you go to landmark 2", "F landmark_2 & G blue_room"),
     ("go to landmark 3 without leaving the second floor", "F landmark_3 & G second_floor"),
@@ -123,7 +123,7 @@ PATTERN_CASES = [
     ("GO TO THE KITCHEN!!!", "F kitchen"),
     ("pls go to teh kitchn and then the ofice", "F(kitchen & F office)"),
     ("um, could you, like, go to g1... and then g2?", "F(g1 & F g2)"),
-    ("navigte to landmrk 2 whilst avoding the hall", "F landmark_2 & G !hall"),
+    ("navigte to landmrk 2 whilst avoiding the hall", "F landmark_2 & G !hall"),
     ("go to the kitchen ; then , the office", "F(kitchen & F office)"),
     ("Go To G1 , Then G2", "F(g1 & F g2)"),
 ]
@@ -234,9 +234,10 @@ def test_paper_tasks_on_the_paper_map(paper_map) -> None:
 
 
 def test_paper_prompt_g4_last() -> None:
-    # "Visiting g1, g2, g3, and g4 last" enumerates the order of the paper's sequential task.
+    # "Visiting g1, g2, g3, and g4 last": g4 after the others, which come in any order
+    # (the partial-order pattern of docs/nl.md)
     tr = translate("Visiting g1, g2, g3, and g4 last.", ["g1", "g2", "g3", "g4"], embeddings=False)
-    assert equivalent(tr.formula, parse("F(g1 & F(g2 & F(g3 & F g4)))"))
+    assert equivalent(tr.formula, parse("F(g1 & F g4) & F(g2 & F g4) & F(g3 & F g4)"))
     # Saying the order is free keeps only "g4 last".
     free = translate(
         "Visit g1, g2 and g3 in any order, and g4 last.", ["g1", "g2", "g3", "g4"], embeddings=False

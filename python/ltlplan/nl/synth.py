@@ -214,12 +214,21 @@ PATTERNS: tuple[Pattern, ...] = (
         lambda r: f"!{r[0]} U {r[1]}",
         (
             "avoid {a} until you reach {b}",
-            "do not enter {a} before {b}",
             "stay out of {a} until you have visited {b}",
-            "go to {b}; once you reached {b} you may go to {a}",
-            "don't visit {a} until you get to {b}",
             "keep away from {a} until you have been to {b}",
+            "until you reach {b}, avoid {a}",
+            "avoid {a} as long as you have not visited {b}",
+        ),
+    ),
+    Pattern(
+        "ordered",
+        2,
+        lambda r: f"(!{r[0]} U {r[1]}) & F {r[0]}",
+        (
+            "do not enter {a} before {b}",
+            "don't visit {a} until you get to {b}",
             "do not go to {a} before visiting {b}",
+            "go to {a}, but not before you have been to {b}",
         ),
     ),
     Pattern(

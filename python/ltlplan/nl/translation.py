@@ -2,23 +2,27 @@
 
 from __future__ import annotations
 
+import re
 import time
 from dataclasses import dataclass, field
 from typing import Any
 
 from ..ltl.formula import Formula
+from .grammar import lexicon as grammar_lexicon
+from .grammar import parse_task
 from .grounding import (
     Grounding,
     GroundingError,
     Mention,
     RegionIndex,
     ambiguous_error,
+    content_words,
     region_index,
     unknown_error,
 )
-from .logic import english
+from .logic import english, equivalent
 from .normalize import tokenize
-from .rules import Clause, TranslationError, translate_rules
+from .rules import AmbiguousTaskError, Clause, RuleResult, TranslationError, translate_rules
 
 __all__ = ["METHODS", "Translation", "translate"]
 
@@ -161,26 +165,54 @@ def _groundings(mentions: list[Mention]) -> dict[str, Grounding]:
     return out
 
 
-def translate_with_rules(
-    text: str,
-    regions: Any,
-    *,
-    embeddings: Any = "auto",
-    fuzzy_threshold: float = 0.82,
-    margin: float = 0.05,
-    spell: bool = True,
-) -> Translation:
-    """The offline translator (``method="rules"``); see :func:`translate`."""
-    t0 = time.perf_counter()
-    index = region_index(regions)
-    notes: list[str] = []
-    toks = tokenize(text)
-    if spell and index.speller is not None:
-        toks, changes = index.speller.correct_tokens(toks)
-        notes.extend(f"read '{a}' as '{b}'" for a, b in changes)
-    resolver = _PhraseResolver(index, embeddings, fuzzy_threshold, margin, notes)
+#: What the grammar translator does when no derivation covers the command:
+#: ``"vocabulary"`` (default): use the clause rules only when every word of the command
+#: is in their vocabulary (else refuse); ``"always"``: always use them; ``"never"``: refuse.
+FALLBACKS = ("vocabulary", "always", "never")
+
+
+def _equivalence_classes(formulas: list[Formula]) -> list[list[Formula]]:
+    classes: list[list[Formula]] = []
+    for f in formulas:
+        for c in classes:
+            try:
+                same = equivalent(c[0], f)
+            except ValueError:  # too many propositions to compare: count them as different
+                same = False
+            if same:
+                c.append(f)
+                break
+        else:
+            classes.append([f])
+    return classes
+
+
+def _unknown_words(toks: list[str], mentions: list[Mention]) -> list[str]:
+    """Words of the command that neither translator's vocabulary knows."""
+    covered = {i for m in mentions for i in range(m.start, m.end)}
+    known = grammar_lexicon().words()
+    return [w for w in content_words(t for i, t in enumerate(toks) if i not in covered) if w not in known]
+
+
+_IGNORED = re.compile(r"ignored the phrase '([^']*)'")
+
+
+def _refuse(unknown: list[str], mentions: list[Mention], index: RegionIndex) -> None:
+    if not mentions and not unknown:
+        raise TranslationError(
+            "no region of the map is mentioned in the command; regions: " + ", ".join(index.names)
+        )
+    raise AmbiguousTaskError(
+        "could not read the command as a task"
+        + (f" (words not understood: {', '.join(unknown)})" if unknown else "")
+        + "; try phrasing it as e.g. 'go to A, then B, and avoid C', or give the formula with --ltl",
+        unused=unknown,
+    )
+
+
+def _rules_fallback(toks: list[str], index: RegionIndex, resolver: _PhraseResolver) -> RuleResult:
     try:
-        res = translate_rules(toks, index, resolver)
+        return translate_rules(toks, index, resolver)
     except (GroundingError, TranslationError):
         raise
     except (ValueError, KeyError, IndexError, TypeError, AttributeError, RecursionError) as exc:
@@ -189,13 +221,85 @@ def translate_with_rules(
             f"the translator could not read this command ({type(exc).__name__}: {exc}); "
             "rephrase it, or give the formula with --ltl"
         ) from exc
-    notes.extend(res.notes)
-    f = res.formula
+
+
+def translate_with_rules(
+    text: str,
+    regions: Any,
+    *,
+    embeddings: Any = "auto",
+    fuzzy_threshold: float = 0.82,
+    margin: float = 0.05,
+    spell: bool = True,
+    fallback: str = "vocabulary",
+) -> Translation:
+    """The offline translator (``method="rules"``); see :func:`translate`."""
+    if fallback not in FALLBACKS:
+        raise ValueError(f"fallback must be one of {', '.join(FALLBACKS)}, got {fallback!r}")
+    t0 = time.perf_counter()
+    index = region_index(regions)
+    notes: list[str] = []
+    toks = tokenize(text)
+    if spell and index.speller is not None:
+        toks, changes = index.speller.correct_tokens(toks)
+        notes.extend(f"read '{a}' as '{b}'" for a, b in changes)
+    resolver = _PhraseResolver(index, embeddings, fuzzy_threshold, margin, notes)
+    mentions = index.find_mentions(toks)
+    g = parse_task(toks, index, mentions)
+    if g.formulas:
+        classes = _equivalence_classes(g.formulas)
+        if len(classes) > 1:
+            cands = [(str(c[0]), english(c[0])) for c in classes]
+            raise AmbiguousTaskError(
+                "the command has readings that mean different things: "
+                + "; ".join(f"[{k + 1}] {f} ({e})" for k, (f, e) in enumerate(cands))
+                + " -- rephrase it, or give the formula with --ltl",
+                candidates=cands,
+            )
+        f = classes[0][0]
+        used = [m for m in g.mentions]
+        method_note = "read by the grammar"
+    else:
+        if g.ambiguous_phrases:
+            raise AmbiguousTaskError(
+                "the grouping of '" + "', '".join(g.ambiguous_phrases) + "' is ambiguous "
+                "(say 'both A and B, or C' / 'A, and B or C'), or give the formula with --ltl"
+            )
+        if g.zero_count:
+            raise TranslationError(
+                "a count of visits must be at least 1; to forbid a place say 'never go to' it"
+            )
+        if g.no_start:
+            raise TranslationError(
+                "the command asks to come back, but no region of the map is the start "
+                "(name one 'start' or 'home', or describe it as the start)"
+            )
+        unknown = _unknown_words(toks, mentions)
+        if fallback == "never":
+            _refuse(unknown or g.unknown, mentions, index)
+        # the clause rules also resolve place phrases the index does not know (fuzzy
+        # names, embeddings) or report them (UnknownReferenceError)
+        res = _rules_fallback(toks, index, resolver)
+        if fallback == "vocabulary":
+            # words are accounted for when a place phrase was resolved, or reported as ignored
+            resolved = {
+                w for m in res.mentions if m.method in ("fuzzy", "embedding") for w in m.phrase.split()
+            }
+            for note in res.notes + notes:
+                resolved.update(w for p in _IGNORED.findall(note) for w in p.split())
+            left = [w for w in unknown if w not in resolved]
+            if left:
+                _refuse(left, mentions, index)
+        notes.extend(res.notes)
+        f = res.formula
+        used = res.mentions
+        method_note = "read by the clause rules (the grammar found no reading)"
+    notes.append(method_note)
     return Translation(
         text=text,
         ltl=str(f),
         formula=f,
-        groundings=_groundings(res.mentions),
+        groundings=_groundings(used),
         english=english(f),
         method="rules",
         latency_s=time.perf_counter() - t0,

@@ -1,0 +1,1104 @@
+"""The grammar translator: English task -> typed meaning -> LTLf, compositionally.
+
+Four steps, each small:
+
+1. **Lexicon** (``grammar_lexicon.txt``, data): after the map's region phrases are found
+   (:meth:`ltlplan.nl.grounding.RegionIndex.find_mentions`), the remaining words are
+   matched, longest phrase first, to grammar terminals (``GO``, ``VISIT``, ``AVOID``,
+   ``UNTIL``, ``ATMOST``, ...).  A word the lexicon does not know is kept as ``UNK``:
+   no derivation can use it, so the command is refused rather than half read.
+2. **Chart parser**: an Earley parser (Lark) over the terminals, with every derivation
+   kept (``ambiguity="explicit"``), so attachment and scope ambiguities are seen.
+3. **Typed meaning** (:class:`Act`, :class:`Sub`, :class:`Task`): places are events
+   when reached ("reach X", "visit X") and states while occupied ("be in X", "avoid X");
+   subordinate clauses ("until", "before", "once", "whenever", "if", "unless", "as long
+   as ... not", "without", "while") combine a state or an event with the main clause.
+4. **LTLf**: the task's stages of visits (:func:`ltlplan.nl.logic.sequence`) and its
+   constraints.  The readings are the conventions of ``docs/nl.md``.
+
+:func:`parse_task` returns every distinct formula the derivations give; the caller
+(:func:`ltlplan.nl.translation.translate`) answers only when they are all equivalent.
+"""
+
+from __future__ import annotations
+
+import itertools
+import re
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass, field
+from functools import lru_cache
+from importlib import resources
+
+from ..ltl.formula import Ap, Finally, Formula, Globally, Implies, Next, Not, Until, WeakUntil
+from .grounding import Mention, RegionIndex
+from .lexicon import verb_forms
+from .logic import at_least, at_most, conj, disj, exactly, sequence
+from .normalize import number_value
+
+__all__ = [
+    "GrammarResult",
+    "Lexicon",
+    "Reject",
+    "lexicon",
+    "parse_task",
+    "terminals",
+]
+
+
+class Reject(Exception):
+    """A derivation whose meaning is not a task (e.g. "go to A until B"); it is dropped."""
+
+
+# ---------------------------------------------------------------------------------------
+# 1. lexicon
+# ---------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Lexicon:
+    """Phrase (tuple of words) -> terminals; ``()`` for words without meaning."""
+
+    phrases: dict[tuple[str, ...], tuple[str, ...]]
+    first: dict[str, int]  # first word -> longest phrase length starting with it
+
+    def words(self) -> set[str]:
+        return {w for p in self.phrases for w in p}
+
+
+def _expand(phrase: str) -> list[str]:
+    words = phrase.split()
+    opts = [verb_forms(w[1:]) if w.startswith("~") else (w,) for w in words]
+    return [" ".join(c) for c in itertools.product(*opts)]
+
+
+def parse_lexicon(text: str) -> Lexicon:
+    """Read the lexicon format (``TERMINALS = phrase | phrase``; ``~verb`` inflects)."""
+    phrases: dict[tuple[str, ...], tuple[str, ...]] = {}
+    for ln, raw in enumerate(text.splitlines(), 1):
+        line = raw.split("#", 1)[0].strip() if not raw.lstrip().startswith("#") else ""
+        if not line:
+            continue
+        if "=" not in line:
+            raise ValueError(f"grammar lexicon line {ln}: expected 'TERMINALS = phrase | ...'")
+        lhs, rhs = line.split("=", 1)
+        terms = tuple(lhs.split())
+        value = () if terms == ("DROP",) else terms
+        for alt in rhs.split("|"):
+            alt = alt.strip()
+            if not alt:
+                continue
+            for ph in _expand(alt):
+                key = tuple(ph.split())
+                phrases.setdefault(key, value)  # the first entry of a phrase wins
+    first: dict[str, int] = {}
+    for k in phrases:
+        first[k[0]] = max(first.get(k[0], 0), len(k))
+    return Lexicon(phrases, first)
+
+
+@lru_cache(maxsize=1)
+def lexicon() -> Lexicon:
+    """The lexicon shipped with the package (``grammar_lexicon.txt``)."""
+    text = resources.files(__package__).joinpath("grammar_lexicon.txt").read_text(encoding="utf-8")
+    return parse_lexicon(text)
+
+
+@dataclass
+class Terminal:
+    kind: str  # grammar terminal, "REG", "NUM" or "UNK"
+    words: tuple[str, ...]
+    region: str | None = None
+    value: int | None = None
+    mention: Mention | None = None
+
+
+def terminals(
+    tokens: Sequence[str], mentions: Sequence[Mention], lex: Lexicon | None = None
+) -> list[Terminal]:
+    """The terminal sequence of a command: region mentions, lexicon phrases, numbers,
+    and ``UNK`` for words the lexicon does not know."""
+    lex = lex or lexicon()
+    by_start = {m.start: m for m in mentions}
+    out: list[Terminal] = []
+    i, n = 0, len(tokens)
+    last_region: str | None = None
+    while i < n:
+        m = by_start.get(i)
+        if m is not None:
+            reg = _mention_region(m, out)
+            if reg is None:
+                out.append(Terminal("UNK", tuple(tokens[m.start : m.end])))
+            else:
+                out.append(Terminal("REG", tuple(tokens[m.start : m.end]), region=reg, mention=m))
+                last_region = reg
+            i = m.end
+            continue
+        hit = None
+        for k in range(min(lex.first.get(tokens[i], 0), n - i), 0, -1):
+            if any(j in by_start for j in range(i + 1, i + k)):
+                continue  # a phrase may not swallow the start of a region mention
+            key = tuple(tokens[i : i + k])
+            if key in lex.phrases:
+                hit = (key, lex.phrases[key])
+                break
+        if hit is not None:
+            key, terms = hit
+            for t in terms:
+                if t == "THERE":
+                    if last_region is None:
+                        out.append(Terminal("UNK", key))
+                    else:
+                        out.append(Terminal("REG", key, region=last_region))
+                elif t.startswith("NUM") and t[3:].isdigit():
+                    out.append(Terminal("NUM", key, value=int(t[3:])))
+                else:
+                    out.append(Terminal(t, key))
+            i += len(key)
+            continue
+        v = number_value(tokens[i]) if tokens[i] not in ("once",) else None
+        if v is not None:
+            out.append(Terminal("NUM", (tokens[i],), value=v))
+        else:
+            out.append(Terminal("UNK", (tokens[i],)))
+        i += 1
+    return out
+
+
+def _mention_region(m: Mention, previous: list[Terminal]) -> str | None:
+    if len(m.regions) == 1:
+        return m.regions[0]
+    if m.kind == "headref":  # "the landmark": the latest mention of one of its regions
+        for t in reversed(previous):
+            if t.kind == "REG" and t.region in m.regions:
+                return t.region
+    return None
+
+
+# ---------------------------------------------------------------------------------------
+# 2. grammar
+# ---------------------------------------------------------------------------------------
+GRAMMAR = r"""
+start: sent (PERIOD+ sent)* PERIOD*
+sent: lead? clause link*
+lead: (THEN | FINALLY | AND | BUT | FIRST) COMMA?
+link: conn_and clause            -> l_and
+    | conn_then clause           -> l_then
+    | conn_then TO? np mods      -> l_ellip
+    | conn_and np ell_mod+       -> l_ellip_and
+ell_mod: count | LAST -> m_last | FIRST -> m_first
+conn_and: COMMA | AND | BUT | COMMA AND | COMMA BUT | AND BUT
+conn_then: COMMA? AND? (THEN | FINALLY) COMMA? | COMMA? BUT THEN COMMA?
+
+clause: core
+      | sub COMMA? core                         -> fronted
+      | core COMMA? sub                         -> trailing
+      | core COMMA? sub COMMA? AND? ONLYTHEN    -> only_then
+
+core: MUST? EVENTUALLY? ALWAYS? act             -> c_act
+    | MAY act                                   -> c_may
+    | np pmod* BE pmod* pred mods               -> c_pass
+    | EVERY vnoun np MUST? BE IMMEDIATELY? FOLLOWED vnoun? np -> c_every
+
+pmod: MUST | NOT | NEVER | ALWAYS | MAY
+pred: AVOID -> p_avoid
+    | FORBIDDEN -> p_avoid
+    | VISIT -> p_visit
+
+act: posact
+   | NOT posact                                 -> a_not
+   | NEVER posact                               -> a_not
+   | NOT EVER posact                            -> a_not
+
+posact: vverb np mods                           -> a_visit
+      | vverb np THRU np mods                   -> a_route_after
+      | vverb THRU np TO np mods                -> a_route
+      | GO BACK mods                            -> a_return
+      | AVOID np mods                           -> a_avoid
+      | STAY IN? np mods                        -> a_stay
+      | STAY mods                               -> a_stay_here
+      | LEAVE np mods                           -> a_leave
+      | LEAVE mods                              -> a_leave_here
+      | KEEP vverb np mods                      -> a_patrol
+      | PATROL np mods                          -> a_patrol
+      | STOP vverb np mods                      -> a_stop
+
+vverb: GO TO | GO | VISIT | GO IN | GO BACK TO | GO THRU | VISIT TO | GO TO VISIT
+vnoun: VISIT TO? | GO TO
+
+mods: mod*
+mod: count
+   | INORDER                                    -> m_inorder
+   | ANYORDER                                   -> m_anyorder
+   | FIRST                                      -> m_first
+   | LAST                                       -> m_last
+   | ALWAYS                                     -> m_always
+   | IMMEDIATELY                                -> m_immediately
+   | REPEAT                                     -> m_repeat
+   | EVENTUALLY                                 -> m_eventually
+   | COMMA? EVERY ONLY? num                     -> m_each
+
+count: ATMOST num                               -> c_atmost
+     | ATLEAST num                              -> c_atleast
+     | EXACTLY num                              -> c_exactly
+     | ONLY num                                 -> c_exactly
+     | num ORMORE                               -> c_atleast
+     | num ORFEWER                              -> c_atmost
+     | num                                      -> c_plain
+     | MORETHAN num                             -> c_more
+     | FEWERTHAN num                            -> c_fewer
+num: NUM TIMES? | ONCE
+
+sub: UNTIL ev                                   -> s_until
+   | ASLONGAS NOT ev                            -> s_until
+   | BEFORE ev                                  -> s_before
+   | NOT BEFORE ev                              -> s_notbefore
+   | BUT NOT BEFORE ev                          -> s_notbefore
+   | AFTER ev                                   -> s_after
+   | AFTER ev (conn_then np)+                   -> s_after_seq
+   | ONCE ev                                    -> s_after
+   | IMMEDIATELY AFTER ev                       -> s_imm_after
+   | WHENEVER ev                                -> s_whenever
+   | AFTER EVERY vnoun np                       -> s_whenever
+   | IF ev                                      -> s_if
+   | UNLESS ev                                  -> s_unless
+   | WITHOUT posact                             -> s_without
+   | WHILE posact                               -> s_while
+   | WHEN ev                                    -> s_after
+   | WHEN posact                                -> s_while
+
+ev: MUST? vverb np
+  | np BE? VISIT
+  | np
+  | BE? IN np
+  | BE np
+
+np: REG                                         -> np_one
+  | REG (COMMA REG)* COMMA? AND REG             -> np_and
+  | REG (COMMA REG)+                            -> np_and
+  | BOTH REG COMMA? AND REG                     -> np_and
+  | BOTH REG (COMMA REG)* COMMA? AND REG        -> np_and
+  | REG (COMMA REG)* COMMA? OR REG              -> np_or
+  | EITHER REG (COMMA REG)* COMMA? OR REG       -> np_or
+  | NEITHER REG NOR REG                         -> np_nor
+  | REG (COMMA REG)* COMMA? AND REG COMMA? OR REG -> np_mixed
+  | REG (COMMA REG)* COMMA? OR REG COMMA? AND REG -> np_mixed
+
+%declare GO TO THRU VISIT AVOID STAY IN LEAVE KEEP STOP PATROL NOT NEVER THEN FINALLY FIRST LAST
+%declare UNTIL BEFORE AFTER ONCE WHENEVER IF UNLESS ASLONGAS WHILE WITHOUT MAY MUST BE ALWAYS
+%declare REPEAT FORBIDDEN EVERY FOLLOWED IMMEDIATELY ATMOST ATLEAST EXACTLY ONLY MORETHAN
+%declare FEWERTHAN ORMORE ORFEWER TIMES AND OR EITHER NEITHER NOR BOTH COMMA PERIOD BUT INORDER
+%declare ANYORDER BACK ONLYTHEN REG NUM EVER WHEN EVENTUALLY
+"""
+
+_DECLARED = frozenset(
+    re.findall(r"[A-Z]+", " ".join(ln for ln in GRAMMAR.splitlines() if ln.startswith("%declare")))
+)
+
+
+@lru_cache(maxsize=1)
+def _parser():
+    from lark import Lark
+
+    return Lark(GRAMMAR, parser="earley", lexer=_token_lexer(), ambiguity="explicit", start="start")
+
+
+def _token_lexer():
+    from lark import Token
+    from lark.lexer import Lexer
+
+    class TokenLexer(Lexer):
+        """Feeds the terminal sequence to Lark (``parse`` is given the list)."""
+
+        def __init__(self, lexer_conf) -> None:
+            pass
+
+        def lex(self, data, parser_state=None):
+            for k, t in enumerate(data):
+                yield Token(t.kind, str(k))
+
+    return TokenLexer
+
+
+# ---------------------------------------------------------------------------------------
+# 3. meaning
+# ---------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class NP:
+    """Places joined by ``and`` / ``or`` / ``nor``."""
+
+    op: str
+    items: tuple[Formula, ...]
+
+    def any(self) -> Formula:
+        return disj(self.items)
+
+
+@dataclass
+class Act:
+    """A verb phrase: what the robot does with places, before subordinate clauses."""
+
+    kind: str  # visit, avoid, stay, leave, patrol, stop, return
+    np: NP | None
+    neg: bool = False
+    mods: tuple = ()
+    via: NP | None = None  # waypoint of "go to B through A"
+    via_first: bool = True
+    through: bool = False  # "go through A": a place on the way
+
+
+@dataclass
+class Sub:
+    kind: str  # until, before, notbefore, after, imm_after, whenever, if, unless, without, while
+    place: Formula | None = None
+    act: Act | None = None
+    state: bool = False  # "you are in X" (a state) rather than "you reach X" (an event)
+    seq: list[Formula] | None = None  # "after visiting A and then B"
+
+
+@dataclass
+class Task:
+    """Stages of visits (each a list of goals, any order within a stage) and constraints."""
+
+    stages: list[list[Formula]] = field(default_factory=list)
+    immediate: list[bool] = field(default_factory=list)
+    cons: list[Formula] = field(default_factory=list)
+    avoid: list[Formula] = field(default_factory=list)  # places to avoid from now on
+    stay: Formula | None = None  # stay in this place (from now on)
+    stay_here: bool = False  # "and stay (there)": stay at the latest goal
+    first: bool = False
+    last: bool = False
+    permits: list[Formula] = field(default_factory=list)
+    back: bool = False
+    waypoint: bool = False  # "..., travelling through A": on the way to the goal before it
+    anchor: Formula | None = None  # "avoid A until you reach B": B, where a "then" goes on
+
+
+def _mods(mods: tuple) -> tuple[set[str], tuple[str, int] | None, int | None]:
+    flags: set[str] = set()
+    count = None
+    each = None
+    for m in mods:
+        if m[0] == "count":
+            if count is not None:
+                raise Reject("two counts")
+            count = (m[1], m[2])
+        elif m[0] == "each":
+            each = m[1]
+        else:
+            if m[0] in flags:
+                raise Reject("repeated modifier")
+            flags.add(m[0])
+    return flags, count, each
+
+
+def _count_formula(a: Formula, mode: str, n: int) -> Formula:
+    if mode == "atleast":
+        return at_least(a, n)
+    if mode == "atmost":
+        return at_most(a, n)
+    return exactly(a, n)
+
+
+def _strictly_ordered(items: Sequence[Formula]) -> Formula:
+    parts: list[Formula] = []
+    for a, b in itertools.pairwise(items):
+        parts.append(Until(Not(b), a))
+        parts.append(Until(Not(a), Until(a, Until(Not(a), b))))
+    parts.append(Finally(items[-1]))
+    return conj(parts)
+
+
+def act_task(act: Act, ctx: _Ctx) -> Task:
+    """The task an act gives on its own (no subordinate clause)."""
+    flags, count, each = _mods(act.mods)
+    t = Task(first="first" in flags, last="last" in flags)
+    np = act.np
+    if "eventually" in flags:
+        if act.kind == "stay" and not act.neg and np is not None and not count and not each:
+            # "eventually stay in A (forever)": reach-and-stay
+            if (np.op == "and" and len(np.items) > 1) or flags - {"eventually", "always"}:
+                raise Reject("eventually stay in several")
+            return Task(stages=[[np.any()]], immediate=[False], stay_here=True)
+        if act.kind != "visit" or act.neg:
+            raise Reject("eventually + non-visit")
+        flags.discard("eventually")
+    if act.kind == "return":
+        if act.neg or count or flags - {"first", "last", "immediately"}:
+            raise Reject("modified return")
+        t.stages.append([ctx.start()])
+        t.immediate.append("immediately" in flags)
+        t.back = True
+        return t
+    if act.kind in ("visit",) and not act.neg:
+        assert np is not None
+        if np.op == "nor":
+            raise Reject("neither without negation")
+        if "always" in flags and "repeat" not in flags:
+            raise Reject("'always' with a visit: patrol or filler?")
+        if "repeat" in flags:
+            if count or each:
+                raise Reject("repeat with a count")
+            goals = [np.any()] if np.op == "or" else list(np.items)
+            t.cons.extend(Globally(Finally(g)) for g in goals)
+            return t
+        if each is not None:
+            if each != 1 or np.op != "and" or len(np.items) < 2 or "inorder" not in flags:
+                raise Reject("'each' reading")
+            t.cons.append(_strictly_ordered(np.items))
+            return t
+        if count is not None:
+            mode, n = count
+            if mode == "more":  # "more than once"
+                mode, n = "atleast", n + 1
+            if np.op == "or" or (np.op == "and" and len(np.items) > 1 and "inorder" in flags):
+                raise Reject("count of a choice")
+            for g in np.items:
+                t.cons.append(_count_formula(g, mode, n))
+            return t
+        if "last" in flags and len(np.items) > 1 and np.op == "and":
+            raise Reject("'last' after a list")
+        if np.op == "or":
+            stages = [[np.any()]]
+        elif "inorder" in flags:
+            stages = [[g] for g in np.items]
+        else:
+            stages = [list(np.items)]
+        if act.via is not None:
+            via = [[act.via.any()]] if act.via.op == "or" else [[g] for g in act.via.items]
+            stages = via + stages if act.via_first else stages + via
+        t.stages = stages
+        t.immediate = [False] * len(stages)
+        t.waypoint = act.through and act.via is None and not flags and len(stages) == 1
+        if "immediately" in flags:
+            t.immediate[0] = True
+        return t
+    if act.kind == "visit" and act.neg and act.via is not None:
+        # "do not go through A to B": the negation scopes over the way, B is still the goal
+        if flags or count or each or np is None or np.op == "nor":
+            raise Reject("modified negated route")
+        t.stages = [[np.any()] if np.op == "or" else list(np.items)]
+        t.immediate = [False]
+        t.avoid.extend(act.via.items)
+        return t
+    if (act.kind == "visit" and act.neg) or (act.kind == "avoid" and not act.neg):
+        assert np is not None
+        if flags - {"always"} or each:
+            raise Reject("modified avoidance")
+        if count is not None:
+            mode, n = count
+            if act.kind == "visit" and mode == "more":  # "do not visit A more than twice"
+                t.cons.extend(at_most(g, n) for g in np.items)
+                return t
+            raise Reject("negated count")
+        t.avoid.extend(np.items)
+        return t
+    if (act.kind == "stay" and not act.neg) or (act.kind == "leave" and act.neg):
+        if count or each or flags - {"always"}:
+            raise Reject("modified stay")
+        if np is None:
+            t.stay_here = True
+        elif np.op == "and" and len(np.items) > 1:
+            raise Reject("stay in several places")
+        else:
+            t.stay = np.any()
+        return t
+    if (act.kind == "patrol" and not act.neg) or (act.kind == "stop" and act.neg):
+        assert np is not None
+        if count or each or flags - {"always", "repeat"}:
+            raise Reject("modified patrol")
+        goals = [np.any()] if np.op == "or" else list(np.items)
+        t.cons.extend(Globally(Finally(g)) for g in goals)
+        return t
+    raise Reject(f"no task reading of {act.kind} (negated={act.neg})")
+
+
+def _single(t: Task) -> Formula:
+    goals = [g for s in t.stages for g in s]
+    if len(goals) != 1 or t.cons or t.avoid:
+        raise Reject("not one goal")
+    return goals[0]
+
+
+def attach(sub: Sub, act: Act, ctx: _Ctx) -> Task:
+    """The task of an act under a subordinate clause (fronted or trailing)."""
+    k = sub.kind
+    if k in ("without", "while"):
+        assert sub.act is not None
+        side = act_task(sub.act, ctx)
+        if k == "without":
+            if sub.act.kind != "visit" or sub.act.neg or side.cons:
+                raise Reject("without + non-visit")
+            side = Task(avoid=[g for s in side.stages for g in s])
+        main = act_task(act, ctx)
+        if side.stages or side.stay_here:  # "avoid A while going to B": B is a goal
+            if main.stages or main.stay_here or side.stay_here:
+                raise Reject("two goals in one clause")
+            return _combine(side, main, then=False, ctx=ctx)
+        return _combine(main, side, then=False, ctx=ctx)
+    p = sub.place
+    assert p is not None
+    flags, count, each = _mods(act.mods)
+    base = act_task(act, ctx)
+    goal_kind = (
+        act.kind == "visit" and not act.neg and not count and not each and not (flags & {"always", "repeat"})
+    )
+    avoid_kind = bool(base.avoid) and not base.stages and not base.cons
+    stay_kind = base.stay is not None or base.stay_here
+    if k == "until":
+        if avoid_kind:
+            f = Until(Not(disj(base.avoid)), p)
+            if act.kind == "visit":  # "do not visit B until A": B is visited, after A
+                f = conj([f] + [Finally(g) for g in base.avoid])
+            return Task(cons=[f], anchor=p)
+        if stay_kind:
+            s = base.stay if base.stay is not None else ctx.here()
+            return Task(cons=[Until(s, p)], anchor=p)
+        raise Reject("until with a visit")
+    if k == "before":
+        if goal_kind:
+            base.stages = [*base.stages, [p]]
+            base.immediate = [*base.immediate, False]
+            return base
+        if avoid_kind:
+            f = Until(Not(disj(base.avoid)), p)
+            if act.kind == "visit":
+                f = conj([f] + [Finally(g) for g in base.avoid])
+            return Task(cons=[f])
+        raise Reject("before")
+    if k == "notbefore":
+        if goal_kind:
+            goals = [g for s in base.stages for g in s]
+            return Task(cons=[conj([Until(Not(g), p) for g in goals] + [Finally(g) for g in goals])])
+        raise Reject("not before")
+    if sub.seq is not None:
+        if not goal_kind or k != "after":
+            raise Reject("after a sequence")
+        base.stages = [[q] for q in sub.seq] + base.stages
+        base.immediate = [False] * len(sub.seq) + base.immediate
+        return base
+    if k in ("after", "imm_after"):
+        if goal_kind:
+            imm = k == "imm_after" or "immediately" in flags
+            if imm and len(base.stages) != 1:
+                raise Reject("immediately after several")
+            base.stages = [[p], *base.stages]
+            base.immediate = [False, imm, *base.immediate[1:]]
+            return base
+        if avoid_kind and k == "after":
+            return Task(cons=[Globally(Implies(p, Globally(Not(g)))) for g in base.avoid])
+        if stay_kind and k == "after":
+            s = base.stay if base.stay is not None else p
+            if s == p:
+                return Task(stages=[[p]], immediate=[False], stay_here=True)
+            return Task(cons=[Globally(Implies(p, Globally(s)))])
+        raise Reject("after")
+    if k in ("whenever", "if"):
+        if goal_kind:
+            g = _single(base)
+            nxt = Next(g) if "immediately" in flags else Finally(g)
+            return Task(cons=[Globally(Implies(p, nxt))])
+        if stay_kind and (base.stay is None or base.stay == p) and sub.state:
+            return Task(cons=[Globally(Implies(p, Globally(p)))])
+        if avoid_kind and k == "if" and not sub.state:
+            return Task(cons=[Globally(Implies(p, Globally(Not(g)))) for g in base.avoid])
+        raise Reject("condition")
+    if k == "unless":
+        if avoid_kind and not sub.state:
+            return Task(cons=[WeakUntil(Not(disj(base.avoid)), p)])
+        raise Reject("unless")
+    raise Reject(k)
+
+
+def _combine(t1: Task, t2: Task, then: bool, ctx: _Ctx) -> Task:
+    """``t1`` and then ``t2`` (clauses joined by "and", "then", commas or sentences)."""
+    out = Task(
+        stages=[list(s) for s in t1.stages],
+        immediate=list(t1.immediate),
+        cons=list(t1.cons),
+        avoid=list(t1.avoid),
+        stay=t1.stay,
+        stay_here=t1.stay_here,
+        permits=t1.permits + t2.permits,
+        back=t1.back or t2.back,
+    )
+    if out.stay is not None or out.stay_here:
+        if t2.stages:  # "stay in A and go to B": A holds throughout
+            if out.stay_here:
+                raise Reject("stay here, then more")
+            out.cons.append(Globally(out.stay))
+            out.stay = None
+        elif t2.stay is not None or t2.stay_here:
+            raise Reject("two stays")
+    if t2.last and t2.stages:  # "C has to be visited last"
+        late = {g for s in t2.stages for g in s}
+        out.stages = [[g for g in s if g not in late] for s in out.stages]
+        out.immediate = [imm for s, imm in zip(out.stages, out.immediate, strict=True) if s]
+        out.stages = [s for s in out.stages if s]
+    if then and t1.anchor is not None and not t1.stages and t2.stages:
+        # "avoid A until you reach B, then go to C": C after B
+        out.stages = [[t1.anchor]]
+        out.immediate = [False]
+    if t2.waypoint and not then and out.stages and not t2.cons and not t2.avoid:
+        # "go to B and make sure to go through A", "move to B, travelling through A"
+        out.stages = out.stages[:-1] + [list(s) for s in t2.stages] + out.stages[-1:]
+        out.immediate = [*out.immediate[:-1], False, *out.immediate[-1:]]
+        return out
+    if t2.first and out.stages:  # "..., but go to A first"
+        out.stages = [list(s) for s in t2.stages] + out.stages
+        out.immediate = list(t2.immediate) + out.immediate
+    else:
+        out.stages += [list(s) for s in t2.stages]
+        out.immediate += list(t2.immediate)
+    out.cons += t2.cons
+    if t2.avoid:
+        if then and t1.stages:  # "go to A, then avoid B": from A on
+            last = t1.stages[-1]
+            if len(last) != 1:
+                raise Reject("scoped avoidance after several")
+            out.cons += [Globally(Implies(last[0], Globally(Not(g)))) for g in t2.avoid]
+        else:
+            out.avoid += t2.avoid
+    if t2.stay is not None or t2.stay_here:
+        if t1.stages:
+            last = out.stages[-1] if out.stages else []
+            s = t2.stay
+            if t2.stay_here or (len(last) == 1 and last[0] == s):
+                if len(last) != 1:
+                    raise Reject("stay after several goals")
+                out.stay_here = True
+            elif then:  # "go to A, then stay in B"
+                out.stages.append([s])
+                out.immediate.append(False)
+                out.stay_here = True
+            else:  # "go to A and remain within B", "go to A while staying in B"
+                out.cons.append(Globally(s))
+        elif out.stages:
+            raise Reject("stay")
+        else:
+            out.stay, out.stay_here = t2.stay, t2.stay_here
+    return out
+
+
+def task_formula(t: Task, ctx: _Ctx) -> Formula:
+    parts: list[Formula] = []
+    if t.stay_here and not t.stages:
+        raise Reject("stay where?")
+    if t.stages:
+        parts.append(sequence(t.stages, stay_last=t.stay_here, immediate=t.immediate))
+    if t.stay is not None:
+        parts.append(Globally(t.stay))
+    parts += t.cons
+    parts += [Globally(Not(g)) for g in t.avoid]
+    if not parts:
+        raise Reject("no requirement")
+    return conj(parts)
+
+
+# ---------------------------------------------------------------------------------------
+# derivation -> meaning
+# ---------------------------------------------------------------------------------------
+class _Ctx:
+    def __init__(self, terms: list[Terminal], start_region: str | None) -> None:
+        self.terms = terms
+        self.start_region = start_region
+        self._here: Formula | None = None
+
+    def start(self) -> Formula:
+        if self.start_region is None:
+            raise NoStartRegion()
+        return Ap(self.start_region)
+
+    def here(self) -> Formula:
+        raise Reject("stay with no place")
+
+
+class NoStartRegion(Reject):
+    pass
+
+
+def _tok(ctx: _Ctx, tok) -> Terminal:
+    return ctx.terms[int(tok)]
+
+
+def _children(tree):
+    from lark import Token, Tree
+
+    return [c for c in tree.children if isinstance(c, Tree)], [
+        c for c in tree.children if isinstance(c, Token)
+    ]
+
+
+def _np(tree, ctx: _Ctx) -> NP:
+    if tree.data == "np_mixed":  # "A and B or C": which binds first is not said
+        raise AmbiguousPhrase(" ".join(w for c in tree.children for w in _tok(ctx, c).words))
+    regs = tuple(Ap(_tok(ctx, c).region) for c in tree.children if getattr(c, "type", None) == "REG")
+    if len(set(regs)) != len(regs):
+        raise Reject("repeated place in a list")
+    op = {"np_one": "and", "np_and": "and", "np_or": "or", "np_nor": "nor"}[tree.data]
+    return NP(op, regs)
+
+
+def _num(tree, ctx: _Ctx) -> int:
+    for c in tree.children:
+        if getattr(c, "type", None) == "NUM":
+            return int(_tok(ctx, c).value or 0)
+        if getattr(c, "type", None) == "ONCE":
+            return 1
+    raise Reject("number")
+
+
+def _mods_of(tree, ctx: _Ctx) -> tuple:
+    out = []
+    for m in tree.children:
+        if m.data == "m_each":
+            out.append(("each", _num(m.children[-1], ctx)))
+            continue
+        if m.data == "mod":  # a count
+            c = m.children[0]
+            n = 0
+            for ch in c.children:
+                if getattr(ch, "data", None) == "num":
+                    n = _num(ch, ctx)
+            mode = {
+                "c_atmost": "atmost",
+                "c_atleast": "atleast",
+                "c_exactly": "exactly",
+                "c_plain": "atleast",
+                "c_more": "more",
+                "c_fewer": "fewer",
+            }[c.data]
+            if mode == "more":
+                out.append(("count", "more", n))
+                continue
+            if mode == "fewer":
+                mode, n = "atmost", n - 1
+            if n <= 0 and mode != "atmost":
+                raise ZeroCount(n)
+            if mode == "atmost" and n < 0:
+                raise ZeroCount(n)
+            out.append(("count", mode, n))
+            continue
+        out.append((m.data[2:],))
+    return tuple(out)
+
+
+class AmbiguousPhrase(Exception):
+    """A phrase whose grouping English leaves open ("g1 and g2 or g3")."""
+
+
+class ZeroCount(Exception):
+    """A count of visits below one ("visit A zero times")."""
+
+
+def _posact(tree, ctx: _Ctx, neg: bool = False) -> Act:
+    sub, _toks = _children(tree)
+    nps = [_np(c, ctx) for c in sub if c.data.startswith("np_")]
+    mods = next((_mods_of(c, ctx) for c in sub if c.data == "mods"), ())
+    d = tree.data
+    if d == "a_visit":
+        vv = next(c for c in sub if c.data == "vverb")
+        return Act("visit", nps[0], neg, mods, through=any(t.type == "THRU" for t in vv.children))
+    if d == "a_route_after":  # go to B through A
+        return Act("visit", nps[0], neg, mods, via=nps[1], via_first=True)
+    if d == "a_route":  # go through A to B
+        return Act("visit", nps[1], neg, mods, via=nps[0], via_first=True)
+    if d == "a_return":
+        return Act("return", None, neg, mods)
+    if d == "a_avoid":
+        return Act("avoid", nps[0], neg, mods)
+    if d == "a_stay":
+        return Act("stay", nps[0], neg, mods)
+    if d == "a_stay_here":
+        return Act("stay", None, neg, mods)
+    if d == "a_leave":
+        return Act("leave", nps[0], neg, mods)
+    if d == "a_leave_here":
+        return Act("leave", None, neg, mods)
+    if d == "a_patrol":
+        return Act("patrol", nps[0], neg, mods)
+    if d == "a_stop":
+        return Act("stop", nps[0], neg, mods)
+    raise Reject(d)
+
+
+def _act(tree, ctx: _Ctx) -> Act:
+    if tree.data == "a_not":
+        inner = next(c for c in tree.children if hasattr(c, "data"))
+        return _posact(inner, ctx, neg=True)
+    inner = next(c for c in tree.children if hasattr(c, "data"))
+    return _posact(inner, ctx)
+
+
+def _ev(tree, ctx: _Ctx) -> tuple[Formula, bool]:
+    sub, toks = _children(tree)
+    nps = [_np(c, ctx) for c in sub if c.data.startswith("np_")]
+    np = nps[0]
+    if np.op == "nor":
+        raise Reject("neither in a condition")
+    if np.op == "and" and len(np.items) > 1:
+        raise Reject("several places in a condition")
+    types = [t.type for t in toks]
+    state = "IN" in types or (types and types[0] == "BE" and "VISIT" not in types)
+    return np.any(), state
+
+
+def _sub(tree, ctx: _Ctx) -> Sub:
+    kind = tree.data[2:]
+    sub, _ = _children(tree)
+    if kind in ("without", "while"):
+        return Sub(kind, act=_posact(sub[0], ctx))
+    ev = [c for c in sub if c.data == "ev"]
+    if kind == "after_seq":
+        p, state = _ev(ev[0], ctx)
+        rest = [_np(c, ctx) for c in sub if c.data.startswith("np_")]
+        if state or any(n.op == "nor" or (n.op == "and" and len(n.items) > 1) for n in rest):
+            raise Reject("after a sequence of states")
+        return Sub("after", place=p, seq=[p] + [n.any() for n in rest])
+    if ev:
+        p, state = _ev(ev[0], ctx)
+    else:  # after every visit to X
+        p, state = _np(next(c for c in sub if c.data.startswith("np_")), ctx).any(), False
+        kind = "whenever"
+    return Sub(kind, place=p, state=state)
+
+
+def _core(tree, ctx: _Ctx) -> tuple[str, object]:
+    """('act', Act) | ('task', Task)."""
+    sub, toks = _children(tree)
+    d = tree.data
+    if d == "c_act":
+        act = _act(sub[0], ctx)
+        if any(t.type == "ALWAYS" for t in toks):
+            act.mods = (*act.mods, ("always",))
+        if any(t.type == "EVENTUALLY" for t in toks):
+            act.mods = (*act.mods, ("eventually",))
+        return "act", act
+    if d == "c_may":
+        act = _act(sub[0], ctx)
+        if act.np is None:
+            raise Reject("permission without a place")
+        return "task", Task(permits=list(act.np.items))
+    if d == "c_pass":
+        np = _np(sub[0], ctx)
+        pmods = [c.children[0].type for c in sub if c.data == "pmod"]
+        pred = next(c for c in sub if c.data in ("p_avoid", "p_visit"))
+        mods = next((_mods_of(c, ctx) for c in sub if c.data == "mods"), ())
+        if "MAY" in pmods:
+            if pred.data != "p_visit" or len(pmods) > 1:
+                raise Reject("modal permission")
+            return "task", Task(permits=list(np.items))
+        neg = sum(1 for m in pmods if m in ("NOT", "NEVER")) % 2 == 1
+        if sum(1 for m in pmods if m in ("NOT", "NEVER")) > 1:
+            raise Reject("double negation")
+        if "ALWAYS" in pmods:
+            mods = (*mods, ("always",))
+        if pred.data == "p_avoid":
+            if neg:
+                raise Reject("not avoided")
+            return "act", Act("avoid", np, False, mods)
+        return "act", Act("visit", np, neg, mods)
+    if d == "c_every":
+        nps = [_np(c, ctx) for c in sub if c.data.startswith("np_")]
+        a, b = nps[0], nps[1]
+        if (len(a.items) != 1 and a.op != "or") or (len(b.items) != 1 and b.op != "or"):
+            raise Reject("every visit to several")
+        nxt = Next(b.any()) if any(t.type == "IMMEDIATELY" for t in toks) else Finally(b.any())
+        return "task", Task(cons=[Globally(Implies(a.any(), nxt))])
+    raise Reject(d)
+
+
+def _clause(tree, ctx: _Ctx) -> Task:
+    sub, _toks = _children(tree)
+    d = tree.data
+    if d == "clause":
+        kind, val = _core(sub[0], ctx)
+        return act_task(val, ctx) if kind == "act" else val  # type: ignore[arg-type,return-value]
+    cores = [c for c in sub if c.data.startswith("c_")]
+    subs = [c for c in sub if c.data.startswith("s_")]
+    kind, val = _core(cores[0], ctx)
+    if kind != "act":
+        raise Reject("subordinate clause on a non-act")
+    s = _sub(subs[0], ctx)
+    if d == "only_then":  # "visit B right after A, and only then"
+        if (
+            s.kind != "imm_after"
+            or val.kind != "visit"
+            or val.neg
+            or val.np is None
+            or len(val.np.items) != 1
+        ):
+            raise Reject("only then")
+        a, b = s.place, val.np.items[0]
+        return Task(cons=[Globally(conj([Implies(a, Next(b)), Implies(Next(b), a)]))])
+    return attach(s, val, ctx)  # type: ignore[arg-type]
+
+
+def _sent(tree, ctx: _Ctx) -> tuple[Task, bool]:
+    """The sentence's task, and whether it opens with "then"."""
+    from lark import Tree
+
+    lead_then = False
+    prev_trailing = False
+    task: Task | None = None
+    for c in tree.children:
+        if not hasattr(c, "data"):
+            continue
+        if c.data == "lead":
+            lead_then = any(t.type in ("THEN", "FINALLY") for t in c.children)
+        elif c.data == "clause" or c.data in ("fronted", "trailing", "only_then"):
+            task = _clause(c, ctx)
+        elif c.data in ("l_and", "l_then"):
+            t2 = _clause(next(x for x in c.children if x.data not in ("conn_and", "conn_then")), ctx)
+            assert task is not None
+            task = _combine(task, t2, then=c.data == "l_then", ctx=ctx)
+        elif c.data in ("l_ellip", "l_ellip_and"):
+            if prev_trailing:  # "go to A after B and then C": the ellipsis continues the clause
+                raise Reject("ellipsis after a subordinate clause")
+            kids = [x for x in c.children if hasattr(x, "data") and x.data not in ("conn_then", "conn_and")]
+            np = _np(kids[0], ctx)
+            if c.data == "l_ellip":
+                mods = _mods_of(kids[1], ctx) if len(kids) > 1 else ()
+            else:
+                mods = _mods_of(
+                    Tree("mods", [Tree("mod", k.children) if k.data == "ell_mod" else k for k in kids[1:]]),
+                    ctx,
+                )
+            assert task is not None
+            task = _combine(
+                task, act_task(Act("visit", np, False, mods), ctx), then=c.data == "l_ellip", ctx=ctx
+            )
+        prev_trailing = getattr(c, "data", None) == "trailing" or (
+            getattr(c, "data", None) in ("l_and", "l_then")
+            and any(getattr(x, "data", None) == "trailing" for x in c.children)
+        )
+    assert task is not None
+    return task, lead_then
+
+
+def meaning(tree, ctx: _Ctx) -> Formula:
+    task: Task | None = None
+    for c in tree.children:
+        if not hasattr(c, "data"):
+            continue
+        t, lead_then = _sent(c, ctx)
+        task = t if task is None else _combine(task, t, then=lead_then, ctx=ctx)
+    assert task is not None
+    if task.permits and not (task.stages or task.cons or task.avoid or task.stay is not None):
+        raise Reject("only permissions")
+    return task_formula(task, ctx)
+
+
+# ---------------------------------------------------------------------------------------
+# all derivations
+# ---------------------------------------------------------------------------------------
+def _expand_tree(tree, limit: int) -> Iterator:
+    """Every derivation in a tree with ``_ambig`` nodes (lazily, at most ``limit``)."""
+    from lark import Tree
+
+    def gen(t):
+        if not isinstance(t, Tree):
+            yield t
+            return
+        if t.data == "_ambig":
+            for c in t.children:
+                yield from gen(c)
+            return
+        options = [list(itertools.islice(gen(c), limit)) for c in t.children]
+        for combo in itertools.islice(itertools.product(*options), limit):
+            yield Tree(t.data, list(combo))
+
+    yield from itertools.islice(gen(tree), limit)
+
+
+@lru_cache(maxsize=4096)
+def _derivations(kinds: tuple[str, ...]) -> tuple | None:
+    """The derivations of a terminal sequence (``None``: no parse).  They depend only on
+    the terminals' kinds (tokens carry their position), so commands of the same shape
+    share them."""
+    from lark.exceptions import LarkError
+
+    class _K:
+        __slots__ = ("kind",)
+
+        def __init__(self, kind: str) -> None:
+            self.kind = kind
+
+    try:
+        tree = _parser().parse([_K(k) for k in kinds])
+    except LarkError:
+        return None
+    return tuple(_expand_tree(tree, MAX_DERIVATIONS))
+
+
+@dataclass
+class GrammarResult:
+    """What the grammar made of a command.
+
+    ``formulas``: the distinct formulas of the derivations that give a task (empty when
+    none does); ``unknown``: words the lexicon does not know; ``mentions``: the region
+    mentions used; ``parsed``: whether any derivation covered the whole command;
+    ``zero_count``: a count below one was given.
+    """
+
+    formulas: list[Formula]
+    unknown: list[str]
+    mentions: list[Mention]
+    parsed: bool
+    zero_count: bool = False
+    no_start: bool = False
+    ambiguous_phrases: list[str] = field(default_factory=list)
+
+
+MAX_DERIVATIONS = 48
+
+
+def parse_task(
+    tokens: Sequence[str], index: RegionIndex, mentions: Sequence[Mention] | None = None
+) -> GrammarResult:
+    """Parse normalised, spell-corrected tokens with the grammar (see the module doc)."""
+    ments = list(mentions) if mentions is not None else index.find_mentions(tokens)
+    terms = terminals(tokens, ments)
+    used = [t.mention for t in terms if t.kind == "REG" and t.mention is not None]
+    unknown = [" ".join(t.words) for t in terms if t.kind == "UNK"]
+    # trailing/leading punctuation and empty lexical items carry nothing
+    while terms and terms[0].kind in ("COMMA", "PERIOD"):
+        terms = terms[1:]
+    if unknown or not terms or any(t.kind not in _DECLARED for t in terms):
+        return GrammarResult([], unknown, used, False)
+    derivations = _derivations(tuple(t.kind for t in terms))
+    if derivations is None:
+        return GrammarResult([], [], used, False)
+    ctx = _Ctx(terms, _start_region(index))
+    out: list[Formula] = []
+    zero = no_start = False
+    ambiguous: list[str] = []
+    for d in derivations:
+        try:
+            f = meaning(d, ctx)
+        except NoStartRegion:
+            no_start = True
+            continue
+        except Reject:
+            continue
+        except ZeroCount:
+            zero = True
+            continue
+        except AmbiguousPhrase as e:
+            ambiguous.append(str(e))
+            continue
+        if f not in out:
+            out.append(f)
+    return GrammarResult(out, [], used, True, zero, no_start, sorted(set(ambiguous)))
+
+
+_START_NAMES = ("start", "start_region", "start_area", "start_zone", "home", "home_base", "base", "origin")
+
+
+def _start_region(index: RegionIndex) -> str | None:
+    names = set(index.names)
+    for n in _START_NAMES:
+        if n in names:
+            return n
+    for r in index.regions:
+        words = set(re.findall(r"[a-z]+", (r.description or "").lower()))
+        if "start" in words or "starting" in words or any(a.lower() in ("start", "home") for a in r.aliases):
+            return r.name
+    return None

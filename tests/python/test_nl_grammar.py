@@ -1,0 +1,258 @@
+"""The grammar translator (ltlplan.nl.grammar) on sentences written for these tests, one
+group per construction with several phrasings each, checked by LTLf equivalence; and
+abstention: leftover words and readings that differ give AmbiguousTaskError."""
+
+from __future__ import annotations
+
+import pytest
+
+from ltlplan.nl import AmbiguousTaskError, TranslationError, translate
+from ltlplan.nl.grammar import (
+    GRAMMAR,
+    MAX_DERIVATIONS,
+    _derivations,
+    _expand_tree,
+    _parser,
+    lexicon,
+    parse_lexicon,
+    parse_task,
+    terminals,
+)
+from ltlplan.nl.grounding import region_index
+from ltlplan.nl.logic import equivalent, parse
+from ltlplan.nl.normalize import tokenize
+
+REGIONS = [
+    "g1",
+    "g2",
+    "g3",
+    "kitchen",
+    "office",
+    "hall",
+    "lobby",
+    "garden",
+    {"name": "dock", "description": "the start area"},
+]
+
+CASES: dict[str, list[tuple[str, str]]] = {
+    "imperatives and coordination": [
+        ("Head over to the garden.", "F garden"),
+        ("visit g3 and the lobby", "F g3 & F lobby"),
+        ("go to the hall or the office", "F(hall | office)"),
+        ("Go to either g1 or g2.", "F(g1 | g2)"),
+        ("go to the office, then to the hall, and finally to g3", "F(office & F(hall & F g3))"),
+        ("Walk to g2. After that, go to the lobby.", "F(g2 & F lobby)"),
+        ("visit the garden, the hall and g1 in this order", "F(garden & F(hall & F g1))"),
+        ("visit the garden and the hall in any order", "F garden & F hall"),
+        ("Go to the lobby through the hall.", "F(hall & F lobby)"),
+        ("go through g3 to the office", "F(g3 & F office)"),
+    ],
+    "avoidance and reach-avoid": [
+        ("never enter the garden", "G !garden"),
+        ("Stay away from the lobby at all times.", "G !lobby"),
+        ("Do not go to g1 or g2.", "G !g1 & G !g2"),
+        ("go to the office while avoiding the hall", "F office & G !hall"),
+        ("reach g3 without passing through g2", "F g3 & G !g2"),
+        ("Avoid the kitchen and head to the garden.", "F garden & G !kitchen"),
+        ("do not go through the hall to the lobby", "F lobby & G !hall"),
+    ],
+    "passives and predicates": [
+        ("The kitchen must always be avoided.", "G !kitchen"),
+        ("The garden should be avoided.", "G !garden"),
+        ("g2 is off limits.", "G !g2"),
+        ("The hall is forbidden, and the office must be visited.", "F office & G !hall"),
+        ("The lobby must never be entered.", "G !lobby"),
+        ("Visit g1 and g2. The office has to be visited last.", "F(g1 & F office) & F(g2 & F office)"),
+    ],
+    "negation scope": [
+        ("Go to the office, but not before you have gone to the kitchen.", "(!office U kitchen) & F office"),
+        ("Visit g2, but not before g1.", "(!g2 U g1) & F g2"),
+        ("do not enter the hall before you have visited the garden", "(!hall U garden) & F hall"),
+        ("Never stop visiting the kitchen.", "G F kitchen"),
+        ("do not stop visiting g3", "G F g3"),
+        (
+            "do not visit the garden more than twice",
+            "!F(garden & F(!garden & F(garden & F(!garden & F garden))))",
+        ),
+    ],
+    "until and as long as": [
+        ("avoid the hall until you reach the office", "!hall U office"),
+        ("Until you reach the office, avoid the hall.", "!hall U office"),
+        ("stay out of g1 as long as you have not visited g2", "!g1 U g2"),
+        ("remain in the lobby until you get to g3", "lobby U g3"),
+        ("do not leave the garden until the kitchen is reached", "garden U kitchen"),
+        ("don't go into the hall until you have been to the office", "(!hall U office) & F hall"),
+        ("avoid g1 until you reach g2, then go to g3", "(!g1 U g2) & F(g2 & F g3)"),
+    ],
+    "once, after and future avoidance": [
+        ("Once the kitchen is visited, the office must be avoided forever.", "G(kitchen -> G !office)"),
+        ("once you have been to g1, never go to g2", "G(g1 -> G !g2)"),
+        ("never enter the lobby after you have visited the hall", "G(hall -> G !lobby)"),
+        ("After visiting the garden, go to the office.", "F(garden & F office)"),
+        ("go to g3 after g1", "F(g1 & F g3)"),
+        ("go to the office after visiting g1 and then g2", "F(g1 & F(g2 & F office))"),
+    ],
+    "responses and quantified events": [
+        ("whenever you visit the kitchen, go to the office", "G(kitchen -> F office)"),
+        ("go to g2 every time you reach g1", "G(g1 -> F g2)"),
+        ("Every visit to the hall must be followed by a visit to the garden.", "G(hall -> F garden)"),
+        ("each visit to g1 must be immediately followed by a visit to g2", "G(g1 -> X g2)"),
+        ("after each visit to the lobby, go to g3", "G(lobby -> F g3)"),
+        ("whenever you reach g1, go to g2 immediately", "G(g1 -> X g2)"),
+        ("visit g2 right after g1, and only then", "G((g1 -> X g2) & (X g2 -> g1))"),
+    ],
+    "staying and patrolling": [
+        ("stay in the garden", "G garden"),
+        ("go to the office and stay there", "F G office"),
+        ("reach g3 and never leave it", "F G g3"),
+        ("eventually stay in the lobby forever", "F G lobby"),
+        ("go to g1 while staying in the hall", "F g1 & G hall"),
+        ("keep visiting g1 and g2", "G F g1 & G F g2"),
+        ("patrol the garden", "G F garden"),
+        ("visit the lobby infinitely often", "G F lobby"),
+    ],
+    "counting": [
+        ("visit g1 at most twice", "!F(g1 & F(!g1 & F(g1 & F(!g1 & F g1))))"),
+        (
+            "go to the kitchen no more than twice",
+            "!F(kitchen & F(!kitchen & F(kitchen & F(!kitchen & F kitchen))))",
+        ),
+        ("visit the hall at least 3 times", "F(hall & F(!hall & F(hall & F(!hall & F hall))))"),
+        ("visit the hall three or more times", "F(hall & F(!hall & F(hall & F(!hall & F hall))))"),
+        ("go to g2 two or fewer times", "!F(g2 & F(!g2 & F(g2 & F(!g2 & F g2))))"),
+        ("visit g1 equal or less than twice", "!F(g1 & F(!g1 & F(g1 & F(!g1 & F g1))))"),
+        (
+            "visit the garden exactly twice",
+            "F(garden & F(!garden & F garden)) & !F(garden & F(!garden & F(garden & F(!garden & F garden))))",
+        ),
+        ("visit the office only once", "F office & !F(office & F(!office & F office))"),
+        ("go to the lobby twice", "F(lobby & F(!lobby & F lobby))"),
+        ("visit g1 more than once", "F(g1 & F(!g1 & F g1))"),
+        ("go to g1 at least once and g2 at most once", "F g1 & !F(g2 & F(!g2 & F g2))"),
+    ],
+    "strictly ordered": [
+        ("visit g1 and g2 in this order, each only once", "(!g2 U g1) & F g2 & (!g1 U (g1 U (!g1 U g2)))"),
+    ],
+    "conditions, permissions, unless": [
+        ("If you are in the lobby, do not leave.", "G(lobby -> G lobby)"),
+        ("if you visit the hall, go to the office", "G(hall -> F office)"),
+        ("if you enter g1, never go to g2", "G(g1 -> G !g2)"),
+        ("Go to g2. Then you may go to g1.", "F g2"),
+        ("go to the office; you can visit the garden", "F office"),
+        ("visit g3, and you are allowed to go to the hall", "F g3"),
+        ("do not go to the office unless you have visited the kitchen", "!office W kitchen"),
+    ],
+    "coming back": [
+        ("go to the office and then come back", "F(office & F dock)"),
+        ("Visit g1, then return.", "F(g1 & F dock)"),
+    ],
+}
+
+ALL = [(c, t, f) for c, lst in CASES.items() for t, f in lst]
+
+
+@pytest.mark.parametrize(("construction", "text", "expected"), ALL)
+def test_constructions(construction: str, text: str, expected: str) -> None:
+    tr = translate(text, REGIONS, embeddings=False)
+    assert "read by the grammar" in tr.notes, f"{construction}: {text!r} fell back to {tr.notes}"
+    assert equivalent(tr.formula, parse(expected)), (
+        f"{construction}: {text!r} gave {tr.ltl}, expected {expected}"
+    )
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "go to g1 and g2 or g3",  # (g1 and g2) or g3? g1 and (g2 or g3)?
+        "avoid the hall when going to the office",  # while going there, or after?
+        "go to g1 and g2 twice",  # both twice, or g2 twice?
+    ],
+)
+def test_ambiguous_commands_are_refused_with_readings(text: str) -> None:
+    with pytest.raises(AmbiguousTaskError) as ei:
+        translate(text, REGIONS, embeddings=False)
+    assert isinstance(ei.value, ValueError)
+    cands = ei.value.candidates
+    if cands:
+        assert len(cands) >= 2
+        formulas = [parse(f) for f, _ in cands]
+        assert not equivalent(formulas[0], formulas[1])
+        assert all(isinstance(e, str) and e for _, e in cands)
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "go to the office and juggle near the hall",  # "juggle": no reading
+        "visit g1 then frobnicate g2",
+    ],
+)
+def test_leftover_words_are_reported(text: str) -> None:
+    with pytest.raises(AmbiguousTaskError) as ei:
+        translate(text, REGIONS, embeddings=False)
+    assert ei.value.unused
+    assert any(w in str(ei.value) for w in ei.value.unused)
+
+
+def test_zero_counts_and_missing_start_are_refused() -> None:
+    with pytest.raises(TranslationError):
+        translate("visit g1 zero times", REGIONS, embeddings=False)
+    with pytest.raises(TranslationError):
+        translate("go to g1 and then come back", ["g1", "g2"], embeddings=False)
+    with pytest.raises(TranslationError):
+        translate("you may go to g1", REGIONS, embeddings=False)
+
+
+def test_no_fallback_refuses_what_the_grammar_cannot_read() -> None:
+    text = "go to g1 and g2 or g3"
+    with pytest.raises(AmbiguousTaskError):
+        translate(text, REGIONS, embeddings=False, fallback="never")
+    with pytest.raises(ValueError):
+        translate("go to g1", REGIONS, embeddings=False, fallback="sometimes")
+
+
+# -- the lexicon -----------------------------------------------------------------------
+def test_lexicon_format_and_longest_match() -> None:
+    lex = parse_lexicon("GO = ~go | ~make your way\nGO BACK = ~come back\nDROP = the | please\n")
+    assert lex.phrases[("went",)] == ("GO",)
+    assert lex.phrases[("making", "your", "way")] == ("GO",)
+    assert lex.phrases[("came", "back")] == ("GO", "BACK")
+    assert lex.phrases[("the",)] == ()
+    with pytest.raises(ValueError):
+        parse_lexicon("GO go")
+    idx = region_index(REGIONS)
+    toks = tokenize("please stay away from the hall, then go back to g1 twice")
+    kinds = [t.kind for t in terminals(toks, idx.find_mentions(toks))]
+    assert kinds == ["AVOID", "REG", "COMMA", "THEN", "GO", "BACK", "TO", "REG", "NUM", "TIMES"]
+
+
+def test_every_lexicon_terminal_is_a_grammar_terminal() -> None:
+    declared = set()
+    for line in GRAMMAR.splitlines():
+        if line.startswith("%declare"):
+            declared.update(line.split()[1:])
+    used = {t for terms in lexicon().phrases.values() for t in terms}
+    # THERE (an anaphor) and NUMn become REG and NUM before parsing
+    assert {t for t in used if not t.startswith("NUM")} - {"THERE"} <= declared
+
+
+# -- the derivation cache (fast) against parsing every time (slow oracle) --------------
+@pytest.mark.parametrize("text", [t for _, t, _ in ALL[::3]] + ["go to g1 and g2 or g3"])
+def test_cached_derivations_match_a_fresh_parse(text: str) -> None:
+    from lark.exceptions import LarkError
+
+    idx = region_index(REGIONS)
+    toks = tokenize(text)
+    terms = terminals(toks, idx.find_mentions(toks))
+    terms = [t for k, t in enumerate(terms) if not (k == 0 and t.kind in ("COMMA", "PERIOD"))]
+    cached = _derivations(tuple(t.kind for t in terms))
+    try:
+        fresh = list(_expand_tree(_parser().parse(terms), MAX_DERIVATIONS))
+    except LarkError:
+        fresh = None
+    if fresh is None:
+        assert cached is None
+    else:
+        assert cached is not None and [d.pretty() for d in cached] == [d.pretty() for d in fresh]
+    res = parse_task(toks, idx)
+    assert res.parsed == (fresh is not None)
