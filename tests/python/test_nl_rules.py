@@ -72,7 +72,7 @@ PATTERN_CASES = [
     ("go to the office, never entering the kitchen", "F office & G !kitchen"),
     ("avoid g1 until you reach g2", "!g1 U g2"),
     ("stay out of the kitchen until you have visited the office", "!kitchen U office"),
-    ("go to g2. if you reached g2 you may go to g1", "!g1 U g2"),
+    ("go to g2. if you reached g2 you may go to g1", "F g2"),
     ("don't go into the hall till you get to landmark 1", "(!hall U landmark_1) & F hall"),
     ("stay on the first floor and go to landmark 1", "F landmark_1 & G first_floor"),
     ("remain in the blue room while you go to landmark 2", "F landmark_2 & G blue_room"),
@@ -367,3 +367,30 @@ def test_only_documented_errors() -> None:
             translate(text, regions, embeddings=False)
         except (TranslationError, AmbiguousReferenceError, UnknownReferenceError):
             pass
+
+
+# -- readings that belonged to one corpus's annotations, not to English --------------------
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        # a permission requires and forbids nothing ...
+        ("Go to g2. Then you may go to g1.", "F g2"),
+        ("go to the office. if you reached the office you can go to the hall", "F office"),
+        # ... but ends a prohibition
+        ("avoid the hall until you reach the office; after that you may enter the hall", "!hall U office"),
+    ],
+)
+def test_permissions_neither_require_nor_forbid(text: str, expected: str) -> None:
+    assert equivalent(translate(text, REGIONS, embeddings=False).formula, parse(expected))
+
+
+@pytest.mark.parametrize("text", ["visit all but the kitchen", "go to g1 and them g2"])
+def test_corpus_habits_are_refused(text: str) -> None:
+    with pytest.raises(TranslationError):
+        translate(text, REGIONS, embeddings=False)
+
+
+def test_floors_are_places_on_the_way() -> None:
+    # "only through the first floor" is a waypoint like any other place, not a container
+    tr = translate("go to landmark 1 only through the first floor", REGIONS, embeddings=False)
+    assert equivalent(tr.formula, parse("F(first_floor & F landmark_1)"))

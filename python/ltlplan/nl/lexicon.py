@@ -537,7 +537,6 @@ CATEGORY_PHRASES: dict[str, list[str]] = {
         "and after that",
         "and next",
         "after which",
-        "them",
         "when done",
         "when you are done",
         "once done",
@@ -1426,12 +1425,6 @@ HEAD_SYNONYMS: dict[str, tuple[str, ...]] = {
     "hallway": ("hallway", "corridor", "hall", "passage", "passageway", "one"),
     "building": ("building", "buildings", "house", "block", "one"),
 }
-
-#: Head nouns of regions that contain others: one moves *on* a floor rather than passing it,
-#: so "reach B only through the first floor" keeps the robot on that floor.
-CONTAINER_HEADS: frozenset[str] = frozenset(
-    {"floor", "level", "storey", "story", "building", "wing", "deck", "campus"}
-)
 
 #: Head nouns whose bare definite use ("the landmark") must refer to a particular region:
 #: with several such regions and no earlier mention, the translator reports ambiguity.

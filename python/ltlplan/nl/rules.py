@@ -36,7 +36,6 @@ from .grounding import (
 from .lexicon import (
     ADJECTIVES,
     CATEGORY_PHRASES,
-    CONTAINER_HEADS,
     COUNT_CATEGORIES,
     FILLERS,
     GENERIC_NOUNS,
@@ -327,8 +326,6 @@ def _postprocess(toks: list[Tok], raw: Sequence[str]) -> list[Tok]:
     out: list[Tok] = []
     for k, t in enumerate(toks):
         nxt = toks[k + 1] if k + 1 < len(toks) else None
-        if t.cat == "THEN" and t.text == "them" and (nxt is None or not (nxt.cat in _VERB_CATS or nxt.verb)):
-            t = Tok("REF", "them", pos=t.pos)
         if (
             t.cat == "TO"
             and t.text == "to"
@@ -712,7 +709,8 @@ class _ClauseParser:
             elif c == "EXCEPT":
                 pending_neg = True
             elif c == "ALLBUT":
-                pending_allbut = True
+                # "all but A" names no set of places the map defines: refuse, do not guess
+                raise TranslationError(f"'{t.text}' is not read as a task; name the places to visit")
             elif c == "EITHER":
                 pending_conj = "or" if arg is not None else None
                 force_or = True
@@ -872,12 +870,8 @@ def _arg_entries(cl: Clause, args: list[Arg]) -> tuple[list[Entry], list[Formula
     return entries, avoid
 
 
-def clause_semantics(cl: Clause, containers: frozenset[str] = frozenset()) -> Sem:
-    """Read one clause as a task pattern (see the module docstring).
-
-    ``containers`` are the regions that contain others (floors, buildings): "only
-    through the first floor" keeps the robot on it instead of passing it.
-    """
+def clause_semantics(cl: Clause) -> Sem:
+    """Read one clause as a task pattern (see the module docstring)."""
     verbs = cl.verbs
     negated = cl.neg or cl.never or cl.without
     markers = cl.markers
@@ -950,12 +944,6 @@ def clause_semantics(cl: Clause, containers: frozenset[str] = frozenset()) -> Se
         and ("GO" in verbs or "VISIT" in verbs or cl.args[0].prep == "FROM")
     ):
         stay_args = [a for a in cl.args if a.prep in ("LOC", "FROM")]
-    elif "ONLY" in markers and containers:
-        stay_args = [
-            a
-            for a in cl.args
-            if a.prep == "THRU" and a.items and all(set(it.regions) <= containers for it in a.items)
-        ]
     elif "ALWAYS" in markers and not verbs and not cl.thru_verb and all(a.prep == "LOC" for a in cl.args):
         stay_args = list(cl.args)
     visit_args = [a for a in cl.args if a not in stay_args]
@@ -998,8 +986,7 @@ def clause_semantics(cl: Clause, containers: frozenset[str] = frozenset()) -> Se
 class _Composer:
     """Combines clause meanings into one formula (state across sentences)."""
 
-    def __init__(self, containers: frozenset[str] = frozenset()) -> None:
-        self.containers = containers
+    def __init__(self) -> None:
         self.timeline: list[Entry] = []
         self.constraints: list[Formula] = []
         self.avoid: list[Formula] = []  # global avoidance, may be rescoped by permissions
@@ -1025,7 +1012,7 @@ class _Composer:
 
     # -- sentences -----------------------------------------------------------------------
     def add_sentence(self, clauses: list[Clause]) -> None:
-        sems = [clause_semantics(c, self.containers) for c in clauses]
+        sems = [clause_semantics(c) for c in clauses]
         avoid_before = list(self.avoid)
         n = len(clauses)
         # OR-groups of alternatives
@@ -1361,8 +1348,10 @@ class _Composer:
     # -- result ----------------------------------------------------------------------------
     def formula(self) -> Formula:
         for a, cond in self.permissions:
-            self._drop(self.avoid, a)
-            self.constraints.append(Until(Not(a), cond))
+            # a permission requires and forbids nothing; after a prohibition it ends it
+            if a in self.avoid:
+                self._drop(self.avoid, a)
+                self.constraints.append(Until(Not(a), cond))
         stages: list[list[Formula]] = []
         immediate: list[bool] = []
         stay_last = False
@@ -1476,8 +1465,7 @@ def translate_rules(
         return None
 
     parser = _ClauseParser(resolve_ref, resolve_phrase or default_resolver)
-    containers = frozenset(r for h in CONTAINER_HEADS for r in index.heads.get(h, ()))
-    composer = _Composer(containers)
+    composer = _Composer()
     all_clauses: list[list[Clause]] = []
     for sent in split_sentences(toks):
         clauses = parser.parse(sent)
