@@ -142,7 +142,7 @@ def test_tokenize() -> None:
         "?",
     ]
     assert tokenize("do n't") == ["do", "not"]
-    assert tokenize("you've reached onest floor") == ["you", "have", "reached", "first", "floor"]
+    assert tokenize("you've reached 1st floor") == ["you", "have", "reached", "first", "floor"]
     assert tokenize("g1->g2 & g3") == ["g1", "then", "g2", "and", "g3"]
     assert tokenize("room12") == ["room", "12"]
     assert tokenize("go to to the the kitchen") == ["go", "to", "the", "kitchen"]

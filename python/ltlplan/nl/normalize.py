@@ -1,7 +1,22 @@
-"""Text normalisation for the offline translator: casing, contractions, tokens, typos.
+"""Text normalisation for the offline translator: casing, accents, contractions, tokens, typos.
+
+Normalisation never changes what a command means:
+
+* accented letters are folded, not deleted (NFKD, then combining marks dropped:
+  "café" -> "cafe", "Crêperie" -> "creperie"; "ß" -> "ss", "ø" -> "o");
+* contractions are expanded ("don't" -> "do not"); a word that is English as written is
+  never read as a contraction ("were" stays "were");
+* spelling is corrected only for words that are not English words (the word list of
+  the ``pyspellchecker`` package, :func:`english_words`), and never out of or into a
+  polarity-bearing word (:data:`POLARITY_WORDS`: "not", "except", "avoid", "until",
+  "unless", "without", "including", ...), except for a typo that is the polarity word
+  with two adjacent letters swapped or one letter doubled ("aviod", "untill"), which has
+  no other reading.
 
 >>> tokenize("Don't go thru the Blue-Room, then visit g1!")
 ['do', 'not', 'go', 'thru', 'the', 'blue', 'room', ',', 'then', 'visit', 'g1', '!']
+>>> tokenize("Visit the café")
+['visit', 'the', 'cafe']
 """
 
 from __future__ import annotations
@@ -13,7 +28,17 @@ from functools import lru_cache
 
 from .lexicon import NUMBER_WORDS, ORDINAL_WORDS
 
-__all__ = ["SpellCorrector", "damerau_levenshtein", "normalize_text", "tokenize"]
+__all__ = [
+    "POLARITY_WORDS",
+    "CombinedSpeller",
+    "SpellCorrector",
+    "damerau_levenshtein",
+    "english_words",
+    "fold_accents",
+    "is_english_word",
+    "normalize_text",
+    "tokenize",
+]
 
 _NUMBER_BY_VALUE = {v: k for k, v in NUMBER_WORDS.items()}
 _ORDINAL_BY_VALUE = {v: k for k, v in ORDINAL_WORDS.items()}
@@ -33,7 +58,8 @@ _CONTRACTIONS: list[tuple[re.Pattern[str], str]] = [
     (re.compile(r"\s+n'?t\b"), " not"),
     (re.compile(r"\b(you|we|they|i)'?ve\b"), r"\1 have"),
     (re.compile(r"'ve\b"), " have"),
-    (re.compile(r"\b(you|we|they)'?re\b"), r"\1 are"),
+    (re.compile(r"\b(you|they)'?re\b"), r"\1 are"),
+    (re.compile(r"\bwe're\b"), "we are"),  # "were" is a word
     (re.compile(r"'re\b"), " are"),
     (re.compile(r"'ll\b"), " will"),
     (re.compile(r"\bi'?m\b"), "i am"),
@@ -59,9 +85,11 @@ _SYMBOLS: list[tuple[re.Pattern[str], str]] = [
 _TOKEN = re.compile(r"\d+(?:st|nd|rd|th)\b|[a-z]+\d+[a-z]*|\d+|[a-z]+|[.,;:!?]|--")
 _SPLIT_ALNUM = re.compile(r"([a-z]{3,})(\d+)\Z")
 _NUMERIC_ORDINAL = re.compile(r"(\d+)(?:st|nd|rd|th)\Z")
-# "1st" spelled out digit by digit ("onest", "twond", "threerd"): a common artefact of
-# replacing digits with number words in crowd-sourced data.
-_WORD_ORDINAL = re.compile(r"(" + "|".join(sorted(NUMBER_WORDS, key=len, reverse=True)) + r")(st|nd|rd|th)\Z")
+
+# Letters that NFKD does not decompose into a base letter and a combining mark.
+_FOLD_EXTRA = str.maketrans(
+    {"ø": "o", "æ": "ae", "œ": "oe", "ł": "l", "đ": "d", "ð": "d", "þ": "th", "ı": "i", "ħ": "h", "ŧ": "t"}
+)
 
 _NO_APOSTROPHE = {
     "dont": "do not",
@@ -107,42 +135,20 @@ _NO_APOSTROPHE = {
     "b4": "before",
 }
 
-_MOTION_BEFORE_THROUGH = frozenset(
-    [
-        "go",
-        "goes",
-        "going",
-        "went",
-        "move",
-        "moves",
-        "moving",
-        "moved",
-        "pass",
-        "passes",
-        "passing",
-        "passed",
-        "drive",
-        "driving",
-        "walk",
-        "walking",
-        "travel",
-        "traveling",
-        "travelling",
-        "navigate",
-        "navigating",
-        "get",
-        "getting",
-        "run",
-        "running",
-        "fly",
-        "flying",
-        "head",
-        "heading",
-        "proceed",
-        "proceeding",
-        "only",
-        "way",
-    ]
+#: Words whose presence, absence or replacement changes the polarity or scope of a task.
+#: The speller never changes one of them, and changes a misspelling into one only when the
+#: misspelling is the word with two adjacent letters swapped or one letter doubled.
+POLARITY_WORDS: frozenset[str] = frozenset(
+    """
+    not no nor never neither none nothing nowhere nobody without except excepting exception
+    excluding exclude excludes excluded include includes included including inclusive but
+    avoid avoids avoided avoiding avoidance forbid forbids forbidden forbidding prohibit
+    prohibits prohibited prohibiting disallow disallowed ban banned allow allows allowed
+    allowing permit permits permitted may must cannot can unless until till before after
+    once whenever while only always ever forever ever again first last leave leaves leaving
+    left stay stays staying remain remains remaining stop stops stopping keep keeps keeping
+    away outside inside off limits instead other else otherwise either
+    """.split()  # noqa: SIM905
 )
 
 
@@ -162,13 +168,82 @@ def normalize_text(text: str) -> str:
     return " ".join(tokenize(text))
 
 
+def fold_accents(text: str) -> str:
+    """Case-folded text with accents folded to their base letters, never deleted.
+
+    >>> fold_accents("Café Señora Straße Ørsted")
+    'cafe senora strasse orsted'
+    """
+    s = unicodedata.normalize("NFKD", text.casefold())
+    s = "".join(c for c in s if not unicodedata.combining(c))
+    return unicodedata.normalize("NFKC", s.translate(_FOLD_EXTRA))
+
+
+@lru_cache(maxsize=1)
+def english_words() -> frozenset[str]:
+    """The English word list (``pyspellchecker``'s dictionary, about 160,000 words).
+
+    Loaded on first use (about 0.3 s). Without the package the list is empty, and then
+    :class:`SpellCorrector` corrects nothing (a word it cannot check is left alone).
+    """
+    try:
+        from spellchecker import SpellChecker
+    except ImportError:
+        import warnings
+
+        warnings.warn(
+            "pyspellchecker is not installed: spelling correction is off (pip install pyspellchecker)",
+            RuntimeWarning,
+            stacklevel=2,
+        )
+        return frozenset()
+    return frozenset(SpellChecker(language="en").word_frequency.dictionary)
+
+
+def is_english_word(word: str) -> bool:
+    """Whether ``word`` (lower case) is in :func:`english_words`."""
+    return word in english_words()
+
+
+def _leave_alone(word: str) -> bool:
+    # a polarity word, an English word, or no word list to tell (then nothing is corrected)
+    words = english_words()
+    return word in POLARITY_WORDS or not words or word in words
+
+
+def _safe_polarity_edit(word: str, target: str) -> bool:
+    """``word`` is ``target`` with two adjacent letters swapped, or one letter doubled."""
+    if len(word) == len(target):
+        diff = [i for i in range(len(word)) if word[i] != target[i]]
+        return (
+            len(diff) == 2
+            and diff[1] == diff[0] + 1
+            and word[diff[0]] == target[diff[1]]
+            and word[diff[1]] == target[diff[0]]
+        )
+    if len(word) == len(target) + 1:
+        for i in range(1, len(word)):
+            if word[i] == word[i - 1] and word[:i] + word[i + 1 :] == target:
+                return True
+    return False
+
+
+def _correction_allowed(word: str, target: str) -> bool:
+    if word in POLARITY_WORDS:
+        return False
+    if target in POLARITY_WORDS:
+        return _safe_polarity_edit(word, target)
+    return True
+
+
 def tokenize(text: str) -> list[str]:
     """Split a command into normalised tokens.
 
-    Lower-cases, expands contractions (``don't`` -> ``do not``, ``do n't`` -> ``do not``,
-    ``you've`` -> ``you have``), spells ``&`` and ``->``, splits names such as
-    ``landmark3`` into ``landmark 3`` (short ones such as ``g1`` stay whole), turns
-    ordinals into words (``1st``, ``onest`` -> ``first``), and keeps punctuation as tokens.
+    Folds case and accents (``Café`` -> ``cafe``), expands contractions (``don't`` ->
+    ``do not``, ``do n't`` -> ``do not``, ``you've`` -> ``you have``), spells ``&`` and
+    ``->``, splits names such as ``landmark3`` into ``landmark 3`` (short ones such as
+    ``g1`` stay whole), turns ordinals into words (``1st`` -> ``first``), drops a repeated
+    function word ("go to to") and keeps punctuation as tokens.
     """
     if not isinstance(text, str):
         raise TypeError(f"expected a string, got {type(text).__name__}")
@@ -177,7 +252,7 @@ def tokenize(text: str) -> list[str]:
 
 @lru_cache(maxsize=4096)
 def _tokenize_cached(text: str) -> tuple[str, ...]:
-    s = unicodedata.normalize("NFKC", text).lower()
+    s = fold_accents(text).lower()
     s = s.replace("\u2019", "'").replace("\u2018", "'").replace("`", "'").replace("\u00b4", "'")
     for pat, rep in _CONTRACTIONS:
         s = pat.sub(rep, s)
@@ -190,10 +265,6 @@ def _tokenize_cached(text: str) -> tuple[str, ...]:
             val = int(m.group(1))
             out.append(_ORDINAL_BY_VALUE.get(val, m.group(1)))
             continue
-        m = _WORD_ORDINAL.match(tok)
-        if m and tok not in ORDINAL_WORDS:
-            out.append(_ORDINAL_BY_VALUE.get(NUMBER_WORDS[m.group(1)], tok))
-            continue
         m = _SPLIT_ALNUM.match(tok)
         if m:
             out.extend((m.group(1), m.group(2)))
@@ -203,10 +274,6 @@ def _tokenize_cached(text: str) -> tuple[str, ...]:
             out.extend(exp.split())
             continue
         out.append(tok)
-    # "though" after a motion verb is a misspelt "through"
-    for i in range(1, len(out)):
-        if out[i] == "though" and out[i - 1] in _MOTION_BEFORE_THROUGH:
-            out[i] = "through"
     # stuttered function words ("go to to", "or or")
     dedup: list[str] = []
     for tok in out:
@@ -270,7 +337,9 @@ class SpellCorrector:
     Notes
     -----
     Words of 4-6 letters are corrected at edit distance 1, longer words at distance 2;
-    words of 3 letters or fewer, numbers and known words are left alone.
+    words of 3 letters or fewer, numbers, known words and English words
+    (:func:`english_words`) are left alone, and polarity-bearing words are neither
+    corrected nor corrected into, except as :data:`POLARITY_WORDS` says.
     """
 
     def __init__(
@@ -288,30 +357,50 @@ class SpellCorrector:
                 self._index.setdefault(d, set()).add(w)
         self._cache: dict[str, str | None] = {}
 
-    def best(self, word: str) -> tuple[int, int, int, str] | None:
-        """``(distance, priority, length difference, candidate)`` of the best correction."""
-        if not word.isalpha() or len(word) < 4:
-            return None
+    def _candidates(self, word: str) -> list[tuple[int, str]]:
         max_d = 2 if len(word) >= 7 else 1
         cands: set[str] = set()
         for d in _deletes(word, max_d):
             cands |= self._index.get(d, set())
-        best: tuple[int, int, int, str] | None = None
+        out = []
         for c in cands:
             dist = damerau_levenshtein(word, c)
-            if dist > max_d or (dist == 2 and len(c) < 6):
-                continue
+            if dist <= max_d and not (dist == 2 and len(c) < 6):
+                out.append((dist, c))
+        return out
+
+    def blocked(self, word: str) -> bool:
+        """Whether ``word`` is a misspelling of a polarity word that may not be corrected
+        into it ("nver" for "never"): then it is corrected into nothing else either."""
+        if not word.isalpha() or len(word) < 4:
+            return False
+        return any(
+            c in POLARITY_WORDS and not _correction_allowed(word, c) for _d, c in self._candidates(word)
+        )
+
+    def best(self, word: str) -> tuple[int, int, int, str] | None:
+        """``(distance, priority, length difference, candidate)`` of the best correction."""
+        if not word.isalpha() or len(word) < 4 or word in POLARITY_WORDS:
+            return None
+        best: tuple[int, int, int, str] | None = None
+        for dist, c in self._candidates(word):
+            if c in POLARITY_WORDS and not _correction_allowed(word, c):
+                return None  # a polarity word it may not become: it becomes nothing else
             key = (dist, self.priority.get(c, 9), abs(len(c) - len(word)), c)
             if best is None or key < best:
                 best = key
         return best
 
     def correct(self, word: str) -> str | None:
-        """The correction of ``word``, or ``None`` when it is known or too far from every word."""
+        """The correction of ``word``, or ``None`` when it is known, an English word, a
+        polarity word or too far from every word."""
         if word in self.known or not word.isalpha() or len(word) < 4:
             return None
         if word in self._cache:
             return self._cache[word]
+        if _leave_alone(word):
+            self._cache[word] = None
+            return None
         b = self.best(word)
         res = b[3] if b else None
         self._cache[word] = res
@@ -342,11 +431,19 @@ class CombinedSpeller:
         self._cache: dict[str, str | None] = {}
 
     def correct(self, word: str) -> str | None:
+        """As :meth:`SpellCorrector.correct`, over all the parts (nearest wins, then the
+        earlier part)."""
         if word in self.known or not word.isalpha() or len(word) < 4:
             return None
         if word in self._cache:
             return self._cache[word]
+        if _leave_alone(word):
+            self._cache[word] = None
+            return None
         best: tuple[tuple[int, int, int, int, str], str] | None = None
+        if any(p.blocked(word) for p in self.parts):
+            self._cache[word] = None
+            return None
         for k, p in enumerate(self.parts):
             b = p.best(word)
             if b is not None:
