@@ -3,12 +3,22 @@
 Usage::
 
     PYTHONPATH=python python benchmarks/nl_bench.py [--n 2000] [--repeat 3] [--dev FILE.jsonl]
+        [--challenge [FILE.jsonl]] [--embeddings] [--fuzz N]
 
 Translates synthetic commands (:func:`ltlplan.nl.synth.generate_pairs`, every pattern)
 over one fixed map, after one warm-up pass (the region index is built once per map, as
 in use), and reports the median, p95 and mean time per command; with ``--dev`` also
 the per-command latency over a JSONL file (whose lines each carry their own regions, so
 the index cache is exercised as well).  The acceptance target is a median under 10 ms.
+
+``--challenge`` times every command of the challenge set (default
+``tests/data/nl_challenge/challenge.jsonl``, each line with its own regions or map): a
+first pass (region indices built, word list loaded) and a second, warm pass, refusals
+included; with ``--embeddings`` the same with the sentence-embedding model, whose loading
+is timed apart (target: median under 30 ms once loaded).  ``--fuzz N`` runs the fuzz
+strategies of ``tests/python/test_nl_challenge_fuzz.py`` on N inputs each (phrase
+sequences, mutated challenge sentences, arbitrary text) and reports any input that raised
+an undocumented error.
 """
 
 from __future__ import annotations
@@ -24,7 +34,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "python"))
 
 from ltlplan.nl import translate
-from ltlplan.nl.evaluate import load_jsonl
+from ltlplan.nl.evaluate import classify_error, line_regions, load_jsonl
 from ltlplan.nl.synth import DEFAULT_REGIONS, generate_pairs
 
 
@@ -64,27 +74,123 @@ def bench_file(path: str) -> dict[str, float]:
     return _stats(times)
 
 
+def bench_challenge(path: str, embeddings: bool) -> dict[str, dict[str, float]]:
+    """Per-command latency on a challenge file: first pass, then a warm pass."""
+    rows = load_jsonl(path)
+    base = Path(path).resolve().parent
+    regions = [line_regions(r, base) for r in rows]
+    out: dict[str, dict[str, float]] = {}
+    emb: object = False
+    if embeddings:
+        from ltlplan.nl.embeddings import default_grounder
+
+        t0 = time.perf_counter()
+        emb = default_grounder(required=True)
+        emb._encode(["warm up"])  # the first encode initialises the model's kernels
+        out["model_load"] = {"n": 1, "median_ms": (time.perf_counter() - t0) * 1e3}
+    outcomes: dict[str, int] = {}
+    for label in ("first_pass", "warm_pass"):
+        times = []
+        for r, regs in zip(rows, regions, strict=True):
+            t0 = time.perf_counter()
+            try:
+                translate(r["text"], regs, embeddings=emb)
+                kind = "answered"
+            except Exception as e:  # timed like any other outcome
+                kind = classify_error(e)[0]
+            times.append(time.perf_counter() - t0)
+            if label == "warm_pass":
+                outcomes[kind] = outcomes.get(kind, 0) + 1
+        out[label] = _stats(times)
+    out["warm_pass"].update({f"n_{k}": v for k, v in sorted(outcomes.items())})
+    return out
+
+
+def run_fuzz(n: int) -> dict[str, float]:
+    """The fuzz strategies of the tests, ``n`` inputs each; failures are listed."""
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
+    import test_nl_challenge_fuzz as fz
+    from hypothesis import HealthCheck, given, settings
+    from hypothesis import strategies as st
+
+    failures: list[str] = []
+    counts = {"answered": 0, "refused": 0}
+
+    def one(text: str, regions: object) -> None:
+        try:
+            counts[fz.check(text, regions)] += 1
+        except AssertionError as e:
+            failures.append(str(e))
+
+    cfg = settings(max_examples=n, deadline=None, suppress_health_check=list(HealthCheck), database=None)
+    t0 = time.perf_counter()
+    for strat in (
+        fz.phrase_sequences(),
+        fz.mutated_sentences(),
+        st.tuples(st.text(max_size=60), st.sampled_from(fz.REGIONS)),
+    ):
+        cfg(given(strat)(lambda case: one(*case)))()
+    out = {
+        "inputs": sum(counts.values()) + len(failures),
+        **counts,
+        "failures": len(failures),
+        "wall_s": time.perf_counter() - t0,
+    }
+    for f in failures[:20]:
+        print("fuzz failure:", f)
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=2000, help="synthetic commands (default 2000)")
     ap.add_argument("--repeat", type=int, default=3, help="timed passes over them (default 3)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--dev", help="also time every line of this JSONL file (cold index per region set)")
+    ap.add_argument(
+        "--challenge",
+        nargs="?",
+        const=str(
+            Path(__file__).resolve().parents[1] / "tests" / "data" / "nl_challenge" / "challenge.jsonl"
+        ),
+        help="time every command of this challenge file (default: the repository's)",
+    )
+    ap.add_argument(
+        "--embeddings", action="store_true", help="with --challenge: also with the embedding model"
+    )
+    ap.add_argument("--fuzz", type=int, metavar="N", help="run the fuzz strategies on N inputs each")
     ap.add_argument("--json", action="store_true", help="print JSON only")
     args = ap.parse_args(argv)
-    out = {"fixed_map": bench_fixed_map(args.n, args.repeat, args.seed)}
+    out: dict[str, dict[str, float]] = {"fixed_map": bench_fixed_map(args.n, args.repeat, args.seed)}
     if args.dev:
         out["file"] = bench_file(args.dev)
+    if args.challenge:
+        for k, v in bench_challenge(args.challenge, embeddings=False).items():
+            out[f"challenge_{k}"] = v
+        if args.embeddings:
+            for k, v in bench_challenge(args.challenge, embeddings=True).items():
+                out[f"challenge_emb_{k}"] = v
+    if args.fuzz:
+        out["fuzz"] = run_fuzz(args.fuzz)
     if args.json:
         print(json.dumps(out, indent=1))
         return 0
     for name, s in out.items():
+        if name == "fuzz":
+            print(f"{name:>24}: {s}")
+            continue
+        if "p95_ms" not in s:
+            print(f"{name:>24}: {s['median_ms']:.1f} ms")
+            continue
+        extra = "".join(f", {k[2:]} {v}" for k, v in s.items() if k.startswith("n_"))
         print(
-            f"{name:>10}: {s['n']} commands, median {s['median_ms']:.3f} ms, p95 {s['p95_ms']:.3f} ms, "
-            f"mean {s['mean_ms']:.3f} ms, max {s['max_ms']:.3f} ms"
+            f"{name:>24}: {s['n']} commands, median {s['median_ms']:.3f} ms, p95 {s['p95_ms']:.3f} ms, "
+            f"mean {s['mean_ms']:.3f} ms, max {s['max_ms']:.3f} ms{extra}"
         )
     ok = out["fixed_map"]["median_ms"] < 10.0
     print(f"median under 10 ms: {'yes' if ok else 'NO'}")
+    if "fuzz" in out and out["fuzz"]["failures"]:
+        return 1
     return 0 if ok else 1
 
 

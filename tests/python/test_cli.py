@@ -408,17 +408,20 @@ def test_batch(tmp_path, capsys) -> None:
 def test_nl_eval(tmp_path, capsys) -> None:
     rows = [
         {"id": "a", "text": "go to g1 then g2", "ltl": "F (g1 & F g2)", "props": ["g1", "g2"]},
-        {"id": "b", "text": "reach g2 avoiding g1", "ltl": "G !g1 & F g2", "props": ["g1", "g2"]},
-        {"id": "c", "text": "go to g1", "ltl": "F g2", "props": ["g1", "g2"]},
+        {"id": "b", "construction": "visit", "text": "go to g2", "ltl": "F g2", "props": ["g1", "g2"]},
+        {"id": "c", "construction": "visit", "text": "go to g1", "ltl": "F g2", "props": ["g1", "g2"]},
+        {"id": "d", "text": "go to the moon", "ltl": None, "expect": "refuse", "props": ["g1", "g2"]},
     ]
     data = tmp_path / "eval.jsonl"
     data.write_text("".join(json.dumps(r) + "\n" for r in rows))
     js = tmp_path / "rep.json"
     assert main(["nl-eval", str(data), "--no-embeddings", "--json", str(js)]) == 0
     captured = capsys.readouterr()
-    assert "semantic accuracy" in captured.out
+    assert "semantic accuracy" in captured.out and "wrong among answered" in captured.out
+    assert "construction" in captured.out and "polarity inversions" in captured.out
     rep = json.loads(js.read_text())
-    assert rep["total"] == 3 and rep["semantic_accuracy"] == pytest.approx(2 / 3)
+    assert rep["total"] == 4 and rep["semantic_accuracy"] == pytest.approx(3 / 4)
+    assert rep["wrong"] == 1 and rep["crashes"] == 0 and rep["per_construction"]["visit"]["n"] == 2
     assert main(["nl-eval", str(tmp_path / "missing.jsonl")]) == 2
 
 

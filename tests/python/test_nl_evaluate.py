@@ -29,9 +29,20 @@ def data_file(tmp_path):
     return p
 
 
+def _table_translator(text, regions, method="rules", **kw):
+    # answers of a translator that reads ROWS' texts as English says (a fixed table, so the
+    # scoring is tested apart from the translator's own progress)
+    from ltlplan.nl import UnknownReferenceError
+
+    table = {"go to g1 then g2": "F(g1 & F g2)", "reach g2 avoiding g1": "F g2 & G !g1", "go to g1": "F g1"}
+    if text not in table:
+        raise UnknownReferenceError("moon", [("g1", 0.2)])
+    return _Answer(table[text])
+
+
 def test_evaluate_file(data_file) -> None:
     seen = []
-    rep = evaluate_file(data_file, progress=lambda d, t: seen.append((d, t)), embeddings=False)
+    rep = evaluate_file(data_file, progress=lambda d, t: seen.append((d, t)), translator=_table_translator)
     assert seen[-1] == (4, 4)
     assert rep.total == 4
     assert rep.semantic_accuracy == pytest.approx(0.5)
@@ -39,9 +50,9 @@ def test_evaluate_file(data_file) -> None:
     assert rep.exact_match == pytest.approx(0.25)
     assert {r.id for r in rep.failures} == {"c", "d"}
     fail_d = next(r for r in rep.failures if r.id == "d")
-    assert fail_d.prediction is None and "UnknownReferenceError" in fail_d.error
+    assert fail_d.prediction is None and "UnknownReferenceError" in fail_d.error and fail_d.outcome == "refused"
     fail_c = next(r for r in rep.failures if r.id == "c")
-    assert fail_c.counterexample  # a trace telling the formulas apart
+    assert fail_c.counterexample and fail_c.outcome == "wrong"
     src = rep.per_source()
     assert src["s1"]["semantic_accuracy"] == 1.0 and src["s2"]["semantic_accuracy"] == 0.0
     assert rep.per_pattern()["sequence"]["n"] == 1
@@ -51,6 +62,15 @@ def test_evaluate_file(data_file) -> None:
     json.dumps(d)
     assert d["total"] == 4 and len(d["failures"]) == 2 and d["failures"][0]["text"]
     assert d["latency"]["median_ms"] >= 0
+
+
+def test_evaluate_file_with_the_real_translator(data_file) -> None:
+    rep = evaluate_file(data_file, embeddings=False)
+    by = {r.id: r for r in rep.records}
+    assert by["a"].outcome == "correct"  # "go to g1 then g2"
+    assert by["c"].outcome == "wrong" and by["c"].inversion is False  # the reference is wrong
+    assert by["d"].outcome == "refused" and "UnknownReferenceError" in by["d"].error
+    assert rep.count("crash") == 0
 
 
 def test_limit(data_file) -> None:

@@ -49,6 +49,7 @@ __all__ = [
     "classify_pattern",
     "evaluate",
     "evaluate_file",
+    "line_regions",
     "load_jsonl",
 ]
 
@@ -459,6 +460,12 @@ def _regions_for(row: dict[str, Any], override: Any, base_dir: Path | None, cach
     if row["ltl"] is None:
         raise ValueError("a line expected to be refused needs 'regions', 'props' or 'map'")
     return sorted(parse(row["ltl"]).propositions)
+
+
+def line_regions(row: dict[str, Any], base_dir: str | os.PathLike[str] | None = None) -> Any:
+    """The regions a line gives the translator: its ``regions``, its ``map`` (relative to
+    ``base_dir``), its ``props``, or the reference formula's propositions."""
+    return _regions_for(row, None, Path(base_dir) if base_dir is not None else None, {})
 
 
 def _score(pred: Formula, ref: Formula) -> tuple[bool, list[list[str]] | None, bool | None, str | None]:

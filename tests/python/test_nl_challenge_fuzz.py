@@ -1,0 +1,174 @@
+"""Fuzzing the English translator: phrase sequences and mutated challenge sentences.
+
+Whatever the input, ``translate`` either answers a formula over the map's regions or
+raises one of its documented errors (a ``ValueError`` subclass of ``ltlplan.nl`` that was
+not raised from another kind of exception; see ``ltlplan.nl.evaluate.classify_error``).
+The test runs a few hundred inputs; ``benchmarks/nl_bench.py --fuzz 50000`` runs the
+same strategies longer.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from ltlplan.ltl import parse
+from ltlplan.nl.evaluate import classify_error, line_regions, load_jsonl
+
+CHALLENGE = Path(__file__).resolve().parents[1] / "data" / "nl_challenge" / "challenge.jsonl"
+ROWS = load_jsonl(CHALLENGE)
+REGIONS = [line_regions(r, CHALLENGE.parent) for r in ROWS]
+SENTENCES = [r["text"] for r in ROWS]
+WORDS = sorted({w for t in SENTENCES for w in re.findall(r"[A-Za-z0-9'éêñï]+|[.,;:!?]", t)})
+EXTRA = [
+    "at",
+    "most",
+    "least",
+    "0",
+    "-1",
+    "99",
+    "zero",
+    "once",
+    "twice",
+    "times",
+    "or",
+    "more",
+    "less",
+    "fewer",
+    "first",
+    "second",
+    "third",
+    "last",
+    "then",
+    "not",
+    "never",
+    "until",
+    "unless",
+    "it",
+    "there",
+    "them",
+    "->",
+    "&",
+    "|",
+    "(",
+    ")",
+    "'",
+    '"',
+    "",
+    " ",
+    "\n",
+    "\t",
+    "é",
+    "ß",
+    "1st",
+    "g0",
+]
+TOKENS = WORDS + EXTRA
+
+
+def _names(regions) -> set[str]:
+    return {r if isinstance(r, str) else r["name"] for r in regions}
+
+
+def check(text: str, regions) -> str:
+    """Translate; return the outcome ("answered" or "refused"); raise on any other outcome."""
+    from ltlplan.nl import translate
+
+    try:
+        tr = translate(text, regions, embeddings=False)
+    except Exception as e:  # the assertion is on the kind of exception
+        kind, name = classify_error(e)
+        if kind != "refused":
+            raise AssertionError(f"{name} on {text!r}: {e}") from e
+        return "refused"
+    f = parse(tr.ltl)
+    assert f.propositions <= _names(regions), (text, tr.ltl)
+    return "answered"
+
+
+@st.composite
+def phrase_sequences(draw):
+    k = draw(st.integers(0, len(ROWS) - 1))
+    toks = draw(st.lists(st.sampled_from(TOKENS), min_size=0, max_size=18))
+    return " ".join(toks), REGIONS[k]
+
+
+def _mutate(text: str, ops: list[tuple[int, int, int]]) -> str:
+    words = text.split(" ")
+    for op, i, j in ops:
+        if not words:
+            words = [TOKENS[j % len(TOKENS)]]
+        i %= len(words)
+        if op == 0:  # delete a word
+            del words[i]
+        elif op == 1:  # duplicate a word
+            words.insert(i, words[i])
+        elif op == 2:  # swap two words
+            j %= len(words)
+            words[i], words[j] = words[j], words[i]
+        elif op == 3:  # insert a word from the set's vocabulary
+            words.insert(i, TOKENS[j % len(TOKENS)])
+        elif op == 4 and words[i]:  # a typo inside a word
+            w = words[i]
+            p = j % len(w)
+            words[i] = w[:p] + w[p + 1 :] if j % 2 else w[:p] + w[p:][::-1][:1] + w[p:]
+        elif op == 5:  # cut the sentence
+            words = words[: i + 1]
+    return " ".join(words)
+
+
+@st.composite
+def mutated_sentences(draw):
+    k = draw(st.integers(0, len(ROWS) - 1))
+    ops = draw(st.lists(st.tuples(st.integers(0, 5), st.integers(0, 40), st.integers(0, 10**6)), max_size=4))
+    return _mutate(SENTENCES[k], ops), REGIONS[k]
+
+
+FUZZ = settings(
+    max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=True
+)
+
+
+@FUZZ
+@given(phrase_sequences())
+def test_phrase_sequences_raise_only_documented_errors(case) -> None:
+    check(*case)
+
+
+@FUZZ
+@given(mutated_sentences())
+def test_mutated_sentences_raise_only_documented_errors(case) -> None:
+    check(*case)
+
+
+@FUZZ
+@given(st.text(max_size=60), st.integers(0, len(ROWS) - 1))
+def test_arbitrary_text_raises_only_documented_errors(text, k) -> None:
+    check(text, REGIONS[k])
+
+
+def test_the_checker_tells_crashes_from_refusals(monkeypatch) -> None:
+    import ltlplan.nl as nl
+    from ltlplan.nl import TranslationError
+
+    def boom(*a, **k):
+        raise KeyError("x")
+
+    monkeypatch.setattr(nl, "translate", boom)
+    try:
+        check("go to g1", ["g1"])
+    except AssertionError as e:
+        assert "KeyError" in str(e)
+    else:
+        raise AssertionError("a KeyError must fail the check")
+
+    def refuse(*a, **k):
+        raise TranslationError("no task")
+
+    monkeypatch.setattr(nl, "translate", refuse)
+    assert check("go to g1", ["g1"]) == "refused"
+    assert json.dumps(REGIONS[0])
