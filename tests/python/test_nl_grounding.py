@@ -5,7 +5,14 @@ from __future__ import annotations
 import pytest
 
 import ltlplan
-from ltlplan.nl import AmbiguousReferenceError, RegionInfo, UnknownReferenceError, coerce_regions, translate
+from ltlplan.nl import (
+    AmbiguousReferenceError,
+    AmbiguousTaskError,
+    RegionInfo,
+    UnknownReferenceError,
+    coerce_regions,
+    translate,
+)
 from ltlplan.nl.grounding import region_index
 from ltlplan.nl.logic import equivalent, parse
 from ltlplan.nl.normalize import SpellCorrector, damerau_levenshtein, tokenize
@@ -122,10 +129,13 @@ def test_unknown_phrase() -> None:
         translate("avoid the pink room", ["green_room", "blue_room"], embeddings=False)
 
 
-def test_unknown_origin_is_ignored() -> None:
-    tr = translate("go from the pink room to the green room", ["green_room", "blue_room"], embeddings=False)
-    assert tr.ltl == "F green_room"
-    assert any("pink" in n for n in tr.notes)
+def test_unknown_origin_is_reported() -> None:
+    # every word is used or reported: an origin that names no region is not dropped silently
+    with pytest.raises(AmbiguousTaskError) as ei:
+        translate("go from the pink room to the green room", ["green_room", "blue_room"], embeddings=False)
+    assert "pink" in ei.value.unused and "pink" in str(ei.value)
+    tr = translate("go from the blue room to the green room", ["green_room", "blue_room"], embeddings=False)
+    assert tr.ltl == "F(blue_room & F green_room)"
 
 
 def test_tokenize() -> None:

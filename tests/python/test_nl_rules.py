@@ -193,7 +193,7 @@ MORE_CASES = [
     ("go to g3 but before that go to g1", "F(g1 & F g3)"),
     ("Before going to the office, visit the kitchen.", "F(kitchen & F office)"),
     ("reach the office. you are not allowed to enter the kitchen until then", "!kitchen U office"),
-    ("do not enter g2 unless you have already visited g1", "!g2 U g1"),
+    ("do not enter g2 unless you have already visited g1", "(!g2 U g1) | G !g2"),
     ("go to g1 at least once and g2 at most twice", "F g1 & !F(g2 & F(!g2 & F(g2 & F(!g2 & F g2))))"),
     ("avoid us. visit g1.", "F g1 & G !us"),
     ("you must not go through us on your way to g2", "F g2 & G !us"),

@@ -119,7 +119,8 @@ def terminals(
     by_start = {m.start: m for m in mentions}
     out: list[Terminal] = []
     i, n = 0, len(tokens)
-    last_region: str | None = None
+    last_region: str | None = None  # "there", "it": the latest destination
+    fallback_region: str | None = None  # else the first place named
     while i < n:
         m = by_start.get(i)
         if m is not None:
@@ -128,7 +129,10 @@ def terminals(
                 out.append(Terminal("UNK", tuple(tokens[m.start : m.end])))
             else:
                 out.append(Terminal("REG", tuple(tokens[m.start : m.end]), region=reg, mention=m))
-                last_region = reg
+                if _goal_like(out):
+                    last_region = reg
+                elif last_region is None:
+                    fallback_region = fallback_region or reg
             i = m.end
             continue
         hit = None
@@ -143,10 +147,11 @@ def terminals(
             key, terms = hit
             for t in terms:
                 if t == "THERE":
-                    if last_region is None:
+                    ref = last_region or fallback_region
+                    if ref is None:
                         out.append(Terminal("UNK", key))
                     else:
-                        out.append(Terminal("REG", key, region=last_region))
+                        out.append(Terminal("REG", key, region=ref))
                 elif t.startswith("NUM") and t[3:].isdigit():
                     out.append(Terminal("NUM", key, value=int(t[3:])))
                 else:
@@ -160,6 +165,18 @@ def terminals(
             out.append(Terminal("UNK", (tokens[i],)))
         i += 1
     return out
+
+
+_GOAL_BEFORE = frozenset({"TO", "VISIT", "GO", "IN", "THRU", "BACK"})
+_NEGATORS = frozenset({"NOT", "NEVER", "AVOID", "WITHOUT", "FORBIDDEN", "FORBID"})
+
+
+def _goal_like(out: list[Terminal]) -> bool:
+    """Whether the region just appended is a destination (an anaphor's antecedent): the
+    object of a motion verb that no negation or avoidance governs."""
+    if len(out) < 2 or out[-2].kind not in _GOAL_BEFORE:
+        return False
+    return not any(t.kind in _NEGATORS for t in out[-5:-1])
 
 
 def _mention_region(m: Mention, previous: list[Terminal]) -> str | None:
@@ -178,13 +195,18 @@ def _mention_region(m: Mention, previous: list[Terminal]) -> str | None:
 GRAMMAR = r"""
 start: sent (PERIOD+ sent)* PERIOD*
 sent: lead? clause link*
+    | lead? bare link*
 lead: (THEN | FINALLY | AND | BUT | FIRST) COMMA?
+bare: np mods
 link: conn_and clause            -> l_and
+    | COMMA? BUT NOT np          -> l_not
     | conn_then clause           -> l_then
     | conn_then TO? np mods      -> l_ellip
+    | conn_then TO? np mods COMMA? sub -> l_ellip_sub
     | conn_and np ell_mod+       -> l_ellip_and
+    | conn_and TO np mods        -> l_ellip_to
 ell_mod: count | LAST -> m_last | FIRST -> m_first
-conn_and: COMMA | AND | BUT | COMMA AND | COMMA BUT | AND BUT
+conn_and: COMMA | AND | BUT | COMMA AND | COMMA BUT | AND BUT | COMMA? AND ALSO
 conn_then: COMMA? AND? (THEN | FINALLY) COMMA? | COMMA? BUT THEN COMMA?
 
 clause: core
@@ -192,23 +214,33 @@ clause: core
       | core COMMA? sub                         -> trailing
       | core COMMA? sub COMMA? AND? ONLYTHEN    -> only_then
 
-core: MUST? EVENTUALLY? ALWAYS? act             -> c_act
+core: MUST? premod* act                         -> c_act
     | MAY act                                   -> c_may
     | np pmod* BE pmod* pred mods               -> c_pass
+    | vverb np pmod* BE pmod* pred mods         -> c_gerund
     | EVERY vnoun np MUST? BE IMMEDIATELY? FOLLOWED vnoun? np -> c_every
 
+premod: ALWAYS | EVENTUALLY | REPEAT | IMMEDIATELY | FIRST | ONLY
 pmod: MUST | NOT | NEVER | ALWAYS | MAY
 pred: AVOID -> p_avoid
     | FORBIDDEN -> p_avoid
     | VISIT -> p_visit
+    | ALLOWED -> p_allow
 
 act: posact
+   | NEVER np mods                              -> a_never_np
+   | FORBID posact                              -> a_forbid
    | NOT posact                                 -> a_not
    | NEVER posact                               -> a_not
    | NOT EVER posact                            -> a_not
 
 posact: vverb np mods                           -> a_visit
-      | vverb np THRU np mods                   -> a_route_after
+      | vverb np TO np mods                     -> a_route
+      | vverb np TO vverb np mods               -> a_route
+      | GO FROM np TO np mods                   -> a_route
+      | KEEP PATROL np mods                     -> a_patrol
+      | BE IN np mods                           -> a_be
+      | vverb np ONLY? THRU np mods             -> a_route_after
       | vverb THRU np TO np mods                -> a_route
       | GO BACK mods                            -> a_return
       | AVOID np mods                           -> a_avoid
@@ -219,20 +251,23 @@ posact: vverb np mods                           -> a_visit
       | KEEP vverb np mods                      -> a_patrol
       | PATROL np mods                          -> a_patrol
       | STOP vverb np mods                      -> a_stop
+      | STOP PATROL np mods                     -> a_stop
 
 vverb: GO TO | GO | VISIT | GO IN | GO BACK TO | GO THRU | VISIT TO | GO TO VISIT
 vnoun: VISIT TO? | GO TO
 
 mods: mod*
 mod: count
-   | INORDER                                    -> m_inorder
-   | ANYORDER                                   -> m_anyorder
+   | COMMA? INORDER COMMA?                      -> m_inorder
+   | COMMA? ANYORDER COMMA?                     -> m_anyorder
    | FIRST                                      -> m_first
    | LAST                                       -> m_last
    | ALWAYS                                     -> m_always
    | IMMEDIATELY                                -> m_immediately
    | REPEAT                                     -> m_repeat
    | EVENTUALLY                                 -> m_eventually
+   | THEN                                       -> m_later
+   | EITHER                                     -> m_either
    | COMMA? EVERY ONLY? num                     -> m_each
 
 count: ATMOST num                               -> c_atmost
@@ -247,36 +282,43 @@ count: ATMOST num                               -> c_atmost
 num: NUM TIMES? | ONCE
 
 sub: UNTIL ev                                   -> s_until
-   | ASLONGAS NOT ev                            -> s_until
+   | ASLONGAS NOT ev                            -> s_aslong
    | BEFORE ev                                  -> s_before
    | NOT BEFORE ev                              -> s_notbefore
    | BUT NOT BEFORE ev                          -> s_notbefore
    | AFTER ev                                   -> s_after
    | AFTER ev (conn_then np)+                   -> s_after_seq
+   | ONLY AFTER ev                              -> s_only_after
+   | BUT ONLY AFTER ev                          -> s_only_after
    | ONCE ev                                    -> s_after
    | IMMEDIATELY AFTER ev                       -> s_imm_after
+   | IMMEDIATELY AFTER EVERY vnoun np           -> s_imm_whenever
    | WHENEVER ev                                -> s_whenever
    | AFTER EVERY vnoun np                       -> s_whenever
    | IF ev                                      -> s_if
    | UNLESS ev                                  -> s_unless
    | WITHOUT posact                             -> s_without
-   | WHILE posact                               -> s_while
+   | BY posact                                  -> s_by
+   | WHILE act                                  -> s_while
    | WHEN ev                                    -> s_after
    | WHEN posact                                -> s_while
 
-ev: MUST? vverb np
+ev: ev_core (FIRST | BEFORE)?
+ev_core: MUST? vverb np
   | np BE? VISIT
   | np
   | BE? IN np
   | BE np
 
 np: REG                                         -> np_one
+  | START                                       -> np_start
   | REG (COMMA REG)* COMMA? AND REG             -> np_and
   | REG (COMMA REG)+                            -> np_and
   | BOTH REG COMMA? AND REG                     -> np_and
   | BOTH REG (COMMA REG)* COMMA? AND REG        -> np_and
   | REG (COMMA REG)* COMMA? OR REG              -> np_or
   | EITHER REG (COMMA REG)* COMMA? OR REG       -> np_or
+  | EITHER REG (COMMA REG)* COMMA? AND REG      -> np_or
   | NEITHER REG NOR REG                         -> np_nor
   | REG (COMMA REG)* COMMA? AND REG COMMA? OR REG -> np_mixed
   | REG (COMMA REG)* COMMA? OR REG COMMA? AND REG -> np_mixed
@@ -285,7 +327,7 @@ np: REG                                         -> np_one
 %declare UNTIL BEFORE AFTER ONCE WHENEVER IF UNLESS ASLONGAS WHILE WITHOUT MAY MUST BE ALWAYS
 %declare REPEAT FORBIDDEN EVERY FOLLOWED IMMEDIATELY ATMOST ATLEAST EXACTLY ONLY MORETHAN
 %declare FEWERTHAN ORMORE ORFEWER TIMES AND OR EITHER NEITHER NOR BOTH COMMA PERIOD BUT INORDER
-%declare ANYORDER BACK ONLYTHEN REG NUM EVER WHEN EVENTUALLY
+%declare ANYORDER BACK ONLYTHEN REG NUM EVER WHEN EVENTUALLY ALSO ALLOWED START FROM BY FORBID CORRECTION
 """
 
 _DECLARED = frozenset(
@@ -342,6 +384,7 @@ class Act:
     via: NP | None = None  # waypoint of "go to B through A"
     via_first: bool = True
     through: bool = False  # "go through A": a place on the way
+    prohibit: bool = False  # "you are not allowed to": forbids, implies no later visit
 
 
 @dataclass
@@ -351,6 +394,9 @@ class Sub:
     act: Act | None = None
     state: bool = False  # "you are in X" (a state) rather than "you reach X" (an event)
     seq: list[Formula] | None = None  # "after visiting A and then B"
+    immediate: bool = False  # "immediately after every visit to A"
+    fronted: bool = False  # "Until A, ..." (before the main clause)
+    group: list[Formula] | None = None  # "once you have visited A and B": both, any order
 
 
 @dataclass
@@ -365,7 +411,7 @@ class Task:
     stay_here: bool = False  # "and stay (there)": stay at the latest goal
     first: bool = False
     last: bool = False
-    permits: list[Formula] = field(default_factory=list)
+    permits: list[tuple[Formula, Formula | None]] = field(default_factory=list)  # (place, from when)
     back: bool = False
     waypoint: bool = False  # "..., travelling through A": on the way to the goal before it
     anchor: Formula | None = None  # "avoid A until you reach B": B, where a "then" goes on
@@ -373,6 +419,7 @@ class Task:
 
 def _mods(mods: tuple) -> tuple[set[str], tuple[str, int] | None, int | None]:
     flags: set[str] = set()
+    mods = tuple(m for m in mods if m[0] not in ("later", "either"))  # "afterwards", "either"
     count = None
     each = None
     for m in mods:
@@ -429,8 +476,11 @@ def act_task(act: Act, ctx: _Ctx) -> Task:
         return t
     if act.kind in ("visit",) and not act.neg:
         assert np is not None
-        if np.op == "nor":
-            raise Reject("neither without negation")
+        if np.op == "nor":  # "visit neither A nor B"
+            if flags or count or each:
+                raise Reject("modified neither")
+            t.avoid.extend(np.items)
+            return t
         if "always" in flags and "repeat" not in flags:
             raise Reject("'always' with a visit: patrol or filler?")
         if "repeat" in flags:
@@ -520,32 +570,70 @@ def _single(t: Task) -> Formula:
 def attach(sub: Sub, act: Act, ctx: _Ctx) -> Task:
     """The task of an act under a subordinate clause (fronted or trailing)."""
     k = sub.kind
-    if k in ("without", "while"):
+    if k == "by":  # "enter B by going through A": the means come first
         assert sub.act is not None
         side = act_task(sub.act, ctx)
+        main = act_task(act, ctx)
+        if sub.act.kind != "visit" or sub.act.neg or side.cons or side.avoid or not main.stages:
+            raise Reject("by + non-visit")
+        main.stages = [list(s) for s in side.stages] + main.stages
+        main.immediate = [False] * len(side.stages) + main.immediate
+        return main
+    if k in ("without", "while"):
+        assert sub.act is not None
+        leaving = sub.act.kind == "leave" and not sub.act.neg and k == "without"
+        side = Task() if leaving else act_task(sub.act, ctx)
         if k == "without":
-            if sub.act.kind != "visit" or sub.act.neg or side.cons:
+            if sub.act.kind == "leave" and not sub.act.neg and sub.act.np is not None:
+                side = Task(stay=sub.act.np.any())  # "without leaving A": stay in A
+            elif sub.act.kind != "visit" or sub.act.neg or side.cons:
                 raise Reject("without + non-visit")
-            side = Task(avoid=[g for s in side.stages for g in s])
+            else:
+                side = Task(avoid=[g for s in side.stages for g in s])
         main = act_task(act, ctx)
         if side.stages or side.stay_here:  # "avoid A while going to B": B is a goal
             if main.stages or main.stay_here or side.stay_here:
                 raise Reject("two goals in one clause")
             return _combine(side, main, then=False, ctx=ctx)
         return _combine(main, side, then=False, ctx=ctx)
+    flags, count, each = _mods(act.mods)
+    if sub.group is not None:  # "once you have visited A and B, go to C"; "A before B and C"
+        base = act_task(act, ctx)
+        if not (act.kind == "visit" and not act.neg and base.stages and not base.cons):
+            raise Reject("several places")
+        if k == "after":
+            base.stages = [list(sub.group), *base.stages]
+            base.immediate = [False, *base.immediate]
+        else:
+            base.stages = [*base.stages, list(sub.group)]
+            base.immediate = [*base.immediate, False]
+        return base
     p = sub.place
     assert p is not None
-    flags, count, each = _mods(act.mods)
+    if "only" in flags:  # "only enter B after visiting A"
+        if k != "after":
+            raise Reject("'only' with this clause")
+        act = Act(
+            act.kind, act.np, act.neg, tuple(m for m in act.mods if m != ("only",)), act.via, act.via_first
+        )
+        return attach(Sub("only_after", place=p, state=sub.state), act, ctx)
+    if "always" in flags and k == "after" and act.kind == "visit" and not act.neg:
+        # "always go to B after you visit A", "never fail to go to B after A": a response
+        rest = tuple(m for m in act.mods if m != ("always",))
+        inner = act_task(Act("visit", act.np, False, rest), ctx)
+        return Task(cons=[Globally(Implies(p, Finally(_single(inner))))])
     base = act_task(act, ctx)
     goal_kind = (
         act.kind == "visit" and not act.neg and not count and not each and not (flags & {"always", "repeat"})
     )
     avoid_kind = bool(base.avoid) and not base.stages and not base.cons
     stay_kind = base.stay is not None or base.stay_here
-    if k == "until":
+    if k in ("until", "aslong"):
         if avoid_kind:
             f = Until(Not(disj(base.avoid)), p)
-            if act.kind == "visit":  # "do not visit B until A": B is visited, after A
+            if act.kind == "visit" and k == "until" and not sub.fronted and not act.prohibit:
+                # "do not visit B until A": B is visited, after A (fronted "Until A, do not
+                # enter B" and "as long as you have not visited A" only forbid)
                 f = conj([f] + [Finally(g) for g in base.avoid])
             return Task(cons=[f], anchor=p)
         if stay_kind:
@@ -563,6 +651,15 @@ def attach(sub: Sub, act: Act, ctx: _Ctx) -> Task:
                 f = conj([f] + [Finally(g) for g in base.avoid])
             return Task(cons=[f])
         raise Reject("before")
+    if k == "only_after":  # "go to B, but only after you have visited A"
+        if goal_kind:
+            goals = [g for s in base.stages for g in s]
+            return Task(
+                stages=[[p], *base.stages],
+                immediate=[False, *base.immediate],
+                cons=[Until(Not(g), p) for g in goals],
+            )
+        raise Reject("only after")
     if k == "notbefore":
         if goal_kind:
             goals = [g for s in base.stages for g in s]
@@ -586,6 +683,8 @@ def attach(sub: Sub, act: Act, ctx: _Ctx) -> Task:
             return Task(cons=[Globally(Implies(p, Globally(Not(g)))) for g in base.avoid])
         if stay_kind and k == "after":
             s = base.stay if base.stay is not None else p
+            if s == p and sub.state:  # "once you are in A, do not leave it": a condition
+                return Task(cons=[Globally(Implies(p, Globally(p)))])
             if s == p:
                 return Task(stages=[[p]], immediate=[False], stay_here=True)
             return Task(cons=[Globally(Implies(p, Globally(s)))])
@@ -593,7 +692,7 @@ def attach(sub: Sub, act: Act, ctx: _Ctx) -> Task:
     if k in ("whenever", "if"):
         if goal_kind:
             g = _single(base)
-            nxt = Next(g) if "immediately" in flags else Finally(g)
+            nxt = Next(g) if "immediately" in flags or sub.immediate else Finally(g)
             return Task(cons=[Globally(Implies(p, nxt))])
         if stay_kind and (base.stay is None or base.stay == p) and sub.state:
             return Task(cons=[Globally(Implies(p, Globally(p)))])
@@ -616,9 +715,29 @@ def _combine(t1: Task, t2: Task, then: bool, ctx: _Ctx) -> Task:
         avoid=list(t1.avoid),
         stay=t1.stay,
         stay_here=t1.stay_here,
-        permits=t1.permits + t2.permits,
+        permits=t1.permits
+        + [
+            (
+                g,
+                c
+                if c is not None or not (then and t1.stages and len(t1.stages[-1]) == 1)
+                else t1.stages[-1][0],
+            )
+            for g, c in t2.permits
+        ],
         back=t1.back or t2.back,
     )
+    if (
+        not then
+        and t1.stages
+        and len(t2.stages) > 1
+        and t2.stages[-1] == t1.stages[-1]
+        and not (t2.cons or t2.avoid or t2.stay is not None or t2.stay_here)
+    ):
+        # "go to B, but only go through A to get there": the route to the same goal
+        out.stages = out.stages[:-1] + [list(x) for x in t2.stages]
+        out.immediate = out.immediate[:-1] + list(t2.immediate)
+        return out
     if out.stay is not None or out.stay_here:
         if t2.stages:  # "stay in A and go to B": A holds throughout
             if out.stay_here:
@@ -649,7 +768,7 @@ def _combine(t1: Task, t2: Task, then: bool, ctx: _Ctx) -> Task:
         out.immediate += list(t2.immediate)
     out.cons += t2.cons
     if t2.avoid:
-        if then and t1.stages:  # "go to A, then avoid B": from A on
+        if then and t1.stages and not t2.stages:  # "go to A, then avoid B": from A on
             last = t1.stages[-1]
             if len(last) != 1:
                 raise Reject("scoped avoidance after several")
@@ -675,6 +794,24 @@ def _combine(t1: Task, t2: Task, then: bool, ctx: _Ctx) -> Task:
         else:
             out.stay, out.stay_here = t2.stay, t2.stay_here
     return out
+
+
+def _parallel(t1: Task, t2: Task) -> Task:
+    """``t1`` and ``t2`` in any order ("and also")."""
+    for t in (t1, t2):
+        if t.stay is not None or t.stay_here or t.first or t.last or t.anchor is not None:
+            raise Reject("'and also' with a stay")
+    if t1.stages and t2.stages and (len(t1.stages) > 1 or len(t2.stages) > 1):
+        raise Reject("'and also' between sequences")
+    stages = [t1.stages[0] + t2.stages[0]] if t1.stages and t2.stages else (t1.stages or t2.stages)
+    return Task(
+        stages=[list(s) for s in stages],
+        immediate=[False] * len(stages),
+        cons=t1.cons + t2.cons,
+        avoid=t1.avoid + t2.avoid,
+        permits=t1.permits + t2.permits,
+        back=t1.back or t2.back,
+    )
 
 
 def task_formula(t: Task, ctx: _Ctx) -> Formula:
@@ -727,6 +864,8 @@ def _children(tree):
 
 
 def _np(tree, ctx: _Ctx) -> NP:
+    if tree.data == "np_start":
+        return NP("and", (ctx.start(),))
     if tree.data == "np_mixed":  # "A and B or C": which binds first is not said
         raise AmbiguousPhrase(" ".join(w for c in tree.children for w in _tok(ctx, c).words))
     regs = tuple(Ap(_tok(ctx, c).region) for c in tree.children if getattr(c, "type", None) == "REG")
@@ -770,14 +909,20 @@ def _mods_of(tree, ctx: _Ctx) -> tuple:
                 continue
             if mode == "fewer":
                 mode, n = "atmost", n - 1
-            if n <= 0 and mode != "atmost":
-                raise ZeroCount(n)
-            if mode == "atmost" and n < 0:
+            if n <= 0:  # "at least zero times", "at most 0 times", "fewer than once"
                 raise ZeroCount(n)
             out.append(("count", mode, n))
             continue
         out.append((m.data[2:],))
     return tuple(out)
+
+
+class SeveralPlaces(Reject):
+    """An event clause naming several places ("once you have visited A and B")."""
+
+    def __init__(self, np: NP) -> None:
+        super().__init__("several places in a condition")
+        self.np = np
 
 
 class AmbiguousPhrase(Exception):
@@ -798,8 +943,12 @@ def _posact(tree, ctx: _Ctx, neg: bool = False) -> Act:
         return Act("visit", nps[0], neg, mods, through=any(t.type == "THRU" for t in vv.children))
     if d == "a_route_after":  # go to B through A
         return Act("visit", nps[0], neg, mods, via=nps[1], via_first=True)
-    if d == "a_route":  # go through A to B
+    if d == "a_route":  # go through A to B, go via A to B, go from A to B
         return Act("visit", nps[1], neg, mods, via=nps[0], via_first=True)
+    if d == "a_be":  # "be in A at the next step" (an entry), "always be in A" (a state)
+        if any(m == ("immediately",) for m in mods):
+            return Act("visit", nps[0], neg, mods)
+        return Act("stay", nps[0], neg, mods)
     if d == "a_return":
         return Act("return", None, neg, mods)
     if d == "a_avoid":
@@ -820,6 +969,14 @@ def _posact(tree, ctx: _Ctx, neg: bool = False) -> Act:
 
 
 def _act(tree, ctx: _Ctx) -> Act:
+    if tree.data == "a_never_np":  # "after A, never B"
+        sub, _ = _children(tree)
+        mods = next((_mods_of(c, ctx) for c in sub if c.data == "mods"), ())
+        return Act("visit", _np(sub[0], ctx), True, mods)
+    if tree.data == "a_forbid":  # "you are not allowed to enter A": a prohibition only
+        act = _posact(next(c for c in tree.children if hasattr(c, "data")), ctx, neg=True)
+        act.prohibit = True
+        return act
     if tree.data == "a_not":
         inner = next(c for c in tree.children if hasattr(c, "data"))
         return _posact(inner, ctx, neg=True)
@@ -828,13 +985,14 @@ def _act(tree, ctx: _Ctx) -> Act:
 
 
 def _ev(tree, ctx: _Ctx) -> tuple[Formula, bool]:
+    tree = next(c for c in tree.children if getattr(c, "data", None) == "ev_core")
     sub, toks = _children(tree)
     nps = [_np(c, ctx) for c in sub if c.data.startswith("np_")]
     np = nps[0]
     if np.op == "nor":
         raise Reject("neither in a condition")
     if np.op == "and" and len(np.items) > 1:
-        raise Reject("several places in a condition")
+        raise SeveralPlaces(np)
     types = [t.type for t in toks]
     state = "IN" in types or (types and types[0] == "BE" and "VISIT" not in types)
     return np.any(), state
@@ -843,9 +1001,16 @@ def _ev(tree, ctx: _Ctx) -> tuple[Formula, bool]:
 def _sub(tree, ctx: _Ctx) -> Sub:
     kind = tree.data[2:]
     sub, _ = _children(tree)
-    if kind in ("without", "while"):
+    if kind in ("without", "by"):
+        return Sub(kind, act=_posact(sub[0], ctx))
+    if kind == "while":
+        if sub[0].data in ("act", "a_not", "a_never_np", "a_forbid"):
+            return Sub(kind, act=_act(sub[0], ctx))
         return Sub(kind, act=_posact(sub[0], ctx))
     ev = [c for c in sub if c.data == "ev"]
+    if kind == "imm_whenever":
+        p = _np(next(c for c in sub if c.data.startswith("np_")), ctx).any()
+        return Sub("whenever", place=p, immediate=True)
     if kind == "after_seq":
         p, state = _ev(ev[0], ctx)
         rest = [_np(c, ctx) for c in sub if c.data.startswith("np_")]
@@ -853,7 +1018,12 @@ def _sub(tree, ctx: _Ctx) -> Sub:
             raise Reject("after a sequence of states")
         return Sub("after", place=p, seq=[p] + [n.any() for n in rest])
     if ev:
-        p, state = _ev(ev[0], ctx)
+        try:
+            p, state = _ev(ev[0], ctx)
+        except SeveralPlaces as sp:
+            if kind not in ("after", "before"):
+                raise
+            return Sub(kind, place=None, group=list(sp.np.items))
     else:  # after every visit to X
         p, state = _np(next(c for c in sub if c.data.startswith("np_")), ctx).any(), False
         kind = "whenever"
@@ -865,26 +1035,38 @@ def _core(tree, ctx: _Ctx) -> tuple[str, object]:
     sub, toks = _children(tree)
     d = tree.data
     if d == "c_act":
-        act = _act(sub[0], ctx)
-        if any(t.type == "ALWAYS" for t in toks):
-            act.mods = (*act.mods, ("always",))
-        if any(t.type == "EVENTUALLY" for t in toks):
-            act.mods = (*act.mods, ("eventually",))
+        act = _act(next(c for c in sub if c.data != "premod"), ctx)
+        names = {
+            "ALWAYS": "always",
+            "EVENTUALLY": "eventually",
+            "REPEAT": "repeat",
+            "IMMEDIATELY": "immediately",
+            "FIRST": "first",
+            "ONLY": "only",
+        }
+        pre = tuple((names[c.children[0].type],) for c in sub if c.data == "premod")
+        act.mods = act.mods + pre
         return "act", act
     if d == "c_may":
         act = _act(sub[0], ctx)
         if act.np is None:
             raise Reject("permission without a place")
-        return "task", Task(permits=list(act.np.items))
-    if d == "c_pass":
-        np = _np(sub[0], ctx)
+        return "task", Task(permits=[(g, None) for g in act.np.items])
+    if d in ("c_pass", "c_gerund"):
+        np = _np(next(c for c in sub if c.data.startswith("np_")), ctx)
         pmods = [c.children[0].type for c in sub if c.data == "pmod"]
-        pred = next(c for c in sub if c.data in ("p_avoid", "p_visit"))
+        pred = next(c for c in sub if c.data in ("p_avoid", "p_visit", "p_allow"))
         mods = next((_mods_of(c, ctx) for c in sub if c.data == "mods"), ())
+        if pred.data == "p_allow":  # "using A on the way is allowed"
+            if pmods:
+                raise Reject("modal permission")
+            return "task", Task(permits=[(g, None) for g in np.items])
         if "MAY" in pmods:
             if pred.data != "p_visit" or len(pmods) > 1:
                 raise Reject("modal permission")
-            return "task", Task(permits=list(np.items))
+            if np.op == "nor":  # "neither A nor B may be visited"
+                return "act", Act("visit", NP("and", np.items), True, mods)
+            return "task", Task(permits=[(g, None) for g in np.items])
         neg = sum(1 for m in pmods if m in ("NOT", "NEVER")) % 2 == 1
         if sum(1 for m in pmods if m in ("NOT", "NEVER")) > 1:
             raise Reject("double negation")
@@ -914,12 +1096,18 @@ def _clause(tree, ctx: _Ctx) -> Task:
     cores = [c for c in sub if c.data.startswith("c_")]
     subs = [c for c in sub if c.data.startswith("s_")]
     kind, val = _core(cores[0], ctx)
+    if kind == "task" and val.permits and not (val.stages or val.cons or val.avoid):  # type: ignore[union-attr]
+        # "if you reached B you may go to A": a permission from B on
+        s = _sub(subs[0], ctx)
+        when = s.place if s.kind in ("after", "if", "whenever") else None
+        return Task(permits=[(g, when) for g, _ in val.permits])  # type: ignore[union-attr]
     if kind != "act":
         raise Reject("subordinate clause on a non-act")
     s = _sub(subs[0], ctx)
+    s.fronted = d == "fronted"
     if d == "only_then":  # "visit B right after A, and only then"
         if (
-            s.kind != "imm_after"
+            not (s.kind == "imm_after" or (s.kind == "whenever" and s.immediate))
             or val.kind != "visit"
             or val.neg
             or val.np is None
@@ -948,13 +1136,38 @@ def _sent(tree, ctx: _Ctx) -> tuple[Task, bool]:
         elif c.data in ("l_and", "l_then"):
             t2 = _clause(next(x for x in c.children if x.data not in ("conn_and", "conn_then")), ctx)
             assert task is not None
-            task = _combine(task, t2, then=c.data == "l_then", ctx=ctx)
-        elif c.data in ("l_ellip", "l_ellip_and"):
+            conn = c.children[0]
+            if any(getattr(t, "type", None) == "ALSO" for t in conn.children):
+                task = _parallel(task, t2)  # "reach A, and also reach B": in any order
+            else:
+                task = _combine(task, t2, then=c.data == "l_then", ctx=ctx)
+        elif c.data == "bare":  # "Kitchen, then the office."
+            kids = [x for x in c.children if hasattr(x, "data")]
+            task = act_task(Act("visit", _np(kids[0], ctx), False, _mods_of(kids[1], ctx)), ctx)
+        elif c.data == "l_not":  # "visit A and B but not C"
+            assert task is not None
+            np = _np(next(x for x in c.children if hasattr(x, "data")), ctx)
+            task = _combine(task, act_task(Act("visit", np, True), ctx), then=False, ctx=ctx)
+        elif c.data == "l_ellip_sub":  # "visit A and then B while never entering C"
+            kids = [x for x in c.children if hasattr(x, "data") and x.data != "conn_then"]
+            s = _sub(kids[-1], ctx)
+            if s.kind not in ("while", "without") or s.act is None:
+                raise Reject("subordinate clause after an ellipsis")
+            assert task is not None
+            np = _np(kids[0], ctx)
+            task = _combine(
+                task, act_task(Act("visit", np, False, _mods_of(kids[1], ctx)), ctx), then=True, ctx=ctx
+            )
+            side = act_task(s.act, ctx)
+            if side.stages or side.stay_here:
+                raise Reject("while + visit after an ellipsis")
+            task = _combine(task, side, then=False, ctx=ctx)
+        elif c.data in ("l_ellip", "l_ellip_and", "l_ellip_to"):
             if prev_trailing:  # "go to A after B and then C": the ellipsis continues the clause
                 raise Reject("ellipsis after a subordinate clause")
             kids = [x for x in c.children if hasattr(x, "data") and x.data not in ("conn_then", "conn_and")]
             np = _np(kids[0], ctx)
-            if c.data == "l_ellip":
+            if c.data in ("l_ellip", "l_ellip_to"):
                 mods = _mods_of(kids[1], ctx) if len(kids) > 1 else ()
             else:
                 mods = _mods_of(
@@ -963,7 +1176,7 @@ def _sent(tree, ctx: _Ctx) -> tuple[Task, bool]:
                 )
             assert task is not None
             task = _combine(
-                task, act_task(Act("visit", np, False, mods), ctx), then=c.data == "l_ellip", ctx=ctx
+                task, act_task(Act("visit", np, False, mods), ctx), then=c.data != "l_ellip_and", ctx=ctx
             )
         prev_trailing = getattr(c, "data", None) == "trailing" or (
             getattr(c, "data", None) in ("l_and", "l_then")
@@ -981,6 +1194,10 @@ def meaning(tree, ctx: _Ctx) -> Formula:
         t, lead_then = _sent(c, ctx)
         task = t if task is None else _combine(task, t, then=lead_then, ctx=ctx)
     assert task is not None
+    for g, when in task.permits:  # a permission ends a prohibition: "... from B on you may enter A"
+        if when is not None and g in task.avoid:
+            task.avoid = [a for a in task.avoid if a != g]
+            task.cons.append(Until(Not(g), when))
     if task.permits and not (task.stages or task.cons or task.avoid or task.stay is not None):
         raise Reject("only permissions")
     return task_formula(task, ctx)
@@ -1059,8 +1276,41 @@ def parse_task(
     used = [t.mention for t in terms if t.kind == "REG" and t.mention is not None]
     unknown = [" ".join(t.words) for t in terms if t.kind == "UNK"]
     # trailing/leading punctuation and empty lexical items carry nothing
+    while any(t.kind == "CORRECTION" for t in terms):
+        # a self-repair ("go to A and stay there until... no wait, go to B") retracts the
+        # clause it interrupts: from the last connective before it
+        k = next(i for i, t in enumerate(terms) if t.kind == "CORRECTION")
+        j = k
+        while j > 0 and terms[j - 1].kind in ("COMMA", "PERIOD"):
+            j -= 1
+        while j > 0 and terms[j - 1].kind not in ("AND", "COMMA", "PERIOD", "THEN", "BUT"):
+            j -= 1
+        rest = terms[k + 1 :]
+        while rest and rest[0].kind in ("COMMA", "PERIOD"):
+            rest = rest[1:]
+        terms = terms[:j] + rest
+        used = [t.mention for t in terms if t.kind == "REG" and t.mention is not None]
     while terms and terms[0].kind in ("COMMA", "PERIOD"):
         terms = terms[1:]
+    # "to" repeated inside a list ("go to A or to B") and commas at the end add nothing
+    terms = [
+        t
+        for k, t in enumerate(terms)
+        if not (
+            t.kind == "TO"
+            and 0 < k < len(terms) - 1
+            and terms[k - 1].kind == "OR"
+            and terms[k + 1].kind == "REG"
+        )
+    ]
+    while terms and terms[-1].kind == "COMMA":
+        terms = terms[:-1]
+    # a comma after a comma or a full stop adds nothing ("go to A; on the way, avoid B")
+    terms = [
+        t
+        for k, t in enumerate(terms)
+        if not (t.kind == "COMMA" and k and terms[k - 1].kind in ("COMMA", "PERIOD"))
+    ]
     if unknown or not terms or any(t.kind not in _DECLARED for t in terms):
         return GrammarResult([], unknown, used, False)
     derivations = _derivations(tuple(t.kind for t in terms))
@@ -1073,6 +1323,8 @@ def parse_task(
     for d in derivations:
         try:
             f = meaning(d, ctx)
+        except (AssertionError, AttributeError, IndexError, KeyError, StopIteration, TypeError, ValueError):
+            continue  # a derivation the meaning rules do not cover: no reading from it
         except NoStartRegion:
             no_start = True
             continue

@@ -197,6 +197,32 @@ def _unknown_words(toks: list[str], mentions: list[Mention]) -> list[str]:
 _IGNORED = re.compile(r"ignored the phrase '([^']*)'")
 
 
+def _resolved_phrases(
+    toks: list[str], index: RegionIndex, resolver: _PhraseResolver, mentions: list[Mention]
+) -> list[Mention]:
+    """Mentions (with positions) of the phrases the resolver grounded by fuzzy match or
+    embeddings while the clause rules read the command."""
+    try:
+        res = translate_rules(toks, index, resolver)
+    except (GroundingError, TranslationError):
+        raise
+    except (ValueError, KeyError, IndexError, TypeError, AttributeError, RecursionError):
+        return []
+    covered = {i for m in mentions for i in range(m.start, m.end)}
+    out: list[Mention] = []
+    for m in res.mentions:
+        if m.method not in ("fuzzy", "embedding"):
+            continue
+        words = m.phrase.split()
+        n = len(words)
+        for i in range(len(toks) - n + 1):
+            if toks[i : i + n] == words and not covered & set(range(i, i + n)):
+                out.append(Mention(i, i + n, m.regions, m.phrase, m.score, m.method))
+                covered.update(range(i, i + n))
+                break
+    return out
+
+
 def _refuse(unknown: list[str], mentions: list[Mention], index: RegionIndex) -> None:
     if not mentions and not unknown:
         raise TranslationError(
@@ -231,7 +257,7 @@ def translate_with_rules(
     fuzzy_threshold: float = 0.82,
     margin: float = 0.05,
     spell: bool = True,
-    fallback: str = "vocabulary",
+    fallback: str = "never",
 ) -> Translation:
     """The offline translator (``method="rules"``); see :func:`translate`."""
     if fallback not in FALLBACKS:
@@ -246,6 +272,13 @@ def translate_with_rules(
     resolver = _PhraseResolver(index, embeddings, fuzzy_threshold, margin, notes)
     mentions = index.find_mentions(toks)
     g = parse_task(toks, index, mentions)
+    if not g.formulas and g.unknown:
+        # place phrases the index does not know: fuzzy names, then embeddings (loaded only
+        # now), through the clause rules' resolver; read again with them as places
+        extra = _resolved_phrases(toks, index, resolver, mentions)
+        if extra:
+            mentions = sorted(mentions + extra, key=lambda m: m.start)
+            g = parse_task(toks, index, mentions)
     if g.formulas:
         classes = _equivalence_classes(g.formulas)
         if len(classes) > 1:
@@ -276,6 +309,12 @@ def translate_with_rules(
             )
         unknown = _unknown_words(toks, mentions)
         if fallback == "never":
+            try:  # place phrases the index does not know are still reported as such
+                _rules_fallback(toks, index, resolver)
+            except GroundingError:
+                raise
+            except TranslationError:
+                pass
             _refuse(unknown or g.unknown, mentions, index)
         # the clause rules also resolve place phrases the index does not know (fuzzy
         # names, embeddings) or report them (UnknownReferenceError)
