@@ -5,8 +5,16 @@ abstention: leftover words and readings that differ give AmbiguousTaskError."""
 from __future__ import annotations
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from ltlplan.nl import AmbiguousTaskError, TranslationError, translate
+from ltlplan.nl import (
+    AmbiguousReferenceError,
+    AmbiguousTaskError,
+    TranslationError,
+    UnknownReferenceError,
+    translate,
+)
 from ltlplan.nl.grammar import (
     GRAMMAR,
     MAX_DERIVATIONS,
@@ -256,3 +264,18 @@ def test_cached_derivations_match_a_fresh_parse(text: str) -> None:
         assert cached is not None and [d.pretty() for d in cached] == [d.pretty() for d in fresh]
     res = parse_task(toks, idx)
     assert res.parsed == (fresh is not None)
+
+
+# -- robustness: phrase sequences drawn from the lexicon raise only documented errors -----
+_PHRASES = [*sorted(" ".join(p) for p in lexicon().phrases)[::7], "g1", "g2", "the kitchen", "dock", ",", "."]
+
+
+@settings(max_examples=300, deadline=None, derandomize=True)
+@given(st.lists(st.sampled_from(_PHRASES), min_size=1, max_size=12).map(" ".join))
+def test_phrase_sequences_raise_only_documented_errors(text: str) -> None:
+    try:
+        tr = translate(text, REGIONS, embeddings=False)
+    except (TranslationError, AmbiguousReferenceError, UnknownReferenceError):
+        return  # AmbiguousTaskError is a TranslationError
+    assert tr.formula.propositions <= {r if isinstance(r, str) else r["name"] for r in REGIONS}
+    assert parse(tr.ltl) == tr.formula
