@@ -167,3 +167,13 @@ def test_spell_corrector() -> None:
     assert sc.correct("xyzzy") is None
     assert damerau_levenshtein("abcd", "abdc") == 1
     assert damerau_levenshtein("kitten", "sitting") == 3
+
+
+def test_unknown_modifier_of_a_known_place_is_checked_not_dropped() -> None:
+    # "the fish shop": "shop" names the bakery's description, but "fish" is not understood;
+    # without embeddings nothing vouches for the longer phrase, so the command is refused
+    town = [{"name": "bakery", "description": "shop that sells bread and cakes"}, "bank"]
+    with pytest.raises(AmbiguousTaskError) as ei:
+        translate("go to the fish shop", town, embeddings=False)
+    assert "fish" in ei.value.unused
+    assert translate("go to the shop", town, embeddings=False).ltl == "F bakery"

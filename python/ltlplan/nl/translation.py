@@ -210,6 +210,20 @@ def _resolved_phrases(
         return []
     covered = {i for m in mentions for i in range(m.start, m.end)}
     out: list[Mention] = []
+    known = grammar_lexicon().words()
+    for m in mentions:  # "the bread shop": an unknown modifier of a known place phrase
+        i = m.start
+        while i > 0 and toks[i - 1] not in known and toks[i - 1].isalpha() and i - 1 not in covered:
+            i -= 1
+        if i == m.start or m.kind != "region":
+            continue
+        try:
+            hit = resolver("TO", toks[i : m.end], Clause())
+        except GroundingError:
+            hit = None
+        if hit is not None and hit.regions == m.regions:
+            out.append(Mention(i, m.end, m.regions, " ".join(toks[i : m.end]), hit.score, hit.method))
+            covered.update(range(i, m.start))
     for m in res.mentions:
         if m.method not in ("fuzzy", "embedding"):
             continue
@@ -277,7 +291,9 @@ def translate_with_rules(
         # now), through the clause rules' resolver; read again with them as places
         extra = _resolved_phrases(toks, index, resolver, mentions)
         if extra:
-            mentions = sorted(mentions + extra, key=lambda m: m.start)
+            spans = [set(range(e.start, e.end)) for e in extra]
+            kept = [m for m in mentions if not any(set(range(m.start, m.end)) & sp for sp in spans)]
+            mentions = sorted(kept + extra, key=lambda m: m.start)
             g = parse_task(toks, index, mentions)
     if g.formulas:
         classes = _equivalence_classes(g.formulas)
