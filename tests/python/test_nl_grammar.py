@@ -91,6 +91,9 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("do not leave the garden until the kitchen is reached", "garden U kitchen"),
         ("don't go into the hall until you have been to the office", "(!hall U office) & F hall"),
         ("avoid g1 until you reach g2, then go to g3", "(!g1 U g2) & F(g2 & F g3)"),
+        ("Until the garden has been visited, do not enter g3.", "(!g3 U garden) & F g3"),
+        ("you are not allowed to enter the hall until you reach g1", "!hall U g1"),
+        ("go to g2 and stay out of g1 as long as you have not visited g2", "F g2 & (!g1 U g2)"),
     ],
     "once, after and future avoidance": [
         ("Once the kitchen is visited, the office must be avoided forever.", "G(kitchen -> G !office)"),

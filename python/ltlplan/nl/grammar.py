@@ -631,9 +631,9 @@ def attach(sub: Sub, act: Act, ctx: _Ctx) -> Task:
     if k in ("until", "aslong"):
         if avoid_kind:
             f = Until(Not(disj(base.avoid)), p)
-            if act.kind == "visit" and k == "until" and not sub.fronted and not act.prohibit:
-                # "do not visit B until A": B is visited, after A (fronted "Until A, do not
-                # enter B" and "as long as you have not visited A" only forbid)
+            if act.kind == "visit" and k == "until" and not act.prohibit:
+                # "do not visit B until A" (trailing or fronted): B is visited, after A;
+                # "as long as you have not visited A" and "you are not allowed to" only forbid
                 f = conj([f] + [Finally(g) for g in base.avoid])
             return Task(cons=[f], anchor=p)
         if stay_kind:
