@@ -177,3 +177,34 @@ def test_unknown_modifier_of_a_known_place_is_checked_not_dropped() -> None:
         translate("go to the fish shop", town, embeddings=False)
     assert "fish" in ei.value.unused
     assert translate("go to the shop", town, embeddings=False).ltl == "F bakery"
+
+
+TOWN = [
+    {"name": "rosas_bakery", "description": "Rosa's Bakery (bakery)"},
+    {"name": "marlow", "description": "Marlow Grand Hotel (hotel)"},
+    {"name": "juniper_hotel", "description": "Hotel Juniper (hotel)"},
+    {"name": "plover_florist", "description": "Plover Florist (florist)"},
+    {"name": "harbour_police", "description": "Harbour Police Station (police station)"},
+    {"name": "harbour_station", "description": "Harbour Road Station (train station)"},
+]
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("Take me to the bakery.", "F rosas_bakery"),  # the kind
+        ("Marlow Grand Hotel is off limits.", "G !marlow"),  # the full proper name
+        ("go to Marlow Grand, then to the florist", "F(marlow & F plover_florist)"),  # without "Hotel"
+        ("Stop by Plover.", "F plover_florist"),  # a distinctive first word
+        ("visit Harbour Police Station", "F harbour_police"),
+    ],
+)
+def test_named_places_and_kinds(text: str, expected: str) -> None:
+    assert equivalent(translate(text, TOWN, embeddings=False).formula, parse(expected))
+
+
+@pytest.mark.parametrize("text", ["Go to the hotel.", "never enter the hotel"])
+def test_a_kind_or_name_shared_by_several_places_is_refused(text: str) -> None:
+    with pytest.raises(AmbiguousReferenceError) as ei:
+        translate(text, TOWN, embeddings=False)
+    assert len(ei.value.candidates) >= 2

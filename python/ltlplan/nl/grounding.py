@@ -22,6 +22,7 @@ candidate regions.
 from __future__ import annotations
 
 import difflib
+import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -149,6 +150,49 @@ _DESCRIPTION_BREAKS = frozenset(
         "and",
         "or",
     ]
+)
+_NAMED_KIND = re.compile(r"^(.+?)\s*\(([^()]+)\)$")
+#: Last words of proper place names that may be left out ("Marlow Grand Hotel" -> "Marlow Grand").
+_PLACE_WORDS = frozenset(
+    {
+        "hotel",
+        "cafe",
+        "restaurant",
+        "bar",
+        "pub",
+        "shop",
+        "store",
+        "market",
+        "station",
+        "hall",
+        "museum",
+        "gallery",
+        "church",
+        "school",
+        "hospital",
+        "park",
+        "cinema",
+        "theatre",
+        "theater",
+        "library",
+        "bakery",
+        "grocers",
+        "pharmacy",
+        "gym",
+        "garage",
+        "aquarium",
+        "bank",
+        "center",
+        "centre",
+        "lighthouse",
+        "terminal",
+        "plaza",
+        "square",
+        "tower",
+        "house",
+        "inn",
+        "bistro",
+    }
 )
 _NEGATORS_AFTER = frozenset({"that", "which", "except", "other", "not", "but"})
 
@@ -428,6 +472,7 @@ class RegionIndex:
         for a in r.aliases:
             self._add_phrase(r.name, tokenize(a), 1.0, "alias")
         if r.description:
+            self._add_named_kind(r)
             d = [t for t in tokenize(r.description) if t not in (".", ",", ";", "!", "?")]
             while d and d[0] in _DETERMINERS:
                 d = d[1:]
@@ -439,6 +484,29 @@ class RegionIndex:
                     if 0 < k <= 4 and k < len(d):
                         self._add_phrase(r.name, d[:k], 0.9, "description")
                     break
+
+    def _add_named_kind(self, r: RegionInfo) -> None:
+        """A description "Proper Name (kind)", as maps of towns give them: the proper name,
+        the name without its last word when that word is generic ("Marlow Grand" for
+        "Marlow Grand Hotel"), its first word when it is distinctive ("Plover"), and the
+        kind ("the bakery"; a kind shared by several places is ambiguous when used)."""
+        m = _NAMED_KIND.match(r.description.strip())
+        if m is None:
+            return
+        proper = [t for t in tokenize(m.group(1)) if t.isalnum()]
+        kind = [t for t in tokenize(m.group(2)) if t.isalnum()]
+        while proper and proper[0] in _DETERMINERS:
+            proper = proper[1:]
+        if proper:
+            self._add_phrase(r.name, proper, 0.97, "description")
+            if len(proper) >= 2 and (
+                proper[-1] in kind or proper[-1] in GENERIC_NOUNS or proper[-1] in _PLACE_WORDS
+            ):
+                self._add_phrase(r.name, proper[:-1], 0.9, "description")
+            if len(proper) >= 2 and proper[0] not in _FUNCTION_WORDS and proper[0] not in GENERIC_NOUNS:
+                self._add(_Pattern((proper[0],), r.name, None, True, 0.85, "description"))
+        if kind:
+            self._add_phrase(r.name, kind, 0.9, "kind")
 
     def _finish(self) -> None:
         # A bare modifier ("green") shared by several regions is not a name of either.
