@@ -65,6 +65,10 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("do not go through the hall to the lobby", "F lobby & G !hall"),
     ],
     "passives and predicates": [
+        ("The garden has to be visited first and the lobby afterwards.", "F(garden & F lobby)"),
+        ("The office must never be left.", "G office"),
+        ("Entering the hall is not allowed.", "G !hall"),
+        ("Neither g1 nor g3 may be visited.", "G !g1 & G !g3"),
         ("The kitchen must always be avoided.", "G !kitchen"),
         ("The garden should be avoided.", "G !garden"),
         ("g2 is off limits.", "G !g2"),
@@ -73,6 +77,9 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("Visit g1 and g2. The office has to be visited last.", "F(g1 & F office) & F(g2 & F office)"),
     ],
     "negation scope": [
+        ("Head to the lobby but never to the garden.", "F lobby & G !garden"),
+        ("Visit g3, not the hall.", "F g3 & G !hall"),
+        ("Not once may you enter the office.", "G !office"),
         ("Go to the office, but not before you have gone to the kitchen.", "(!office U kitchen) & F office"),
         ("Visit g2, but not before g1.", "(!g2 U g1) & F g2"),
         ("do not enter the hall before you have visited the garden", "(!hall U garden) & F hall"),
@@ -84,6 +91,9 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ),
     ],
     "until and as long as": [
+        ("Walk to the garden, keeping out of g2 until you arrive.", "F garden & (!g2 U garden)"),
+        ("head to g1, as long as you have been to the hall first", "(!g1 U hall) & F(hall & F g1)"),
+        ("Remain in the lobby unless you reach g2.", "lobby W g2"),
         ("avoid the hall until you reach the office", "!hall U office"),
         ("Until you reach the office, avoid the hall.", "!hall U office"),
         ("stay out of g1 as long as you have not visited g2", "!g1 U g2"),
@@ -96,6 +106,8 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("go to g2 and stay out of g1 as long as you have not visited g2", "F g2 & (!g1 U g2)"),
     ],
     "once, after and future avoidance": [
+        ("Visit g2; once you have done so, stay away from g3.", "F g2 & G(g2 -> G !g3)"),
+        ("Once the hall has been reached, the lobby may not be entered anymore.", "G(hall -> G !lobby)"),
         ("Once the kitchen is visited, the office must be avoided forever.", "G(kitchen -> G !office)"),
         ("once you have been to g1, never go to g2", "G(g1 -> G !g2)"),
         ("never enter the lobby after you have visited the hall", "G(hall -> G !lobby)"),
@@ -104,6 +116,11 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("go to the office after visiting g1 and then g2", "F(g1 & F(g2 & F office))"),
     ],
     "responses and quantified events": [
+        ("Every entry into g2 should eventually be followed by a visit to the hall.", "G(g2 -> F hall)"),
+        ("For each visit to the garden, visit the lobby later on.", "G(garden -> F lobby)"),
+        ("Every visit to g3 must be followed by visits to g1 and g2.", "G(g3 -> F g1) & G(g3 -> F g2)"),
+        ("if you visit the hall, then the office must be visited afterwards", "G(hall -> F office)"),
+        ("Whenever you are in the lobby, move to g1 immediately after.", "G(lobby -> X g1)"),
         ("whenever you visit the kitchen, go to the office", "G(kitchen -> F office)"),
         ("go to g2 every time you reach g1", "G(g1 -> F g2)"),
         ("Every visit to the hall must be followed by a visit to the garden.", "G(hall -> F garden)"),
@@ -123,6 +140,10 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("visit the lobby infinitely often", "G F lobby"),
     ],
     "counting": [
+        (
+            "Make at least three visits to the garden.",
+            "F(garden & F(!garden & F(garden & F(!garden & F garden))))",
+        ),
         ("visit g1 at most twice", "!F(g1 & F(!g1 & F(g1 & F(!g1 & F g1))))"),
         (
             "go to the kitchen no more than twice",
@@ -154,6 +175,8 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("do not go to the office unless you have visited the kitchen", "!office W kitchen"),
     ],
     "coming back": [
+        ("Drive to g3 and back.", "F(g3 & F dock)"),
+        ("Go to the hall; when you are done, come back to where you started.", "F(hall & F dock)"),
         ("go to the office and then come back", "F(office & F dock)"),
         ("Visit g1, then return.", "F(g1 & F dock)"),
     ],

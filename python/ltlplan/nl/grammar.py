@@ -164,6 +164,15 @@ def terminals(
         else:
             out.append(Terminal("UNK", (tokens[i],)))
         i += 1
+    # "until you arrive": the arrival is at the latest destination
+    for k in range(len(out) - 1, 0, -1):
+        if (
+            out[k].kind == "VISIT"
+            and out[k - 1].kind == "UNTIL"
+            and (k + 1 == len(out) or out[k + 1].kind in ("COMMA", "PERIOD"))
+            and last_region is not None
+        ):
+            out.insert(k + 1, Terminal("REG", (), region=last_region))
     return out
 
 
@@ -199,7 +208,8 @@ sent: lead? clause link*
 lead: (THEN | FINALLY | AND | BUT | FIRST) COMMA?
 bare: np mods
 link: conn_and clause            -> l_and
-    | COMMA? BUT NOT np          -> l_not
+    | COMMA? BUT? (NOT | NEVER) TO? np -> l_not
+    | conn_and np (THEN | FINALLY) -> l_ellip_after
     | conn_then clause           -> l_then
     | conn_then TO? np mods      -> l_ellip
     | conn_then TO? np mods COMMA? sub -> l_ellip_sub
@@ -210,7 +220,7 @@ conn_and: COMMA | AND | BUT | COMMA AND | COMMA BUT | AND BUT | COMMA? AND ALSO
 conn_then: COMMA? AND? (THEN | FINALLY) COMMA? | COMMA? BUT THEN COMMA?
 
 clause: core
-      | sub COMMA? core                         -> fronted
+      | sub COMMA? THEN? core                   -> fronted
       | core COMMA? sub                         -> trailing
       | core COMMA? sub COMMA? AND? ONLYTHEN    -> only_then
 
@@ -218,11 +228,12 @@ core: MUST? premod* act                         -> c_act
     | MAY act                                   -> c_may
     | np pmod* BE pmod* pred mods               -> c_pass
     | vverb np pmod* BE pmod* pred mods         -> c_gerund
-    | EVERY vnoun np MUST? BE IMMEDIATELY? FOLLOWED vnoun? np -> c_every
+    | EVERY vnoun np MUST? EVENTUALLY? BE (IMMEDIATELY | EVENTUALLY)? FOLLOWED vnoun? np -> c_every
 
 premod: ALWAYS | EVENTUALLY | REPEAT | IMMEDIATELY | FIRST | ONLY
 pmod: MUST | NOT | NEVER | ALWAYS | MAY
 pred: AVOID -> p_avoid
+    | LEAVE -> p_leave
     | FORBIDDEN -> p_avoid
     | VISIT -> p_visit
     | ALLOWED -> p_allow
@@ -240,6 +251,7 @@ posact: vverb np mods                           -> a_visit
       | GO FROM np TO np mods                   -> a_route
       | KEEP PATROL np mods                     -> a_patrol
       | BE IN np mods                           -> a_be
+      | MAKE count vnoun np mods                -> a_make
       | vverb np ONLY? THRU np mods             -> a_route_after
       | vverb THRU np TO np mods                -> a_route
       | GO BACK mods                            -> a_return
@@ -263,7 +275,8 @@ mod: count
    | FIRST                                      -> m_first
    | LAST                                       -> m_last
    | ALWAYS                                     -> m_always
-   | IMMEDIATELY                                -> m_immediately
+   | IMMEDIATELY AFTER?                         -> m_immediately
+   | FINALLY                                    -> m_later
    | REPEAT                                     -> m_repeat
    | EVENTUALLY                                 -> m_eventually
    | THEN                                       -> m_later
@@ -290,6 +303,7 @@ sub: UNTIL ev                                   -> s_until
    | AFTER ev (conn_then np)+                   -> s_after_seq
    | ONLY AFTER ev                              -> s_only_after
    | BUT ONLY AFTER ev                          -> s_only_after
+   | ASLONGAS ev_core FIRST                     -> s_only_after
    | ONCE ev                                    -> s_after
    | IMMEDIATELY AFTER ev                       -> s_imm_after
    | IMMEDIATELY AFTER EVERY vnoun np           -> s_imm_whenever
@@ -300,6 +314,7 @@ sub: UNTIL ev                                   -> s_until
    | WITHOUT posact                             -> s_without
    | BY posact                                  -> s_by
    | WHILE act                                  -> s_while
+   | AVOID np                                   -> s_avoiding
    | WHEN ev                                    -> s_after
    | WHEN posact                                -> s_while
 
@@ -327,7 +342,7 @@ np: REG                                         -> np_one
 %declare UNTIL BEFORE AFTER ONCE WHENEVER IF UNLESS ASLONGAS WHILE WITHOUT MAY MUST BE ALWAYS
 %declare REPEAT FORBIDDEN EVERY FOLLOWED IMMEDIATELY ATMOST ATLEAST EXACTLY ONLY MORETHAN
 %declare FEWERTHAN ORMORE ORFEWER TIMES AND OR EITHER NEITHER NOR BOTH COMMA PERIOD BUT INORDER
-%declare ANYORDER BACK ONLYTHEN REG NUM EVER WHEN EVENTUALLY ALSO ALLOWED START FROM BY FORBID CORRECTION
+%declare ANYORDER BACK ONLYTHEN REG NUM EVER WHEN EVENTUALLY ALSO ALLOWED START FROM BY FORBID CORRECTION MAKE
 """
 
 _DECLARED = frozenset(
@@ -672,6 +687,8 @@ def attach(sub: Sub, act: Act, ctx: _Ctx) -> Task:
         base.immediate = [False] * len(sub.seq) + base.immediate
         return base
     if k in ("after", "imm_after"):
+        if goal_kind and any(p in s for s in base.stages):
+            raise Reject("visit A after visiting A")
         if goal_kind:
             imm = k == "imm_after" or "immediately" in flags
             if imm and len(base.stages) != 1:
@@ -702,6 +719,8 @@ def attach(sub: Sub, act: Act, ctx: _Ctx) -> Task:
     if k == "unless":
         if avoid_kind and not sub.state:
             return Task(cons=[WeakUntil(Not(disj(base.avoid)), p)])
+        if base.stay is not None and not sub.state:  # "stay in A unless you reach B"
+            return Task(cons=[WeakUntil(base.stay, p)])
         raise Reject("unless")
     raise Reject(k)
 
@@ -934,6 +953,8 @@ class ZeroCount(Exception):
 
 
 def _posact(tree, ctx: _Ctx, neg: bool = False) -> Act:
+    from lark import Tree
+
     sub, _toks = _children(tree)
     nps = [_np(c, ctx) for c in sub if c.data.startswith("np_")]
     mods = next((_mods_of(c, ctx) for c in sub if c.data == "mods"), ())
@@ -945,6 +966,10 @@ def _posact(tree, ctx: _Ctx, neg: bool = False) -> Act:
         return Act("visit", nps[0], neg, mods, via=nps[1], via_first=True)
     if d == "a_route":  # go through A to B, go via A to B, go from A to B
         return Act("visit", nps[1], neg, mods, via=nps[0], via_first=True)
+    if d == "a_make":  # "make at least two visits to A"
+        count = next(c for c in sub if c.data in ("count",) or c.data.startswith("c_"))
+        extra = _mods_of(Tree("mods", [Tree("mod", [count])]), ctx)
+        return Act("visit", nps[0], neg, extra + mods)
     if d == "a_be":  # "be in A at the next step" (an entry), "always be in A" (a state)
         if any(m == ("immediately",) for m in mods):
             return Act("visit", nps[0], neg, mods)
@@ -1003,11 +1028,17 @@ def _sub(tree, ctx: _Ctx) -> Sub:
     sub, _ = _children(tree)
     if kind in ("without", "by"):
         return Sub(kind, act=_posact(sub[0], ctx))
+    if kind == "avoiding":  # "go to B, avoiding A"
+        return Sub("while", act=Act("avoid", _np(sub[0], ctx)))
     if kind == "while":
         if sub[0].data in ("act", "a_not", "a_never_np", "a_forbid"):
             return Sub(kind, act=_act(sub[0], ctx))
         return Sub(kind, act=_posact(sub[0], ctx))
     ev = [c for c in sub if c.data == "ev"]
+    if not ev and any(c.data == "ev_core" for c in sub):  # "as long as you have been to A first"
+        from lark import Tree
+
+        ev = [Tree("ev", [next(c for c in sub if c.data == "ev_core")])]
     if kind == "imm_whenever":
         p = _np(next(c for c in sub if c.data.startswith("np_")), ctx).any()
         return Sub("whenever", place=p, immediate=True)
@@ -1055,7 +1086,7 @@ def _core(tree, ctx: _Ctx) -> tuple[str, object]:
     if d in ("c_pass", "c_gerund"):
         np = _np(next(c for c in sub if c.data.startswith("np_")), ctx)
         pmods = [c.children[0].type for c in sub if c.data == "pmod"]
-        pred = next(c for c in sub if c.data in ("p_avoid", "p_visit", "p_allow"))
+        pred = next(c for c in sub if c.data in ("p_avoid", "p_visit", "p_allow", "p_leave"))
         mods = next((_mods_of(c, ctx) for c in sub if c.data == "mods"), ())
         if pred.data == "p_allow":  # "using A on the way is allowed"
             if pmods:
@@ -1076,14 +1107,21 @@ def _core(tree, ctx: _Ctx) -> tuple[str, object]:
             if neg:
                 raise Reject("not avoided")
             return "act", Act("avoid", np, False, mods)
+        if pred.data == "p_leave":  # "A must never be left": stay in A
+            if not neg:
+                raise Reject("'must be left'")
+            return "act", Act("leave", np, True, mods)
         return "act", Act("visit", np, neg, mods)
     if d == "c_every":
         nps = [_np(c, ctx) for c in sub if c.data.startswith("np_")]
         a, b = nps[0], nps[1]
-        if (len(a.items) != 1 and a.op != "or") or (len(b.items) != 1 and b.op != "or"):
+        if (len(a.items) != 1 and a.op != "or") or b.op == "nor":
             raise Reject("every visit to several")
-        nxt = Next(b.any()) if any(t.type == "IMMEDIATELY" for t in toks) else Finally(b.any())
-        return "task", Task(cons=[Globally(Implies(a.any(), nxt))])
+        imm = any(t.type == "IMMEDIATELY" for t in toks)
+        if imm and b.op == "and" and len(b.items) > 1:
+            raise Reject("immediately followed by several")
+        goals = list(b.items) if b.op == "and" else [b.any()]
+        return "task", Task(cons=[Globally(Implies(a.any(), Next(g) if imm else Finally(g))) for g in goals])
     raise Reject(d)
 
 
@@ -1144,6 +1182,10 @@ def _sent(tree, ctx: _Ctx) -> tuple[Task, bool]:
         elif c.data == "bare":  # "Kitchen, then the office."
             kids = [x for x in c.children if hasattr(x, "data")]
             task = act_task(Act("visit", _np(kids[0], ctx), False, _mods_of(kids[1], ctx)), ctx)
+        elif c.data == "l_ellip_after":  # "A has to be visited first and B afterwards"
+            assert task is not None
+            np = _np(next(x for x in c.children if hasattr(x, "data") and x.data.startswith("np_")), ctx)
+            task = _combine(task, act_task(Act("visit", np, False), ctx), then=True, ctx=ctx)
         elif c.data == "l_not":  # "visit A and B but not C"
             assert task is not None
             np = _np(next(x for x in c.children if hasattr(x, "data")), ctx)
