@@ -8,8 +8,8 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..ltl.formula import Formula
+from .grammar import GrammarResult, parse_task
 from .grammar import lexicon as grammar_lexicon
-from .grammar import parse_task
 from .grounding import (
     Grounding,
     GroundingError,
@@ -197,6 +197,17 @@ def _unknown_words(toks: list[str], mentions: list[Mention]) -> list[str]:
 _IGNORED = re.compile(r"ignored the phrase '([^']*)'")
 
 
+def _grammar(toks: list[str], index: RegionIndex, mentions: list[Mention]) -> GrammarResult:
+    try:
+        return parse_task(toks, index, mentions)
+    except (KeyError, IndexError, TypeError, AttributeError, RecursionError, StopIteration) as exc:
+        # a defect of the translator, not of the command: refuse with the documented error
+        raise TranslationError(
+            f"the translator could not read this command ({type(exc).__name__}: {exc}); "
+            "rephrase it, or give the formula with --ltl"
+        ) from exc
+
+
 def _resolved_phrases(
     toks: list[str], index: RegionIndex, resolver: _PhraseResolver, mentions: list[Mention]
 ) -> list[Mention]:
@@ -285,7 +296,7 @@ def translate_with_rules(
         notes.extend(f"read '{a}' as '{b}'" for a, b in changes)
     resolver = _PhraseResolver(index, embeddings, fuzzy_threshold, margin, notes)
     mentions = index.find_mentions(toks)
-    g = parse_task(toks, index, mentions)
+    g = _grammar(toks, index, mentions)
     if not g.formulas and g.unknown:
         # place phrases the index does not know: fuzzy names, then embeddings (loaded only
         # now), through the clause rules' resolver; read again with them as places
@@ -294,7 +305,7 @@ def translate_with_rules(
             spans = [set(range(e.start, e.end)) for e in extra]
             kept = [m for m in mentions if not any(set(range(m.start, m.end)) & sp for sp in spans)]
             mentions = sorted(kept + extra, key=lambda m: m.start)
-            g = parse_task(toks, index, mentions)
+            g = _grammar(toks, index, mentions)
     if g.formulas:
         classes = _equivalence_classes(g.formulas)
         if len(classes) > 1:
