@@ -16,9 +16,9 @@ the index cache is exercised as well).  The acceptance target is a median under 
 first pass (region indices built, word list loaded) and a second, warm pass, refusals
 included; with ``--embeddings`` the same with the sentence-embedding model, whose loading
 is timed apart (target: median under 30 ms once loaded).  ``--fuzz N`` runs the fuzz
-strategies of ``tests/python/test_nl_challenge_fuzz.py`` on N inputs each (phrase
-sequences, mutated challenge sentences, arbitrary text) and reports any input that raised
-an undocumented error.
+strategies of ``tests/python/test_nl_challenge_fuzz.py`` on N inputs in all, a third each
+(phrase sequences, mutated challenge sentences, arbitrary text), and reports every input
+that raised an undocumented error or got an answer that does not parse.
 """
 
 from __future__ import annotations
@@ -53,14 +53,19 @@ def bench_fixed_map(n: int, repeat: int, seed: int) -> dict[str, float]:
     regions = list(DEFAULT_REGIONS)
     texts = [p["text"] for p in generate_pairs(n, seed=seed, regions=regions)]
     for t in texts:  # warm-up: region index, speller caches, imports
-        translate(t, regions, embeddings=False)
+        with contextlib.suppress(ValueError):
+            translate(t, regions, embeddings=False)
     times = []
+    refused = 0
     for _ in range(repeat):
         for t in texts:
             t0 = time.perf_counter()
-            translate(t, regions, embeddings=False)
+            try:
+                translate(t, regions, embeddings=False)
+            except ValueError:  # a refusal is timed like an answer
+                refused += 1
             times.append(time.perf_counter() - t0)
-    return _stats(times)
+    return {**_stats(times), "n_refused": refused}
 
 
 def bench_file(path: str) -> dict[str, float]:
@@ -107,7 +112,7 @@ def bench_challenge(path: str, embeddings: bool) -> dict[str, dict[str, float]]:
 
 
 def run_fuzz(n: int) -> dict[str, float]:
-    """The fuzz strategies of the tests, ``n`` inputs each; failures are listed."""
+    """The fuzz strategies of the tests on ``n`` inputs in all (a third each); failures are listed."""
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
     import test_nl_challenge_fuzz as fz
     from hypothesis import HealthCheck, given, settings
@@ -121,8 +126,11 @@ def run_fuzz(n: int) -> dict[str, float]:
             counts[fz.check(text, regions)] += 1
         except AssertionError as e:
             failures.append(str(e))
+        except Exception as e:  # raised outside the translator's call (should not happen)
+            failures.append(f"{type(e).__name__} on {text!r}: {str(e)[:200]}")
 
-    cfg = settings(max_examples=n, deadline=None, suppress_health_check=list(HealthCheck), database=None)
+    per = max(1, n // 3)
+    cfg = settings(max_examples=per, deadline=None, suppress_health_check=list(HealthCheck), database=None)
     t0 = time.perf_counter()
     for strat in (
         fz.phrase_sequences(),
@@ -158,7 +166,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument(
         "--embeddings", action="store_true", help="with --challenge: also with the embedding model"
     )
-    ap.add_argument("--fuzz", type=int, metavar="N", help="run the fuzz strategies on N inputs each")
+    ap.add_argument("--fuzz", type=int, metavar="N", help="run the fuzz strategies on N inputs in all")
     ap.add_argument("--json", action="store_true", help="print JSON only")
     args = ap.parse_args(argv)
     out: dict[str, dict[str, float]] = {"fixed_map": bench_fixed_map(args.n, args.repeat, args.seed)}

@@ -4,7 +4,7 @@ Whatever the input, ``translate`` either answers a formula over the map's region
 raises one of its documented errors (a ``ValueError`` subclass of ``ltlplan.nl`` that was
 not raised from another kind of exception; see ``ltlplan.nl.evaluate.classify_error``).
 The test runs a few hundred inputs; ``benchmarks/nl_bench.py --fuzz 50000`` runs the
-same strategies longer.
+same strategies on 50,000.
 """
 
 from __future__ import annotations
@@ -85,7 +85,12 @@ def check(text: str, regions) -> str:
         if kind != "refused":
             raise AssertionError(f"{name} on {text!r}: {e}") from e
         return "refused"
-    f = parse(tr.ltl)
+    try:
+        f = parse(tr.ltl)
+    except Exception as e:  # an answer the project cannot read back is a defect too
+        raise AssertionError(
+            f"the answer to {text!r} does not parse ({type(e).__name__}): {tr.ltl[:200]}"
+        ) from e
     assert f.propositions <= _names(regions), (text, tr.ltl)
     return "answered"
 

@@ -312,3 +312,12 @@ def test_challenge_set_with_the_real_translator_never_aborts() -> None:
     assert rep.total == len(rows)
     assert sum(rep.count(o) for o in ("correct", "wrong", "refused", "crash")) == rep.total
     assert set(rep.per_construction()) == {r["construction"] for r in rows}
+
+
+def test_an_answer_nested_too_deeply_is_scored_not_raised() -> None:
+    deep = "F(" * 3000 + "g1" + ")" * 3000
+    rows = [{"text": "x", "ltl": "F g1", "props": ["g1"]}, {"text": "y", "ltl": "F g1", "props": ["g1"]}]
+    answers = {"x": deep, "y": "F g1"}
+    rep = evaluate(rows, translator=lambda t, r, **k: _Answer(answers[t]))
+    assert [r.outcome for r in rep.records] == ["wrong", "correct"]
+    assert "does not parse" in rep.records[0].error and "RecursionError" in rep.records[0].error

@@ -472,13 +472,13 @@ def _score(pred: Formula, ref: Formula) -> tuple[bool, list[list[str]] | None, b
     """(equivalent, counterexample, inversion, comparison error)."""
     try:
         c = counterexample(pred, ref)
-    except ValueError as e:
-        return False, None, None, f"comparison failed: {e}"
+    except (ValueError, RecursionError, MemoryError) as e:  # too many propositions, too deep
+        return False, None, None, f"comparison failed: {type(e).__name__}: {e}"
     if c is None:
         return True, None, False, None
     try:
         inv = not is_satisfiable(And(pred, ref))
-    except ValueError:
+    except (ValueError, RecursionError, MemoryError):
         inv = None
     return False, [sorted(x) for x in c], inv, None
 
@@ -545,6 +545,9 @@ def evaluate(
             except LtlSyntaxError as e:
                 pf = None
                 err = f"the answer does not parse: {e.reason}"
+            except Exception as e:  # e.g. RecursionError on a formula nested too deeply
+                pf = None
+                err = f"the answer does not parse: {type(e).__name__}: {e}"
             if ref is None:
                 outcome = "wrong"  # should have been refused
             elif pf is not None:
