@@ -208,3 +208,12 @@ def test_a_kind_or_name_shared_by_several_places_is_refused(text: str) -> None:
     with pytest.raises(AmbiguousReferenceError) as ei:
         translate(text, TOWN, embeddings=False)
     assert len(ei.value.candidates) >= 2
+
+
+def test_a_negating_modifier_never_joins_a_place_phrase() -> None:
+    # "the non yellow room" is not the yellow room, however close the strings are
+    with pytest.raises(AmbiguousTaskError) as ei:
+        translate(
+            "enter the green room via the non yellow room", ["green_room", "yellow_room"], embeddings=False
+        )
+    assert "non" in ei.value.unused

@@ -194,6 +194,7 @@ def _unknown_words(toks: list[str], mentions: list[Mention]) -> list[str]:
     return [w for w in content_words(t for i, t in enumerate(toks) if i not in covered) if w not in known]
 
 
+_NEGATING_MODIFIERS = frozenset({"non", "not", "no", "other", "except", "anti", "un", "without", "outside"})
 _IGNORED = re.compile(r"ignored the phrase '([^']*)'")
 
 
@@ -232,7 +233,14 @@ def _resolved_phrases(
             hit = resolver("TO", toks[i : m.end], Clause())
         except GroundingError:
             hit = None
-        if hit is not None and hit.regions == m.regions:
+        # string similarity cannot judge a modifier ("non yellow room" is close to "yellow
+        # room"): only the embedding model may vouch, and never across a negating word
+        if (
+            hit is not None
+            and hit.method == "embedding"
+            and hit.regions == m.regions
+            and not set(toks[i : m.start]) & _NEGATING_MODIFIERS
+        ):
             out.append(Mention(i, m.end, m.regions, " ".join(toks[i : m.end]), hit.score, hit.method))
             covered.update(range(i, m.start))
     for m in res.mentions:
