@@ -509,10 +509,12 @@ def act_task(act: Act, ctx: _Ctx) -> Task:
                 raise Reject("'each' reading")
             t.cons.append(_strictly_ordered(np.items))
             return t
+        if count is not None and count[0] == "more":  # "more than once"
+            count = ("atleast", count[1] + 1)
+        if count is not None and count[0] == "atleast" and count[1] == 1:
+            count = None  # "at least once", "once": a plain visit, which keeps its place in a sequence
         if count is not None:
             mode, n = count
-            if mode == "more":  # "more than once"
-                mode, n = "atleast", n + 1
             if np.op == "or" or (np.op == "and" and len(np.items) > 1 and "inorder" in flags):
                 raise Reject("count of a choice")
             for g in np.items:
