@@ -83,6 +83,7 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("Go to the office, but not before you have gone to the kitchen.", "(!office U kitchen) & F office"),
         ("Visit g2, but not before g1.", "(!g2 U g1) & F g2"),
         ("do not enter the hall before you have visited the garden", "(!hall U garden) & F hall"),
+        ("Visit g3 before you ever enter the office, and go to the office.", "(!office U g3) & F office"),
         ("Never stop visiting the kitchen.", "G F kitchen"),
         ("do not stop visiting g3", "G F g3"),
         (

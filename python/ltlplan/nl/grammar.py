@@ -297,6 +297,7 @@ num: NUM TIMES? | ONCE
 sub: UNTIL ev                                   -> s_until
    | ASLONGAS NOT ev                            -> s_aslong
    | BEFORE ev                                  -> s_before
+   | BEFORE EVER ev                             -> s_before_ever
    | NOT BEFORE ev                              -> s_notbefore
    | BUT NOT BEFORE ev                          -> s_notbefore
    | AFTER ev                                   -> s_after
@@ -668,6 +669,11 @@ def attach(sub: Sub, act: Act, ctx: _Ctx) -> Task:
                 f = conj([f] + [Finally(g) for g in base.avoid])
             return Task(cons=[f])
         raise Reject("before")
+    if k == "before_ever":  # "visit A before you ever enter B": B not before A
+        if goal_kind:
+            g = _single(base)
+            return Task(cons=[Until(Not(p), g)])
+        raise Reject("before ever")
     if k == "only_after":  # "go to B, but only after you have visited A"
         if goal_kind:
             goals = [g for s in base.stages for g in s]
