@@ -44,6 +44,7 @@ REGIONS = [
 
 CASES: dict[str, list[tuple[str, str]]] = {
     "imperatives and coordination": [
+        ("Go to the office first and the garden second.", "F(office & F garden)"),
         ("Head over to the garden.", "F garden"),
         ("visit g3 and the lobby", "F g3 & F lobby"),
         ("go to the hall or the office", "F(hall | office)"),
@@ -56,6 +57,7 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("go through g3 to the office", "F(g3 & F office)"),
     ],
     "avoidance and reach-avoid": [
+        ("Neither enter the garden nor g3.", "G !garden & G !g3"),
         ("never enter the garden", "G !garden"),
         ("Stay away from the lobby at all times.", "G !lobby"),
         ("Do not go to g1 or g2.", "G !g1 & G !g2"),
@@ -65,6 +67,7 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("do not go through the hall to the lobby", "F lobby & G !hall"),
     ],
     "passives and predicates": [
+        ("The lobby and the hall are both off limits.", "G !lobby & G !hall"),
         ("The garden has to be visited first and the lobby afterwards.", "F(garden & F lobby)"),
         ("The office must never be left.", "G office"),
         ("Entering the hall is not allowed.", "G !hall"),
@@ -107,6 +110,8 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("go to g2 and stay out of g1 as long as you have not visited g2", "F g2 & (!g1 U g2)"),
     ],
     "once, after and future avoidance": [
+        ("After each visit to g1, avoid the hall forever.", "G(g1 -> G !hall)"),
+        ("Following every visit to the lobby, you must never enter g2 again.", "G(lobby -> G !g2)"),
         ("Visit g2; once you have done so, stay away from g3.", "F g2 & G(g2 -> G !g3)"),
         ("Once the hall has been reached, the lobby may not be entered anymore.", "G(hall -> G !lobby)"),
         ("Once the kitchen is visited, the office must be avoided forever.", "G(kitchen -> G !office)"),
@@ -117,6 +122,7 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("go to the office after visiting g1 and then g2", "F(g1 & F(g2 & F office))"),
     ],
     "responses and quantified events": [
+        ("Every visit to g2 is to be followed straight away by a visit to g3.", "G(g2 -> X g3)"),
         ("Every entry into g2 should eventually be followed by a visit to the hall.", "G(g2 -> F hall)"),
         ("For each visit to the garden, visit the lobby later on.", "G(garden -> F lobby)"),
         ("Every visit to g3 must be followed by visits to g1 and g2.", "G(g3 -> F g1) & G(g3 -> F g2)"),
@@ -167,6 +173,10 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("visit g1 and g2 in this order, each only once", "(!g2 U g1) & F g2 & (!g1 U (g1 U (!g1 U g2)))"),
     ],
     "conditions, permissions, unless": [
+        (
+            "Do not enter the hall unless you have first gone to g2, and visit the hall.",
+            "F hall & (!hall W g2)",
+        ),
         ("If you are in the lobby, do not leave.", "G(lobby -> G lobby)"),
         ("if you visit the hall, go to the office", "G(hall -> F office)"),
         ("if you enter g1, never go to g2", "G(g1 -> G !g2)"),
@@ -176,6 +186,7 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("do not go to the office unless you have visited the kitchen", "!office W kitchen"),
     ],
     "coming back": [
+        ("Make a round trip to the garden.", "F(garden & F dock)"),
         ("Drive to g3 and back.", "F(g3 & F dock)"),
         ("Go to the hall; when you are done, come back to where you started.", "F(hall & F dock)"),
         ("go to the office and then come back", "F(office & F dock)"),

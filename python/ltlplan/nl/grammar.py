@@ -204,9 +204,12 @@ def _mention_region(m: Mention, previous: list[Terminal]) -> str | None:
 GRAMMAR = r"""
 start: sent (PERIOD+ sent)* PERIOD*
 sent: lead? clause link*
-    | lead? bare link*
+    | lead? bare bare_link*
 lead: (THEN | FINALLY | AND | BUT | FIRST) COMMA?
 bare: np mods
+bare_link: conn_then clause      -> l_then
+    | conn_then TO? np mods      -> l_ellip
+    | conn_and clause            -> l_and
 link: conn_and clause            -> l_and
     | COMMA? BUT? (NOT | NEVER) TO? np -> l_not
     | conn_and np (THEN | FINALLY) -> l_ellip_after
@@ -226,9 +229,10 @@ clause: core
 
 core: MUST? premod* act                         -> c_act
     | MAY act                                   -> c_may
-    | np pmod* BE pmod* pred mods               -> c_pass
+    | np pmod* BOTH? BE BOTH? pmod* pred mods   -> c_pass
     | vverb np pmod* BE pmod* pred mods         -> c_gerund
     | EVERY vnoun np MUST? EVENTUALLY? BE (IMMEDIATELY | EVENTUALLY)? FOLLOWED vnoun? np -> c_every
+    | EVERY vnoun np MUST? BE FOLLOWED IMMEDIATELY BY vnoun? np -> c_every
 
 premod: ALWAYS | EVENTUALLY | REPEAT | IMMEDIATELY | FIRST | ONLY
 pmod: MUST | NOT | NEVER | ALWAYS | MAY
@@ -241,6 +245,7 @@ pred: AVOID -> p_avoid
 act: posact
    | NEVER np mods                              -> a_never_np
    | FORBID posact                              -> a_forbid
+   | NEITHER vverb REG NOR REG mods             -> a_neither
    | NOT posact                                 -> a_not
    | NEVER posact                               -> a_not
    | NOT EVER posact                            -> a_not
@@ -252,6 +257,7 @@ posact: vverb np mods                           -> a_visit
       | KEEP PATROL np mods                     -> a_patrol
       | BE IN np mods                           -> a_be
       | MAKE count vnoun np mods                -> a_make
+      | ROUNDTRIP np mods                       -> a_roundtrip
       | vverb np ONLY? THRU np mods             -> a_route_after
       | vverb THRU np TO np mods                -> a_route
       | GO BACK mods                            -> a_return
@@ -309,7 +315,7 @@ sub: UNTIL ev                                   -> s_until
    | IMMEDIATELY AFTER ev                       -> s_imm_after
    | IMMEDIATELY AFTER EVERY vnoun np           -> s_imm_whenever
    | WHENEVER ev                                -> s_whenever
-   | AFTER EVERY vnoun np                       -> s_whenever
+   | AFTER EVERY vnoun np                       -> s_after_every
    | IF ev                                      -> s_if
    | UNLESS ev                                  -> s_unless
    | WITHOUT posact                             -> s_without
@@ -320,7 +326,7 @@ sub: UNTIL ev                                   -> s_until
    | WHEN posact                                -> s_while
 
 ev: ev_core (FIRST | BEFORE)?
-ev_core: MUST? vverb np
+ev_core: MUST? FIRST? vverb np
   | np BE? VISIT
   | np
   | BE? IN np
@@ -343,7 +349,7 @@ np: REG                                         -> np_one
 %declare UNTIL BEFORE AFTER ONCE WHENEVER IF UNLESS ASLONGAS WHILE WITHOUT MAY MUST BE ALWAYS
 %declare REPEAT FORBIDDEN EVERY FOLLOWED IMMEDIATELY ATMOST ATLEAST EXACTLY ONLY MORETHAN
 %declare FEWERTHAN ORMORE ORFEWER TIMES AND OR EITHER NEITHER NOR BOTH COMMA PERIOD BUT INORDER
-%declare ANYORDER BACK ONLYTHEN REG NUM EVER WHEN EVENTUALLY ALSO ALLOWED START FROM BY FORBID CORRECTION MAKE
+%declare ANYORDER BACK ONLYTHEN REG NUM EVER WHEN EVENTUALLY ALSO ALLOWED START FROM BY FORBID CORRECTION MAKE ROUNDTRIP
 """
 
 _DECLARED = frozenset(
@@ -413,6 +419,7 @@ class Sub:
     immediate: bool = False  # "immediately after every visit to A"
     fronted: bool = False  # "Until A, ..." (before the main clause)
     group: list[Formula] | None = None  # "once you have visited A and B": both, any order
+    every_after: bool = False  # "after each visit to A", "following every visit to A"
 
 
 @dataclass
@@ -483,6 +490,14 @@ def act_task(act: Act, ctx: _Ctx) -> Task:
         if act.kind != "visit" or act.neg:
             raise Reject("eventually + non-visit")
         flags.discard("eventually")
+    if act.kind == "roundtrip":
+        if act.neg or count or each or flags or np is None or np.op == "nor":
+            raise Reject("modified round trip")
+        goal = [np.any()] if np.op == "or" else list(np.items)
+        t.stages = [goal, [ctx.start()]]
+        t.immediate = [False, False]
+        t.back = True
+        return t
     if act.kind == "return":
         if act.neg or count or flags - {"first", "last", "immediately"}:
             raise Reject("modified return")
@@ -721,7 +736,7 @@ def attach(sub: Sub, act: Act, ctx: _Ctx) -> Task:
             return Task(cons=[Globally(Implies(p, nxt))])
         if stay_kind and (base.stay is None or base.stay == p) and sub.state:
             return Task(cons=[Globally(Implies(p, Globally(p)))])
-        if avoid_kind and k == "if" and not sub.state:
+        if avoid_kind and (k == "if" or sub.every_after) and not sub.state:
             return Task(cons=[Globally(Implies(p, Globally(Not(g)))) for g in base.avoid])
         raise Reject("condition")
     if k == "unless":
@@ -974,6 +989,8 @@ def _posact(tree, ctx: _Ctx, neg: bool = False) -> Act:
         return Act("visit", nps[0], neg, mods, via=nps[1], via_first=True)
     if d == "a_route":  # go through A to B, go via A to B, go from A to B
         return Act("visit", nps[1], neg, mods, via=nps[0], via_first=True)
+    if d == "a_roundtrip":  # "make a round trip to A": there and back
+        return Act("roundtrip", nps[0], neg, mods)
     if d == "a_make":  # "make at least two visits to A"
         count = next(c for c in sub if c.data in ("count",) or c.data.startswith("c_"))
         extra = _mods_of(Tree("mods", [Tree("mod", [count])]), ctx)
@@ -1006,6 +1023,10 @@ def _act(tree, ctx: _Ctx) -> Act:
         sub, _ = _children(tree)
         mods = next((_mods_of(c, ctx) for c in sub if c.data == "mods"), ())
         return Act("visit", _np(sub[0], ctx), True, mods)
+    if tree.data == "a_neither":  # "neither enter A nor B"
+        regs = tuple(Ap(_tok(ctx, c).region) for c in tree.children if getattr(c, "type", None) == "REG")
+        mods = next((_mods_of(c, ctx) for c in tree.children if getattr(c, "data", None) == "mods"), ())
+        return Act("visit", NP("and", regs), True, mods)
     if tree.data == "a_forbid":  # "you are not allowed to enter A": a prohibition only
         act = _posact(next(c for c in tree.children if hasattr(c, "data")), ctx, neg=True)
         act.prohibit = True
@@ -1047,6 +1068,9 @@ def _sub(tree, ctx: _Ctx) -> Sub:
         from lark import Tree
 
         ev = [Tree("ev", [next(c for c in sub if c.data == "ev_core")])]
+    if kind == "after_every":  # "after each visit to A": whenever A, from then on
+        p = _np(next(c for c in sub if c.data.startswith("np_")), ctx).any()
+        return Sub("whenever", place=p, every_after=True)
     if kind == "imm_whenever":
         p = _np(next(c for c in sub if c.data.startswith("np_")), ctx).any()
         return Sub("whenever", place=p, immediate=True)
@@ -1171,6 +1195,7 @@ def _sent(tree, ctx: _Ctx) -> tuple[Task, bool]:
 
     lead_then = False
     prev_trailing = False
+    started_bare = False
     task: Task | None = None
     for c in tree.children:
         if not hasattr(c, "data"):
@@ -1180,7 +1205,14 @@ def _sent(tree, ctx: _Ctx) -> tuple[Task, bool]:
         elif c.data == "clause" or c.data in ("fronted", "trailing", "only_then"):
             task = _clause(c, ctx)
         elif c.data in ("l_and", "l_then"):
-            t2 = _clause(next(x for x in c.children if x.data not in ("conn_and", "conn_then")), ctx)
+            cl = next(x for x in c.children if x.data not in ("conn_and", "conn_then"))
+            if (
+                started_bare
+                and c.data == "l_and"
+                and not (cl.data == "clause" and cl.children[0].data == "c_act")
+            ):
+                raise Reject("'A and B is ...': the list is the subject")  # "g1 and g2 are off limits"
+            t2 = _clause(cl, ctx)
             assert task is not None
             conn = c.children[0]
             if any(getattr(t, "type", None) == "ALSO" for t in conn.children):
@@ -1188,6 +1220,7 @@ def _sent(tree, ctx: _Ctx) -> tuple[Task, bool]:
             else:
                 task = _combine(task, t2, then=c.data == "l_then", ctx=ctx)
         elif c.data == "bare":  # "Kitchen, then the office."
+            started_bare = True
             kids = [x for x in c.children if hasattr(x, "data")]
             task = act_task(Act("visit", _np(kids[0], ctx), False, _mods_of(kids[1], ctx)), ctx)
         elif c.data == "l_ellip_after":  # "A has to be visited first and B afterwards"
