@@ -447,7 +447,7 @@ def cmd_nl_eval(args: argparse.Namespace) -> int:
     )
     if bar is not None:
         bar.close()
-    print(report.summary())
+    print(report.summary(max_failures=args.failures))
     if args.json:
         write_text_atomic(args.json, json.dumps(report.to_dict(), indent=1) + "\n")
         print(f"wrote {args.json}")
@@ -883,6 +883,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("file")
     _add_nl_flags(p)
     p.add_argument("--limit", type=int)
+    p.add_argument(
+        "--failures", type=int, default=15, metavar="N", help="failures of each kind to print (default 15)"
+    )
     p.add_argument("--json", metavar="FILE", help="write the full report")
     p.set_defaults(func=cmd_nl_eval)
 

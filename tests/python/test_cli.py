@@ -415,9 +415,10 @@ def test_nl_eval(tmp_path, capsys) -> None:
     data = tmp_path / "eval.jsonl"
     data.write_text("".join(json.dumps(r) + "\n" for r in rows))
     js = tmp_path / "rep.json"
-    assert main(["nl-eval", str(data), "--no-embeddings", "--json", str(js)]) == 0
+    assert main(["nl-eval", str(data), "--no-embeddings", "--failures", "0", "--json", str(js)]) == 0
     captured = capsys.readouterr()
     assert "semantic accuracy" in captured.out and "wrong among answered" in captured.out
+    assert "[c]" not in captured.out  # no failure printed with --failures 0
     assert "construction" in captured.out and "polarity inversions" in captured.out
     rep = json.loads(js.read_text())
     assert rep["total"] == 4 and rep["semantic_accuracy"] == pytest.approx(3 / 4)
