@@ -122,6 +122,22 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("go to the office after visiting g1 and then g2", "F(g1 & F(g2 & F office))"),
     ],
     "responses and quantified events": [
+        (
+            "Enter the hall only directly after g1, and always directly after g1.",
+            "G((g1 -> X hall) & (X hall -> g1))",
+        ),
+        (
+            "Every time you are in g3, move straight into the lobby; never enter the lobby otherwise.",
+            "G((g3 -> X lobby) & (X lobby -> g3))",
+        ),
+        (
+            "The garden must be entered right after g2 and only right after g2.",
+            "G((g2 -> X garden) & (X garden -> g2))",
+        ),
+        (
+            "Right after the office comes g1, and g1 comes only right after the office.",
+            "G((office -> X g1) & (X g1 -> office))",
+        ),
         ("Every visit to g2 is to be followed straight away by a visit to g3.", "G(g2 -> X g3)"),
         ("Every entry into g2 should eventually be followed by a visit to the hall.", "G(g2 -> F hall)"),
         ("For each visit to the garden, visit the lobby later on.", "G(garden -> F lobby)"),

@@ -218,6 +218,9 @@ link: conn_and clause            -> l_and
     | conn_then TO? np mods COMMA? sub -> l_ellip_sub
     | conn_and np ell_mod+       -> l_ellip_and
     | conn_and TO np mods        -> l_ellip_to
+    | conn_and ALWAYS? IMMEDIATELY AFTER ev -> l_imm_always
+    | conn_and ONLY IMMEDIATELY AFTER ev -> l_imm_only
+    | conn_and (NEVER | NOT)? vverb np OTHERWISE -> l_otherwise
 ell_mod: count | LAST -> m_last | FIRST -> m_first
 conn_and: COMMA | AND | BUT | COMMA AND | COMMA BUT | AND BUT | COMMA? AND ALSO
 conn_then: COMMA? AND? (THEN | FINALLY) COMMA? | COMMA? BUT THEN COMMA?
@@ -233,6 +236,8 @@ core: MUST? premod* act                         -> c_act
     | vverb np pmod* BE pmod* pred mods         -> c_gerund
     | EVERY vnoun np MUST? EVENTUALLY? BE (IMMEDIATELY | EVENTUALLY)? FOLLOWED vnoun? np -> c_every
     | EVERY vnoun np MUST? BE FOLLOWED IMMEDIATELY BY vnoun? np -> c_every
+    | IMMEDIATELY AFTER np COMES np             -> c_comes
+    | np COMES ONLY IMMEDIATELY AFTER np        -> c_comes_only
 
 premod: ALWAYS | EVENTUALLY | REPEAT | IMMEDIATELY | FIRST | ONLY
 pmod: MUST | NOT | NEVER | ALWAYS | MAY
@@ -313,6 +318,7 @@ sub: UNTIL ev                                   -> s_until
    | ASLONGAS ev_core FIRST                     -> s_only_after
    | ONCE ev                                    -> s_after
    | IMMEDIATELY AFTER ev                       -> s_imm_after
+   | ONLY IMMEDIATELY AFTER ev                  -> s_only_imm_after
    | IMMEDIATELY AFTER EVERY vnoun np           -> s_imm_whenever
    | WHENEVER ev                                -> s_whenever
    | AFTER EVERY vnoun np                       -> s_after_every
@@ -350,7 +356,7 @@ np: REG                                         -> np_one
 %declare REPEAT FORBIDDEN EVERY FOLLOWED IMMEDIATELY ATMOST ATLEAST EXACTLY ONLY MORETHAN
 %declare FEWERTHAN ORMORE ORFEWER TIMES AND OR EITHER NEITHER NOR BOTH COMMA PERIOD BUT INORDER
 %declare ANYORDER BACK ONLYTHEN REG NUM EVER WHEN EVENTUALLY ALSO ALLOWED START FROM BY FORBID
-%declare CORRECTION MAKE ROUNDTRIP
+%declare CORRECTION MAKE ROUNDTRIP OTHERWISE COMES
 """
 
 _DECLARED = frozenset(
@@ -439,6 +445,7 @@ class Task:
     back: bool = False
     waypoint: bool = False  # "..., travelling through A": on the way to the goal before it
     anchor: Formula | None = None  # "avoid A until you reach B": B, where a "then" goes on
+    resp: tuple[Formula, Formula] | None = None  # (a, b) of "b right after a": for "only then"
 
 
 def _mods(mods: tuple) -> tuple[set[str], tuple[str, int] | None, int | None]:
@@ -690,6 +697,11 @@ def attach(sub: Sub, act: Act, ctx: _Ctx) -> Task:
             g = _single(base)
             return Task(cons=[Until(Not(p), g)])
         raise Reject("before ever")
+    if k == "only_imm_after":  # "enter B only directly after A": B comes only right after A
+        if goal_kind:
+            g = _single(base)
+            return Task(cons=[Globally(Implies(Next(g), p))], resp=(p, g))
+        raise Reject("only right after")
     if k == "only_after":  # "go to B, but only after you have visited A"
         if goal_kind:
             goals = [g for s in base.stages for g in s]
@@ -733,8 +745,9 @@ def attach(sub: Sub, act: Act, ctx: _Ctx) -> Task:
     if k in ("whenever", "if"):
         if goal_kind:
             g = _single(base)
-            nxt = Next(g) if "immediately" in flags or sub.immediate else Finally(g)
-            return Task(cons=[Globally(Implies(p, nxt))])
+            imm = "immediately" in flags or sub.immediate
+            nxt = Next(g) if imm else Finally(g)
+            return Task(cons=[Globally(Implies(p, nxt))], resp=(p, g) if imm else None)
         if stay_kind and (base.stay is None or base.stay == p) and sub.state:
             return Task(cons=[Globally(Implies(p, Globally(p)))])
         if avoid_kind and (k == "if" or sub.every_after) and not sub.state:
@@ -789,6 +802,7 @@ def _combine(t1: Task, t2: Task, then: bool, ctx: _Ctx) -> Task:
             out.stay = None
         elif t2.stay is not None or t2.stay_here:
             raise Reject("two stays")
+    out.resp = t2.resp or t1.resp
     if t2.last and t2.stages:  # "C has to be visited last"
         late = {g for s in t2.stages for g in s}
         out.stages = [[g for g in s if g not in late] for s in out.stages]
@@ -1155,7 +1169,50 @@ def _core(tree, ctx: _Ctx) -> tuple[str, object]:
             raise Reject("immediately followed by several")
         goals = list(b.items) if b.op == "and" else [b.any()]
         return "task", Task(cons=[Globally(Implies(a.any(), Next(g) if imm else Finally(g))) for g in goals])
+    if d in ("c_comes", "c_comes_only"):  # "right after A comes B", "B comes only right after A"
+        nps = [_np(c, ctx) for c in sub if c.data.startswith("np_")]
+        if any(len(n.items) != 1 for n in nps):
+            raise Reject("comes after several")
+        if d == "c_comes":
+            a, b = nps[0].items[0], nps[1].items[0]
+            return "task", Task(cons=[Globally(Implies(a, Next(b)))], resp=(a, b))
+        b, a = nps[0].items[0], nps[1].items[0]
+        return "task", Task(cons=[Globally(Implies(Next(b), a))], resp=(a, b))
     raise Reject(d)
+
+
+def _pair(t: Task) -> tuple[Formula | None, Formula]:
+    """(a, b) of a clause about "b right after a" (``a`` None: only the goal b is known)."""
+    if len(t.stages) == 2 and t.immediate[1] and all(len(x) == 1 for x in t.stages) and not t.cons:
+        return t.stages[0][0], t.stages[1][0]
+    if t.resp is not None:
+        return t.resp
+    if len(t.stages) == 1 and len(t.stages[0]) == 1:
+        return None, t.stages[0][0]
+    raise Reject("no goal to refer to")
+
+
+def _immediate_links(task: Task, kind: str, p: Formula | None, b2: Formula | None) -> Task:
+    """'..., and always / only directly after A', '..., never enter B otherwise'."""
+    a, b = _pair(task)
+    out = Task(cons=list(task.cons), avoid=list(task.avoid), permits=list(task.permits))
+    if len(task.stages) == 2 and a is not None and task.immediate[1]:  # "b right after a" as a rule
+        out.cons.append(Globally(Implies(a, Next(b))))
+    elif task.stages:
+        raise Reject("goals with an 'only right after' rule")
+    if kind == "always":
+        assert p is not None
+        out.cons.append(Globally(Implies(p, Next(b))))
+        out.resp = (p, b)
+    elif kind == "only":
+        assert p is not None
+        out.cons.append(Globally(Implies(Next(b), p)))
+        out.resp = (p, b)
+    else:  # otherwise
+        if a is None or b2 != b:
+            raise Reject("'otherwise' without a rule for the same place")
+        out.cons.append(Globally(Implies(Next(b), a)))
+    return out
 
 
 def _clause(tree, ctx: _Ctx) -> Task:
@@ -1224,6 +1281,17 @@ def _sent(tree, ctx: _Ctx) -> tuple[Task, bool]:
             started_bare = True
             kids = [x for x in c.children if hasattr(x, "data")]
             task = act_task(Act("visit", _np(kids[0], ctx), False, _mods_of(kids[1], ctx)), ctx)
+        elif c.data in ("l_imm_always", "l_imm_only", "l_otherwise"):
+            assert task is not None
+            kids = [x for x in c.children if hasattr(x, "data") and x.data != "conn_and"]
+            if c.data == "l_otherwise":
+                np = _np(next(x for x in kids if x.data.startswith("np_")), ctx)
+                if len(np.items) != 1:
+                    raise Reject("otherwise with several")
+                task = _immediate_links(task, "otherwise", None, np.items[0])
+            else:
+                p, _state = _ev(next(x for x in kids if x.data == "ev"), ctx)
+                task = _immediate_links(task, "always" if c.data == "l_imm_always" else "only", p, None)
         elif c.data == "l_ellip_after":  # "A has to be visited first and B afterwards"
             assert task is not None
             np = _np(next(x for x in c.children if hasattr(x, "data") and x.data.startswith("np_")), ctx)
