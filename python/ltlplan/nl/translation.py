@@ -405,7 +405,10 @@ def translate(text: str, regions: Any, *, method: str = "rules", **kwargs: Any) 
     **kwargs
         For ``"rules"``: ``embeddings`` (``"auto"``: use the sentence-embedding model
         when installed; ``True``: require it; ``False``: names only, or a grounder
-        object), ``fuzzy_threshold``, ``margin``, ``spell``.
+        object), ``fuzzy_threshold``, ``margin``, ``spell``, ``fallback`` (what to do when
+        the grammar finds no reading: ``"never"``, the default, refuses; ``"vocabulary"``
+        uses the older clause rules when every word is in their vocabulary; ``"always"``
+        uses them whenever the grammar fails).
 
     Returns
     -------
@@ -416,6 +419,10 @@ def translate(text: str, regions: Any, *, method: str = "rules", **kwargs: Any) 
     AmbiguousReferenceError, UnknownReferenceError
         (subclasses of ``ValueError``) when a place phrase matches several regions or
         none; ``.candidates`` lists the regions it may mean.
+    AmbiguousTaskError
+        (a ``TranslationError``) when the command has readings that mean different
+        things (``.candidates``: formulas with English readings) or words no reading
+        uses (``.unused``).
     TranslationError
         (``ValueError``) when no task can be read from the text, or a model gives no
         valid formula.
