@@ -80,6 +80,8 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("Visit g1 and g2. The office has to be visited last.", "F(g1 & F office) & F(g2 & F office)"),
     ],
     "negation scope": [
+        ("No visit to the garden is allowed.", "G !garden"),
+        ("Do not go anywhere near the hall, but do reach g1.", "F g1 & G !hall"),
         ("Head to the lobby but never to the garden.", "F lobby & G !garden"),
         ("Visit g3, not the hall.", "F g3 & G !hall"),
         ("Not once may you enter the office.", "G !office"),
@@ -189,6 +191,8 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("visit g1 and g2 in this order, each only once", "(!g2 U g1) & F g2 & (!g1 U (g1 U (!g1 U g2)))"),
     ],
     "conditions, permissions, unless": [
+        ("Visit the lobby, and keep out of g2 before that; afterwards you may enter g2.", "!g2 U lobby"),
+        ("Visit g3; if you enter the hall on the way, go to g1 later.", "F g3 & G(hall -> F g1)"),
         (
             "Do not enter the hall unless you have first gone to g2, and visit the hall.",
             "F hall & (!hall W g2)",

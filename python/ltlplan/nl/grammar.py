@@ -237,6 +237,7 @@ core: MUST? premod* act                         -> c_act
     | EVERY vnoun np MUST? EVENTUALLY? BE (IMMEDIATELY | EVENTUALLY)? FOLLOWED vnoun? np -> c_every
     | EVERY vnoun np MUST? BE FOLLOWED IMMEDIATELY BY vnoun? np -> c_every
     | IMMEDIATELY AFTER np COMES np             -> c_comes
+    | NOT vnoun np BE pred                      -> c_no_visit
     | np COMES ONLY IMMEDIATELY AFTER np        -> c_comes_only
 
 premod: ALWAYS | EVENTUALLY | REPEAT | IMMEDIATELY | FIRST | ONLY
@@ -571,7 +572,7 @@ def act_task(act: Act, ctx: _Ctx) -> Task:
         return t
     if (act.kind == "visit" and act.neg) or (act.kind == "avoid" and not act.neg):
         assert np is not None
-        if flags - {"always"} or each:
+        if flags - {"always", "first"} or each:
             raise Reject("modified avoidance")
         if count is not None:
             mode, n = count
@@ -816,6 +817,13 @@ def _combine(t1: Task, t2: Task, then: bool, ctx: _Ctx) -> Task:
         # "go to B and make sure to go through A", "move to B, travelling through A"
         out.stages = out.stages[:-1] + [list(s) for s in t2.stages] + out.stages[-1:]
         out.immediate = [*out.immediate[:-1], False, *out.immediate[-1:]]
+        return out
+    if t2.first and t2.avoid and not t2.stages:
+        # "visit A, and keep out of B before that": B not before A
+        if not (t1.stages and len(t1.stages[-1]) == 1):
+            raise Reject("'before that' without one goal")
+        out.cons += [Until(Not(g), t1.stages[-1][0]) for g in t2.avoid]
+        out.cons += t2.cons
         return out
     if t2.first and out.stages:  # "..., but go to A first"
         out.stages = [list(s) for s in t2.stages] + out.stages
@@ -1169,6 +1177,12 @@ def _core(tree, ctx: _Ctx) -> tuple[str, object]:
             raise Reject("immediately followed by several")
         goals = list(b.items) if b.op == "and" else [b.any()]
         return "task", Task(cons=[Globally(Implies(a.any(), Next(g) if imm else Finally(g))) for g in goals])
+    if d == "c_no_visit":  # "no visit to A is allowed"
+        pred = next(c for c in sub if c.data.startswith("p_"))
+        if pred.data != "p_allow":
+            raise Reject("'no visit ... is' + a predicate other than allowed")
+        np = _np(next(c for c in sub if c.data.startswith("np_")), ctx)
+        return "act", Act("visit", np, True)
     if d in ("c_comes", "c_comes_only"):  # "right after A comes B", "B comes only right after A"
         nps = [_np(c, ctx) for c in sub if c.data.startswith("np_")]
         if any(len(n.items) != 1 for n in nps):
@@ -1253,6 +1267,7 @@ def _sent(tree, ctx: _Ctx) -> tuple[Task, bool]:
 
     lead_then = False
     prev_trailing = False
+    prev_condition = False
     started_bare = False
     task: Task | None = None
     for c in tree.children:
@@ -1264,6 +1279,10 @@ def _sent(tree, ctx: _Ctx) -> tuple[Task, bool]:
             task = _clause(c, ctx)
         elif c.data in ("l_and", "l_then"):
             cl = next(x for x in c.children if x.data not in ("conn_and", "conn_then"))
+            conn = c.children[0]
+            if prev_condition and all(getattr(t, "type", None) == "COMMA" for t in conn.children):
+                # "visit A; if you enter B, go to C": the condition belongs to what follows
+                raise Reject("a trailing condition before a comma and a clause")
             if (
                 started_bare
                 and c.data == "l_and"
@@ -1330,6 +1349,14 @@ def _sent(tree, ctx: _Ctx) -> tuple[Task, bool]:
             task = _combine(
                 task, act_task(Act("visit", np, False, mods), ctx), then=c.data != "l_ellip_and", ctx=ctx
             )
+        last_clause = (
+            c
+            if getattr(c, "data", None) in ("trailing",)
+            else next((x for x in getattr(c, "children", ()) if getattr(x, "data", None) == "trailing"), None)
+        )
+        prev_condition = last_clause is not None and any(
+            getattr(x, "data", None) in ("s_if", "s_whenever") for x in last_clause.children
+        )
         prev_trailing = getattr(c, "data", None) == "trailing" or (
             getattr(c, "data", None) in ("l_and", "l_then")
             and any(getattr(x, "data", None) == "trailing" for x in c.children)
