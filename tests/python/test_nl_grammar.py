@@ -191,6 +191,8 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("visit g1 and g2 in this order, each only once", "(!g2 U g1) & F g2 & (!g1 U (g1 U (!g1 U g2)))"),
     ],
     "conditions, permissions, unless": [
+        ("Reach g1 once, then g2; never reach g2 first.", "F(g1 & F g2) & (!g2 U g1)"),
+        ("go to the office; on the way, avoid the kitchen", "F office & G !kitchen"),
         ("Visit the lobby, and keep out of g2 before that; afterwards you may enter g2.", "!g2 U lobby"),
         ("Visit g3; if you enter the hall on the way, go to g1 later.", "F g3 & G(hall -> F g1)"),
         (
@@ -232,6 +234,7 @@ def test_constructions(construction: str, text: str, expected: str) -> None:
         "go to g1 and g2 or g3",  # (g1 and g2) or g3? g1 and (g2 or g3)?
         "avoid the hall when going to the office",  # while going there, or after?
         "go to g1 and g2 twice",  # both twice, or g2 twice?
+        "never return to g1 on the way to g2",  # no re-entry is not "never enter"
     ],
 )
 def test_ambiguous_commands_are_refused_with_readings(text: str) -> None:

@@ -259,6 +259,7 @@ act: posact
 posact: vverb np mods                           -> a_visit
       | vverb np TO np mods                     -> a_route
       | vverb np TO vverb np mods               -> a_route
+      | vverb np ONTHEWAY TO np mods            -> a_route
       | GO FROM np TO np mods                   -> a_route
       | KEEP PATROL np mods                     -> a_patrol
       | BE IN np mods                           -> a_be
@@ -292,6 +293,7 @@ mod: count
    | REPEAT                                     -> m_repeat
    | EVENTUALLY                                 -> m_eventually
    | THEN                                       -> m_later
+   | ONTHEWAY                                   -> m_ontheway
    | EITHER                                     -> m_either
    | COMMA? EVERY ONLY? num                     -> m_each
 
@@ -301,10 +303,11 @@ count: ATMOST num                               -> c_atmost
      | ONLY num                                 -> c_exactly
      | num ORMORE                               -> c_atleast
      | num ORFEWER                              -> c_atmost
-     | num                                      -> c_plain
+     | num_times                                -> c_plain
      | MORETHAN num                             -> c_more
      | FEWERTHAN num                            -> c_fewer
 num: NUM TIMES? | ONCE
+num_times: NUM TIMES | ONCE
 
 sub: UNTIL ev                                   -> s_until
    | ASLONGAS NOT ev                            -> s_aslong
@@ -329,10 +332,11 @@ sub: UNTIL ev                                   -> s_until
    | BY posact                                  -> s_by
    | WHILE act                                  -> s_while
    | AVOID np                                   -> s_avoiding
+   | ONTHEWAY                                   -> s_ontheway
    | WHEN ev                                    -> s_after
    | WHEN posact                                -> s_while
 
-ev: ev_core (FIRST | BEFORE)?
+ev: ev_core (FIRST | BEFORE | ONTHEWAY)?
 ev_core: MUST? FIRST? vverb np
   | np BE? VISIT
   | np
@@ -357,7 +361,7 @@ np: REG                                         -> np_one
 %declare REPEAT FORBIDDEN EVERY FOLLOWED IMMEDIATELY ATMOST ATLEAST EXACTLY ONLY MORETHAN
 %declare FEWERTHAN ORMORE ORFEWER TIMES AND OR EITHER NEITHER NOR BOTH COMMA PERIOD BUT INORDER
 %declare ANYORDER BACK ONLYTHEN REG NUM EVER WHEN EVENTUALLY ALSO ALLOWED START FROM BY FORBID
-%declare CORRECTION MAKE ROUNDTRIP OTHERWISE COMES
+%declare CORRECTION MAKE ROUNDTRIP OTHERWISE COMES ONTHEWAY
 """
 
 _DECLARED = frozenset(
@@ -415,6 +419,7 @@ class Act:
     via_first: bool = True
     through: bool = False  # "go through A": a place on the way
     prohibit: bool = False  # "you are not allowed to": forbids, implies no later visit
+    again: bool = False  # "return to A": a visit after an earlier one
 
 
 @dataclass
@@ -451,7 +456,7 @@ class Task:
 
 def _mods(mods: tuple) -> tuple[set[str], tuple[str, int] | None, int | None]:
     flags: set[str] = set()
-    mods = tuple(m for m in mods if m[0] not in ("later", "either"))  # "afterwards", "either"
+    mods = tuple(m for m in mods if m[0] not in ("later", "either", "ontheway"))  # "afterwards", "either"
     count = None
     each = None
     for m in mods:
@@ -487,6 +492,10 @@ def _strictly_ordered(items: Sequence[Formula]) -> Formula:
 
 def act_task(act: Act, ctx: _Ctx) -> Task:
     """The task an act gives on its own (no subordinate clause)."""
+    if act.neg and act.again:
+        raise Reject("'never return to A': no re-entry, not no entry")
+    if act.neg and ("ontheway",) in act.mods:
+        raise Reject("'on the way' under a negation")  # "never return to A on the way to B"
     flags, count, each = _mods(act.mods)
     t = Task(first="first" in flags, last="last" in flags)
     np = act.np
@@ -612,6 +621,11 @@ def _single(t: Task) -> Formula:
 def attach(sub: Sub, act: Act, ctx: _Ctx) -> Task:
     """The task of an act under a subordinate clause (fronted or trailing)."""
     k = sub.kind
+    if k == "ontheway":  # "go to B; on the way, avoid A": A is avoided throughout
+        base = act_task(act, ctx)
+        if base.stages or base.stay is not None or base.stay_here or not base.avoid:
+            raise Reject("'on the way' with a goal")
+        return base
     if k == "by":  # "enter B by going through A": the means come first
         assert sub.act is not None
         side = act_task(sub.act, ctx)
@@ -819,10 +833,16 @@ def _combine(t1: Task, t2: Task, then: bool, ctx: _Ctx) -> Task:
         out.immediate = [*out.immediate[:-1], False, *out.immediate[-1:]]
         return out
     if t2.first and t2.avoid and not t2.stages:
-        # "visit A, and keep out of B before that": B not before A
-        if not (t1.stages and len(t1.stages[-1]) == 1):
-            raise Reject("'before that' without one goal")
-        out.cons += [Until(Not(g), t1.stages[-1][0]) for g in t2.avoid]
+        # "visit A, and keep out of B before that": B not before A; "reach A, then B;
+        # never reach B first": B not before the goal before it
+        goals = [st[0] for st in t1.stages if len(st) == 1]
+        if len(goals) != len(t1.stages) or not goals:
+            raise Reject("'before that' without one goal per stage")
+        for g in t2.avoid:
+            anchor = goals[-1] if goals[-1] != g else (goals[-2] if len(goals) > 1 else None)
+            if anchor is None or anchor == g:
+                raise Reject("'first' with nothing before")
+            out.cons.append(Until(Not(g), anchor))
         out.cons += t2.cons
         return out
     if t2.first and out.stages:  # "..., but go to A first"
@@ -959,7 +979,7 @@ def _mods_of(tree, ctx: _Ctx) -> tuple:
             c = m.children[0]
             n = 0
             for ch in c.children:
-                if getattr(ch, "data", None) == "num":
+                if getattr(ch, "data", None) in ("num", "num_times"):
                     n = _num(ch, ctx)
             mode = {
                 "c_atmost": "atmost",
@@ -1005,13 +1025,18 @@ def _posact(tree, ctx: _Ctx, neg: bool = False) -> Act:
     nps = [_np(c, ctx) for c in sub if c.data.startswith("np_")]
     mods = next((_mods_of(c, ctx) for c in sub if c.data == "mods"), ())
     d = tree.data
+    back = any(t.type == "BACK" for c in sub if c.data == "vverb" for t in c.children)
     if d == "a_visit":
         vv = next(c for c in sub if c.data == "vverb")
-        return Act("visit", nps[0], neg, mods, through=any(t.type == "THRU" for t in vv.children))
+        act = Act("visit", nps[0], neg, mods, through=any(t.type == "THRU" for t in vv.children))
+        act.again = back
+        return act
     if d == "a_route_after":  # go to B through A
         return Act("visit", nps[0], neg, mods, via=nps[1], via_first=True)
     if d == "a_route":  # go through A to B, go via A to B, go from A to B
-        return Act("visit", nps[1], neg, mods, via=nps[0], via_first=True)
+        act = Act("visit", nps[1], neg, mods, via=nps[0], via_first=True)
+        act.again = back
+        return act
     if d == "a_roundtrip":  # "make a round trip to A": there and back
         return Act("roundtrip", nps[0], neg, mods)
     if d == "a_make":  # "make at least two visits to A"
@@ -1080,6 +1105,8 @@ def _sub(tree, ctx: _Ctx) -> Sub:
     sub, _ = _children(tree)
     if kind in ("without", "by"):
         return Sub(kind, act=_posact(sub[0], ctx))
+    if kind == "ontheway":
+        return Sub("ontheway")
     if kind == "avoiding":  # "go to B, avoiding A"
         return Sub("while", act=Act("avoid", _np(sub[0], ctx)))
     if kind == "while":
