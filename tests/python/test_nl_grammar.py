@@ -191,6 +191,7 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("visit g1 and g2 in this order, each only once", "(!g2 U g1) & F g2 & (!g1 U (g1 U (!g1 U g2)))"),
     ],
     "conditions, permissions, unless": [
+        ("Go to the lobby; using the hall on the way is allowed.", "F lobby"),
         ("Reach g1 once, then g2; never reach g2 first.", "F(g1 & F g2) & (!g2 U g1)"),
         ("go to the office; on the way, avoid the kitchen", "F office & G !kitchen"),
         ("Visit the lobby, and keep out of g2 before that; afterwards you may enter g2.", "!g2 U lobby"),

@@ -233,7 +233,7 @@ clause: core
 core: MUST? premod* act                         -> c_act
     | MAY act                                   -> c_may
     | np pmod* BOTH? BE BOTH? pmod* pred mods   -> c_pass
-    | vverb np pmod* BE pmod* pred mods         -> c_gerund
+    | vverb np ONTHEWAY? pmod* BE pmod* pred mods -> c_gerund
     | EVERY vnoun np MUST? EVENTUALLY? BE (IMMEDIATELY | EVENTUALLY)? FOLLOWED vnoun? np -> c_every
     | EVERY vnoun np MUST? BE FOLLOWED IMMEDIATELY BY vnoun? np -> c_every
     | IMMEDIATELY AFTER np COMES np             -> c_comes
