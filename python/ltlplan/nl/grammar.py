@@ -430,7 +430,6 @@ class Sub:
     state: bool = False  # "you are in X" (a state) rather than "you reach X" (an event)
     seq: list[Formula] | None = None  # "after visiting A and then B"
     immediate: bool = False  # "immediately after every visit to A"
-    fronted: bool = False  # "Until A, ..." (before the main clause)
     group: list[Formula] | None = None  # "once you have visited A and B": both, any order
     every_after: bool = False  # "after each visit to A", "following every visit to A"
 
@@ -1273,7 +1272,6 @@ def _clause(tree, ctx: _Ctx) -> Task:
     if kind != "act":
         raise Reject("subordinate clause on a non-act")
     s = _sub(subs[0], ctx)
-    s.fronted = d == "fronted"
     if d == "only_then":  # "visit B right after A, and only then"
         if (
             not (s.kind == "imm_after" or (s.kind == "whenever" and s.immediate))
