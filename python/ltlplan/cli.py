@@ -163,7 +163,7 @@ def _add_planner_flags(p: argparse.ArgumentParser) -> None:
     )
 
 
-def _add_nl_flags(p: argparse.ArgumentParser) -> None:
+def _add_nl_flags(p: argparse.ArgumentParser, pick: bool = False) -> None:
     p.add_argument(
         "--method",
         default="rules",
@@ -181,6 +181,45 @@ def _add_nl_flags(p: argparse.ArgumentParser) -> None:
         action="store_false",
         help="ground phrases by name and alias only (no sentence-embedding model)",
     )
+    if pick:
+        p.add_argument(
+            "--pick",
+            type=int,
+            metavar="N",
+            help="when the English task has several readings (they are listed), take reading N (1-based)",
+        )
+
+
+def _translate(args: argparse.Namespace, text: str, regions: Any) -> tuple[str, str, list[str], dict[str, Any]]:
+    """Translate English for the command line: (formula, English reading, translator notes,
+    groundings).
+
+    A command with several readings stops with the numbered readings unless ``--pick N``
+    chooses one; ``--pick`` on a command with a single reading must be 1.
+    """
+    from . import nl
+
+    pick = getattr(args, "pick", None)
+    try:
+        tr = nl.translate(text, regions, method=args.method, **_nl_kwargs(args))
+    except nl.AmbiguousTaskError as e:
+        if pick is None or not e.candidates:
+            hint = " (choose one with --pick N)" if e.candidates else ""
+            raise CliError(f"{e}{hint}") from None
+        if not 1 <= pick <= len(e.candidates):
+            raise CliError(f"--pick: must be between 1 and {len(e.candidates)} (the readings: {e})") from None
+        formula, reading = e.candidates[pick - 1]
+        return formula, reading, [f"reading {pick} of {len(e.candidates)} chosen with --pick"], {}
+    if pick is not None and pick != 1:
+        raise CliError(f"--pick: the command has a single reading, so only --pick 1 is valid (got {pick})")
+    return tr.ltl, tr.english, list(tr.notes), dict(tr.groundings)
+
+
+def _print_translation(formula: str, reading: str, notes: list[str]) -> None:
+    print(f"formula: {formula}")
+    print(f"reading: {reading}")
+    for note in notes:
+        print(f"note: {note}")
 
 
 def _nl_kwargs(args: argparse.Namespace) -> dict[str, Any]:
@@ -208,12 +247,9 @@ def _nl_kwargs(args: argparse.Namespace) -> dict[str, Any]:
 def _resolve_task(args: argparse.Namespace, m: Any) -> tuple[Any, str | None]:
     """The task and, for English input, the translation (printed before planning)."""
     if args.task is not None:
-        from . import nl
-
-        tr = nl.translate(args.task, m, method=args.method, **_nl_kwargs(args))
-        print(f"formula: {tr.ltl}")
-        print(f"reading: {tr.english}")
-        return tr.ltl, tr.ltl
+        formula, reading, notes, _ = _translate(args, args.task, m)
+        _print_translation(formula, reading, notes)
+        return formula, formula
     if args.ltl is not None:
         from . import ltl
 
@@ -412,17 +448,15 @@ def cmd_ltl2dfa(args: argparse.Namespace) -> int:
 
 
 def cmd_translate(args: argparse.Namespace) -> int:
-    from . import nl
     from .map import Map
 
     regions: Any = Map.from_json(args.map)
-    tr = nl.translate(args.text, regions, method=args.method, **_nl_kwargs(args))
-    print(f"formula: {tr.ltl}")
-    print(f"reading: {tr.english}")
-    if tr.groundings:
+    formula, reading, notes, groundings = _translate(args, args.text, regions)
+    _print_translation(formula, reading, notes)
+    if groundings:
         print(
             "groundings: "
-            + ", ".join(f"'{k}' -> {g.region} ({g.method}, {g.score:.2f})" for k, g in tr.groundings.items())
+            + ", ".join(f"'{k}' -> {g.region} ({g.method}, {g.score:.2f})" for k, g in groundings.items())
         )
     return EXIT_OK
 
@@ -774,7 +808,7 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--ltl", help="the task as an LTLf formula")
     g.add_argument("--dfa", help="the task as a DFA table file (ltlplan.dfa JSON)")
     _add_planner_flags(p)
-    _add_nl_flags(p)
+    _add_nl_flags(p, pick=True)
     p.add_argument("--verify", action="store_true", help="drive the path with the PID tracker and verify it")
     p.add_argument("--plot", metavar="FILE", help="write a figure (PNG/SVG/PDF)")
     p.add_argument("--json", metavar="FILE", help="write the result JSON (read by 'ltlplan verify')")
@@ -799,7 +833,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("translate", help="translate an English task to LTL for a map")
     p.add_argument("text")
     p.add_argument("--map", required=True)
-    _add_nl_flags(p)
+    _add_nl_flags(p, pick=True)
     p.set_defaults(func=cmd_translate)
 
     p = sub.add_parser(

@@ -229,6 +229,56 @@ def test_translate(capsys) -> None:
     assert main(["translate", "go to the bakery", "--map", PAPER, "--no-embeddings"]) == 2
 
 
+AMBIGUOUS_TEXT = "go to g1 and g2 twice"  # both twice, or only g2 twice?
+
+
+def test_translate_ambiguous_lists_readings_and_pick_chooses(capsys) -> None:
+    from ltlplan import nl
+
+    with pytest.raises(nl.AmbiguousTaskError) as ei:
+        nl.translate(AMBIGUOUS_TEXT, ltlplan.Map.from_json(PAPER), embeddings=False)
+    cands = ei.value.candidates
+    assert len(cands) == 2
+    assert main(["translate", AMBIGUOUS_TEXT, "--map", PAPER, "--no-embeddings"]) == 2
+    err = _one_line_error(capsys.readouterr().err)
+    assert "--pick N" in err and cands[0][0] in err and cands[1][0] in err
+    for k, (formula, reading) in enumerate(cands, start=1):
+        assert main(["translate", AMBIGUOUS_TEXT, "--map", PAPER, "--no-embeddings", "--pick", str(k)]) == 0
+        out = capsys.readouterr().out.splitlines()
+        assert out[:2] == [f"formula: {formula}", f"reading: {reading}"]
+        assert f"note: reading {k} of 2 chosen with --pick" in out
+    assert main(["translate", AMBIGUOUS_TEXT, "--map", PAPER, "--no-embeddings", "--pick", "3"]) == 2
+    assert "between 1 and 2" in _one_line_error(capsys.readouterr().err)
+    # an unambiguous command takes only --pick 1
+    assert main(["translate", SEQ_TEXT, "--map", PAPER, "--no-embeddings", "--pick", "1"]) == 0
+    assert capsys.readouterr().out.splitlines()[0] == f"formula: {SEQUENTIAL_LTL}"
+    assert main(["translate", SEQ_TEXT, "--map", PAPER, "--no-embeddings", "--pick", "2"]) == 2
+    assert "single reading" in _one_line_error(capsys.readouterr().err)
+
+
+def test_plan_task_pick_plans_the_chosen_reading(capsys) -> None:
+    from ltlplan import nl
+
+    with pytest.raises(nl.AmbiguousTaskError) as ei:
+        nl.translate(AMBIGUOUS_TEXT, ltlplan.Map.from_json(PAPER), embeddings=False)
+    formula = ei.value.candidates[1][0]
+    assert main(["plan", PAPER, "--task", AMBIGUOUS_TEXT, "--no-embeddings", "--seed", "3"]) == 2
+    assert "--pick N" in _one_line_error(capsys.readouterr().err)
+    rc = main(["plan", PAPER, "--task", AMBIGUOUS_TEXT, "--no-embeddings", "--pick", "2", "--seed", "3"])
+    out = capsys.readouterr().out.splitlines()
+    assert rc == 0
+    assert out[0] == f"formula: {formula}"
+    assert any(line.startswith("status: solved") for line in out)
+
+
+def test_translate_prints_translator_notes(capsys) -> None:
+    # a misspelt task word is corrected, and the correction is shown under the reading
+    assert main(["translate", "Vist g1, then g2.", "--map", PAPER, "--no-embeddings"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[0] == "formula: F(g1 & F g2)"
+    assert any(line.startswith("note: ") and "vist" in line.lower() for line in out)
+
+
 def test_ltl2dfa_outputs(tmp_path, capsys, paper_map) -> None:
     js, hoa, dot, png = (tmp_path / n for n in ("t.json", "t.hoa", "t.dot", "t.png"))
     rc = main(
