@@ -190,7 +190,9 @@ def _add_nl_flags(p: argparse.ArgumentParser, pick: bool = False) -> None:
         )
 
 
-def _translate(args: argparse.Namespace, text: str, regions: Any) -> tuple[str, str, list[str], dict[str, Any]]:
+def _translate(
+    args: argparse.Namespace, text: str, regions: Any
+) -> tuple[str, str, list[str], dict[str, Any]]:
     """Translate English for the command line: (formula, English reading, translator notes,
     groundings).
 
