@@ -50,7 +50,9 @@ def test_evaluate_file(data_file) -> None:
     assert rep.exact_match == pytest.approx(0.25)
     assert {r.id for r in rep.failures} == {"c", "d"}
     fail_d = next(r for r in rep.failures if r.id == "d")
-    assert fail_d.prediction is None and "UnknownReferenceError" in fail_d.error and fail_d.outcome == "refused"
+    assert (
+        fail_d.prediction is None and "UnknownReferenceError" in fail_d.error and fail_d.outcome == "refused"
+    )
     fail_c = next(r for r in rep.failures if r.id == "c")
     assert fail_c.counterexample and fail_c.outcome == "wrong"
     src = rep.per_source()

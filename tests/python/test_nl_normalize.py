@@ -64,7 +64,9 @@ def test_no_common_english_word_is_rewritten(spellers) -> None:
             assert sp.correct(w) is None, (w, sp.correct(w))
 
 
-@pytest.mark.parametrize("word", ["york", "including", "excluding", "wherever", "whenever", "beach", "reach", "work"])
+@pytest.mark.parametrize(
+    "word", ["york", "including", "excluding", "wherever", "whenever", "beach", "reach", "work"]
+)
 def test_words_from_the_report_stay(spellers, word) -> None:
     for sp in spellers:
         assert sp.correct(word) is None
@@ -123,7 +125,15 @@ def test_region_words_win_ties() -> None:
 
 def test_accents_are_folded_not_deleted() -> None:
     assert tokenize("Go to the café") == ["go", "to", "the", "cafe"]
-    assert tokenize("Visit the Crêperie, then the résidence") == ["visit", "the", "creperie", ",", "then", "the", "residence"]
+    assert tokenize("Visit the Crêperie, then the résidence") == [
+        "visit",
+        "the",
+        "creperie",
+        ",",
+        "then",
+        "the",
+        "residence",
+    ]
     assert fold_accents("Señora Straße Ørsted Æbeltoft naïve") == "senora strasse orsted aebeltoft naive"
     assert tokenize("Ｇ１ then g２") == ["g1", "then", "g2"]  # full-width forms
 

@@ -6,7 +6,13 @@ from __future__ import annotations
 
 import pytest
 
-from ltlplan.nl import AmbiguousReferenceError, TranslationError, UnknownReferenceError, translate
+from ltlplan.nl import (
+    AmbiguousReferenceError,
+    AmbiguousTaskError,
+    TranslationError,
+    UnknownReferenceError,
+    translate,
+)
 from ltlplan.nl.logic import equivalent, parse
 
 REGIONS = [
@@ -343,30 +349,37 @@ def test_zero_counts_are_refused() -> None:
         translate("visit g1 exactly zero times", REGIONS, embeddings=False)
 
 
-@pytest.mark.parametrize("text", ["go to g1 first,", "go to g1 first and", "visit g3, then first or"])
-def test_list_cut_off_at_the_end_with_ordinal_names(text: str) -> None:
+@pytest.mark.parametrize(
+    ("text", "ltl"),
+    [
+        ("go to g1 first,", "F g1"),
+        ("go to g1 first, then the second floor", "F(g1 & F second_floor)"),
+        ("go to g1 first and", None),  # cut off: refused
+        ("visit g3, then first or", None),
+    ],
+)
+def test_list_cut_off_at_the_end_with_ordinal_names(text: str, ltl: str | None) -> None:
     regions = ["g1", "g3", "first_floor", "second_floor", "third_floor"]
-    try:
-        tr = translate(text, regions, embeddings=False)
-    except (TranslationError, AmbiguousReferenceError, UnknownReferenceError):
-        return
-    assert "g1" in tr.ltl or "g3" in tr.ltl
+    if ltl is None:
+        with pytest.raises(AmbiguousTaskError):
+            translate(text, regions, embeddings=False)
+    else:
+        assert equivalent(translate(text, regions, embeddings=False).formula, parse(ltl))
 
 
-def test_only_documented_errors() -> None:
-    regions = ["g1", "g2", "first", "second", "first_floor"]
-    for text in [
-        "go to g1 first,",
-        "visit g1 equal or less than twice",
+@pytest.mark.parametrize(
+    "text",
+    [
         "visit g2 or more or fewer",
         "first, second, and",
         "g1 g2 or or , , first",
         "never never not g1 until until",
-    ]:
-        try:
-            translate(text, regions, embeddings=False)
-        except (TranslationError, AmbiguousReferenceError, UnknownReferenceError):
-            pass
+    ],
+)
+def test_broken_commands_raise_only_documented_errors(text: str) -> None:
+    regions = ["g1", "g2", "first", "second", "first_floor"]
+    with pytest.raises((TranslationError, AmbiguousReferenceError, UnknownReferenceError)):
+        translate(text, regions, embeddings=False)
 
 
 # -- readings that belonged to one corpus's annotations, not to English --------------------
