@@ -55,7 +55,14 @@ def test_size_and_constructions() -> None:
     assert len({r["text"] for r in ROWS}) == len(ROWS)
 
 
-@pytest.mark.parametrize("row", ROWS, ids=[r["id"] for r in ROWS])
+HELDOUT = [
+    json.loads(line)
+    for line in (DIR.parent / "nl_heldout" / "heldout.jsonl").read_text(encoding="utf-8").splitlines()
+    if line
+]
+
+
+@pytest.mark.parametrize("row", ROWS + HELDOUT, ids=[r["id"] for r in ROWS + HELDOUT])
 def test_line(row: dict) -> None:
     assert set(row) <= {"id", "construction", "text", "ltl", "regions", "map", "expect"}
     assert ("map" in row) != ("regions" in row)
@@ -69,6 +76,13 @@ def test_line(row: dict) -> None:
     assert f.propositions <= set(names), (row["ltl"], names)
     assert f.propositions, row
     assert is_satisfiable(f)
+
+
+def test_heldout_set_is_separate_from_the_challenge_set() -> None:
+    assert len(HELDOUT) >= 80
+    assert {r["construction"] for r in HELDOUT} <= CONSTRUCTIONS
+    assert not {r["text"] for r in HELDOUT} & {r["text"] for r in ROWS}
+    assert len({r["id"] for r in HELDOUT}) == len(HELDOUT)
 
 
 def test_maps_are_valid_ltlplan_maps() -> None:
