@@ -225,3 +225,23 @@ def test_deeply_nested_formula_parses_and_prints() -> None:
     f = parse(text)
     assert parse(str(f)) is f
     assert len(f.propositions) == n
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda n: "(" * n + "a" + ")" * n,
+        lambda n: " U ".join(["a"] * (n + 1)),
+        lambda n: " -> ".join(["a"] * (n + 1)),
+        lambda n: " <-> ".join(["a"] * (n + 1)),
+        lambda n: "F(a & " * n + "b" + ")" * n,
+    ],
+)
+def test_nesting_limit_refuses_deeper_input_with_a_syntax_error(make) -> None:
+    from ltlplan.ltl.parser import MAX_NESTING
+
+    f = parse(make(MAX_NESTING))  # at the limit: parses and prints
+    assert parse(str(f)) is f
+    for n in (MAX_NESTING + 1, 50_000):
+        with pytest.raises(LtlSyntaxError, match="nested more than"):
+            parse(make(n))

@@ -243,11 +243,28 @@ _BINARY_CTOR = {"U": Until, "R": Release, "W": WeakUntil, "M": StrongRelease}
 _UNARY_CTOR = {"not": Not, "F": Finally, "G": Globally, "X": Next, "X!": Next, "N": WeakNext}
 
 
+#: The deepest nesting a formula may have: parentheses plus right-associative chains
+#: (``a U b U c ...``, ``a -> b -> ...``, ``a <-> b <-> ...``). Deeper input is refused
+#: with an LtlSyntaxError instead of exhausting Python's stack here or in the recursive
+#: algorithms that later walk the formula.
+MAX_NESTING = 2000
+
+
 class _Parser:
     def __init__(self, text: str, toks: list[_Tok]) -> None:
         self.text = text
         self.toks = toks
         self.i = 0
+        self.depth = 0
+
+    def deeper(self, tok: _Tok) -> None:
+        self.depth += 1
+        if self.depth > MAX_NESTING:
+            raise self.err(
+                f"the formula is nested more than {MAX_NESTING} levels deep "
+                "(parentheses or chained U/R/W/M/->/<->); split it into smaller parts",
+                tok,
+            )
 
     def peek(self) -> _Tok:
         return self.toks[self.i]
@@ -279,7 +296,10 @@ class _Parser:
         if self.peek().kind == "equiv":
             op = self.take()
             self.need_operand(op)
-            return Equiv(left, self.formula())
+            self.deeper(op)
+            right = self.formula()
+            self.depth -= 1
+            return Equiv(left, right)
         return left
 
     def implies(self) -> Formula:
@@ -287,7 +307,10 @@ class _Parser:
         if self.peek().kind == "implies":
             op = self.take()
             self.need_operand(op)
-            return Implies(left, self.implies())
+            self.deeper(op)
+            right = self.implies()
+            self.depth -= 1
+            return Implies(left, right)
         return left
 
     def disj(self) -> Formula:
@@ -312,7 +335,10 @@ class _Parser:
         if kind in _BINARY_CTOR:
             op = self.take()
             self.need_operand(op)
-            return _BINARY_CTOR[kind](left, self.temporal())
+            self.deeper(op)
+            right = self.temporal()
+            self.depth -= 1
+            return _BINARY_CTOR[kind](left, right)
         return left
 
     def unary(self) -> Formula:
@@ -336,7 +362,9 @@ class _Parser:
         if t.kind == "lparen":
             self.take()
             self.need_operand(t)
+            self.deeper(t)
             f = self.formula()
+            self.depth -= 1
             close = self.peek()
             if close.kind != "rparen":
                 if close.kind == "end":
