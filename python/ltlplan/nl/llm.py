@@ -14,11 +14,13 @@ from __future__ import annotations
 
 import os
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any
 
-from .prompts import render_prompt, run_model_pipeline, uses_special_tokens
+from .grounding import coerce_regions
+from .prompts import lift_names, render_prompt, run_model_pipeline, uses_special_tokens
 
-__all__ = ["LocalModel", "load_model", "translate_llm"]
+__all__ = ["LocalModel", "SecondOpinion", "load_model", "second_opinion", "translate_llm"]
 
 
 class LocalModel:
@@ -98,11 +100,19 @@ class LocalModel:
         max_new_tokens: int = 64,
         temperature: float = 0.7,
         seed: int | None = 0,
+        constraint_names: Sequence[str] | None = None,
     ) -> list[str]:
-        """``n`` answers to the messages (greedy when ``n == 1`` or ``temperature == 0``)."""
+        """``n`` answers to the messages (greedy when ``n == 1`` or ``temperature == 0``).
+
+        With ``constraint_names``, decoding is grammar-constrained
+        (:class:`~ltlplan.nl.constrained.LtlLogitsProcessor`): the answer is the formula
+        alone (the prompt ends with ``LTL:``), well formed and over those names only.
+        """
         import torch
 
         prompt = self.render(messages)
+        if constraint_names is not None and not prompt.rstrip().endswith("LTL:"):
+            prompt = prompt + "LTL:"  # the answer's prefix, so that the model writes the formula
         enc = self.tokenizer(
             prompt,
             return_tensors="pt",
@@ -121,6 +131,21 @@ class LocalModel:
         if sample:
             gen_kw["temperature"] = temperature
             gen_kw["top_p"] = 0.95
+        if constraint_names is not None:
+            from transformers import LogitsProcessorList
+
+            from .constrained import LtlLogitsProcessor
+
+            gen_kw["logits_processor"] = LogitsProcessorList(
+                [
+                    LtlLogitsProcessor(
+                        self.tokenizer,
+                        constraint_names,
+                        prompt_length=1 if self.is_seq2seq else enc["input_ids"].shape[1],
+                        max_new_tokens=max_new_tokens,
+                    )
+                ]
+            )
         with torch.no_grad():
             out = self.model.generate(**enc, **gen_kw)
         start = 0 if self.is_seq2seq else enc["input_ids"].shape[1]
@@ -156,6 +181,7 @@ def translate_llm(
     dtype: Any = None,
     examples: Sequence[tuple[str, str, list[str]]] | None = None,
     system: str | None = None,
+    constrained: bool = True,
 ) -> Any:
     """Translate with a local transformers model (see :func:`ltlplan.nl.translate`).
 
@@ -163,7 +189,14 @@ def translate_llm(
     ----------
     model : str, LocalModel or PreTrainedModel
         Model directory or hub name (``$LTLPLAN_LLM_MODEL`` when omitted), a
-        :class:`LocalModel`, or a loaded model (with ``tokenizer``).
+        :class:`LocalModel`, or a loaded model (with ``tokenizer``).  Any other object
+        with LocalModel's ``generate(messages, n, *, max_new_tokens, temperature, seed,
+        constraint_names)`` method is used as it is.
+    constrained : bool
+        Grammar-constrained decoding (default): every answer is a well-formed formula
+        over the map's names as the prompt shows them (:func:`~ltlplan.nl.prompts.lift_names`),
+        cut to fit ``max_new_tokens`` (see :mod:`ltlplan.nl.constrained`).  ``False``
+        samples freely and relies on extraction, validation and retries.
     num_samples : int
         Answers to sample; more than one enables voting by LTLf equivalence.
     retries : int
@@ -175,18 +208,33 @@ def translate_llm(
             raise ValueError(
                 "model: give a local model directory (or set LTLPLAN_LLM_MODEL) for method='llm'"
             )
+    lm: Any
     if isinstance(model, LocalModel):
         lm = model
     elif isinstance(model, (str, os.PathLike)):
         lm = load_model(model, device=device, local_files_only=local_files_only, dtype=dtype)
-    else:
+    elif _is_transformers_model(model):
         lm = LocalModel(model, tokenizer=tokenizer, device=device)
+    elif callable(getattr(model, "generate", None)):
+        lm = model
+    else:
+        raise ValueError(
+            f"model: expected a model directory, a LocalModel or a transformers model, got {model!r}"
+        )
+    names = list(lift_names([r.name for r in coerce_regions(regions)])) if constrained else None
     calls = [0]
 
     def gen(messages: list[dict[str, str]], n: int) -> list[str]:
         calls[0] += 1
         s = None if seed is None else seed + calls[0] - 1
-        return lm.generate(messages, n, max_new_tokens=max_new_tokens, temperature=temperature, seed=s)
+        return lm.generate(
+            messages,
+            n,
+            max_new_tokens=max_new_tokens,
+            temperature=temperature,
+            seed=s,
+            constraint_names=names,
+        )
 
     return run_model_pipeline(
         text,
@@ -198,3 +246,92 @@ def translate_llm(
         examples=examples,
         system=system,
     )
+
+
+def _is_transformers_model(model: Any) -> bool:
+    try:
+        from transformers import PreTrainedModel
+    except ImportError:  # pragma: no cover - transformers is optional
+        return False
+    return isinstance(model, PreTrainedModel)
+
+
+@dataclass
+class SecondOpinion:
+    """The grammar parser's answer next to a model's, and whether they agree.
+
+    Attributes
+    ----------
+    status : str
+        ``"agree"`` (both answered, LTLf-equivalent), ``"disagree"`` (both answered, not
+        equivalent), ``"parser refused"`` (the parser raised, the model answered),
+        ``"model failed"`` (the model gave no valid formula, the parser answered) or
+        ``"both failed"``.
+    agree : bool or None
+        Equivalence of the two formulas (:func:`ltlplan.ltl.checks.equivalent`, over the
+        map's propositions); ``None`` unless both answered.
+    parser, model : Translation or None
+        The two translations.
+    parser_error, model_error : Exception or None
+        What each raised (for the parser, an :class:`AmbiguousTaskError` carries the
+        candidate readings).
+    """
+
+    text: str
+    status: str
+    agree: bool | None
+    parser: Any
+    model: Any
+    parser_error: Exception | None
+    model_error: Exception | None
+
+    @property
+    def parser_ltl(self) -> str | None:
+        return None if self.parser is None else self.parser.ltl
+
+    @property
+    def model_ltl(self) -> str | None:
+        return None if self.model is None else self.model.ltl
+
+
+def second_opinion(text: str, regions: Any, model: Any = None, **kw: Any) -> SecondOpinion:
+    """Translate ``text`` with the grammar parser and with a model, and compare.
+
+    Agreement (LTLf equivalence of the two answers) is a confidence signal: an answer
+    both give is more trustworthy than either alone; a disagreement or a refusal is for
+    the user to settle.  ``kw`` goes to :func:`translate_llm` (``tokenizer``,
+    ``num_samples``, ``constrained``, ...); ``parser_kwargs`` (a dict) to the parser.
+
+    Raises
+    ------
+    ValueError
+        For bad arguments (no model, bad regions), as the two translators raise them.
+    """
+    from ..ltl.checks import equivalent
+    from .rules import TranslationError
+    from .translation import translate
+
+    parser_kwargs = dict(kw.pop("parser_kwargs", None) or {})
+    names = [r.name for r in coerce_regions(regions)]
+    parser = model_tr = None
+    perr: Exception | None = None
+    merr: Exception | None = None
+    try:
+        parser = translate(text, regions, method="rules", **parser_kwargs)
+    except TranslationError as e:  # AmbiguousTaskError included
+        perr = e
+    try:
+        model_tr = translate_llm(text, regions, model=model, **kw)
+    except TranslationError as e:
+        merr = e
+    agree: bool | None = None
+    if parser is not None and model_tr is not None:
+        agree = equivalent(parser.formula, model_tr.formula, props=names)
+        status = "agree" if agree else "disagree"
+    elif model_tr is not None:
+        status = "parser refused"
+    elif parser is not None:
+        status = "model failed"
+    else:
+        status = "both failed"
+    return SecondOpinion(text, status, agree, parser, model_tr, perr, merr)

@@ -31,6 +31,7 @@ __all__ = [
     "Candidate",
     "build_messages",
     "extract_formula",
+    "lift_names",
     "messages_to_text",
     "render_prompt",
     "run_model_pipeline",
@@ -72,12 +73,55 @@ FEW_SHOT: list[tuple[str, str, list[str]]] = [
 ]
 
 
+_BARE = re.compile(r"[a-z_][A-Za-z0-9_]*\Z")
+
+
+def lift_names(names: Sequence[str]) -> dict[str, str]:
+    """The proposition names a model sees and writes, mapped to the region names.
+
+    A region name that the LTL parser reads as a bare proposition (``[a-z_][A-Za-z0-9_]*``,
+    not ``true``/``false``) is shown as it is, so prompts, few-shot examples and
+    fine-tuned models keep the map's own words; any other name (``café``, ``true``) is
+    shown as a placeholder ``place_<i>``.  The model's formula is mapped back with
+    :func:`lower_formula`.
+    """
+    bare = [n for n in names if _BARE.match(n) and n not in ("true", "false")]
+    used = set(bare)
+    out: dict[str, str] = {}
+    i = 0
+    for n in names:
+        if n in used and n in bare:
+            out[n] = n
+            continue
+        while f"place_{i}" in used:
+            i += 1
+        out[f"place_{i}"] = n
+        used.add(f"place_{i}")
+    return out
+
+
+def lower_formula(f: Formula, lifted: dict[str, str]) -> Formula:
+    """``f`` with the prompt names of :func:`lift_names` replaced by the region names."""
+    if all(k == v for k, v in lifted.items()):
+        return f
+    from ..ltl.formula import format_name
+
+    text = re.sub(
+        r"(?<![A-Za-z0-9_\"])[a-z_][A-Za-z0-9_]*",
+        lambda m: format_name(lifted[m.group()]) if m.group() in lifted else m.group(),
+        str(f),
+    )
+    return parse(text)
+
+
 def _region_line(regions: Sequence[RegionInfo]) -> str:
+    shown = {v: k for k, v in lift_names([r.name for r in regions]).items()}
     parts = []
     for r in regions:
         extra = [r.description] if r.description else []
         extra += list(r.aliases)
-        parts.append(f"{r.name} ({'; '.join(extra)})" if extra else r.name)
+        name = shown[r.name]
+        parts.append(f"{name} ({'; '.join(extra)})" if extra else name)
     return ", ".join(parts)
 
 
@@ -250,7 +294,8 @@ def run_model_pipeline(
         raise ValueError(f"retries must be >= 0, got {retries}")
     t0 = time.perf_counter()
     infos = coerce_regions(regions)
-    names = [r.name for r in infos]
+    lifted = lift_names([r.name for r in infos])
+    names = list(lifted)
     messages = build_messages(text, infos, examples, system=system or SYSTEM_PROMPT)
     cands: list[Candidate] = []
     for attempt in range(retries + 1):
@@ -262,7 +307,8 @@ def run_model_pipeline(
                 batch.append(Candidate(raw, None, None, "no formula in the answer"))
                 continue
             try:
-                batch.append(Candidate(raw, ftxt, validate_formula(ftxt, names), None))
+                f = lower_formula(validate_formula(ftxt, names), lifted)
+                batch.append(Candidate(raw, ftxt, f, None))
             except (LtlSyntaxError, ValueError) as e:
                 reason = e.reason if isinstance(e, LtlSyntaxError) else str(e)
                 batch.append(Candidate(raw, ftxt, None, reason))
