@@ -322,4 +322,4 @@ def test_an_answer_nested_too_deeply_is_scored_not_raised() -> None:
     answers = {"x": deep, "y": "F g1"}
     rep = evaluate(rows, translator=lambda t, r, **k: _Answer(answers[t]))
     assert [r.outcome for r in rep.records] == ["wrong", "correct"]
-    assert "does not parse" in rep.records[0].error and "RecursionError" in rep.records[0].error
+    assert "does not parse" in rep.records[0].error and "nested more than" in rep.records[0].error
