@@ -1,0 +1,104 @@
+"""The benchmark maps for robots of real size (benchmarks/maps/, written by
+benchmarks/make_maps.py): they regenerate byte for byte, carry a task of every kind, and every
+task is satisfiable for the map's robot radius."""
+
+from __future__ import annotations
+
+import contextlib
+import importlib.util
+import io
+import json
+from pathlib import Path
+
+import pytest
+
+import ltlplan
+from ltlplan import _core
+from ltlplan.plan import resolve_task
+
+ROOT = Path(__file__).resolve().parents[2]
+MAPS = ROOT / "benchmarks" / "maps"
+
+
+def _make_maps():
+    spec = importlib.util.spec_from_file_location("make_maps", ROOT / "benchmarks" / "make_maps.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+make_maps = _make_maps()
+ALL_MAPS = make_maps.ROBOT_SIZE_MAPS + make_maps.SMALL_MAPS
+KINDS = {
+    "visit",
+    "sequence",
+    "coverage",
+    "choice",
+    "reach_avoid",
+    "avoid_until",
+    "future_avoidance",
+    "after_avoid",
+    "patrol",
+    "response",
+    "counting",
+}
+
+
+def test_maps_regenerate_byte_for_byte(tmp_path, monkeypatch):
+    monkeypatch.setattr(make_maps, "HERE", tmp_path)
+    with contextlib.redirect_stdout(io.StringIO()):
+        make_maps.robot_size_maps()
+    written = sorted(p.name for p in tmp_path.glob("*.json"))
+    assert written == sorted(f"{n}.json" for n in ALL_MAPS)
+    for name in written:
+        assert (tmp_path / name).read_bytes() == (MAPS / name).read_bytes(), name
+
+
+@pytest.mark.parametrize("name", ALL_MAPS)
+def test_map_has_every_task_kind_and_each_is_satisfiable(name):
+    data = json.loads((MAPS / f"{name}.json").read_text())
+    m = ltlplan.Map.from_dict(data)
+    assert m.warnings == []
+    assert set(m.tasks) == KINDS
+    d = m.decompose()
+    unsolved = {}
+    for kind, task in m.tasks.items():
+        dfa, _ = resolve_task(task["ltl"], m, d)
+        route = _core.search_product(d, dfa, "dijkstra")
+        if route.status != "solved":
+            unsolved[kind] = route.message
+        else:
+            assert route.cost > 0.0  # the start satisfies no task: every route moves
+    assert unsolved == {}
+
+
+@pytest.mark.parametrize(
+    ("name", "radius", "door"),
+    [("office", 0.3, 1.2), ("office_small", 0.3, 1.2), ("warehouse", 0.35, 1.0)],
+)
+def test_floor_maps_have_a_real_robot_and_doors_a_few_radii_wide(name, radius, door):
+    m = ltlplan.Map.from_json(MAPS / f"{name}.json")
+    assert m.robot_radius == radius
+    assert 2.5 * radius <= door <= 4.0 * radius + 1e-9
+    # the narrowest door: the smallest gap between two pieces of one wall
+    walls: dict[str, list[tuple[float, ...]]] = {}
+    for o in m.obstacles:
+        if o.name.startswith(("wall", "bay_wall")):
+            walls.setdefault(o.name.rstrip("0123456789"), []).append(tuple(o.rect))
+    gaps = []
+    for pieces in walls.values():
+        horizontal = all(r[2] - r[0] > r[3] - r[1] for r in pieces)
+        k = (0, 2) if horizontal else (1, 3)
+        pieces.sort(key=lambda r: r[k[0]])
+        gaps += [b[k[0]] - a[k[1]] for a, b in zip(pieces, pieces[1:])]
+    assert gaps and min(gaps) == pytest.approx(door)
+
+
+def test_slot_maps_have_point_robot_and_0_2_m_slots():
+    for name in ("slots", "slots_small"):
+        m = ltlplan.Map.from_json(MAPS / f"{name}.json")
+        assert m.robot_radius == 0.0
+        obs = sorted((tuple(o.rect) for o in m.obstacles), key=lambda r: (r[0], r[1]))
+        slots = [b[1] - a[3] for a, b in zip(obs[::2], obs[1::2])]
+        assert slots and all(s == pytest.approx(0.2) for s in slots)
