@@ -282,13 +282,16 @@ def test_obstacle_hugging_path_fails_when_tracking_error_pushes_robot_into_it():
     assert c.obstacle == "block" and c.obstacle_index == 0
     assert rep.reason.startswith("collision:")
     assert "'block'" in rep.reason and f"t={c.time_s:.2f} s" in rep.reason
-    # the reported contact: the robot disc touches the block there, and nowhere before
+    # the reported contact: the robot disc overlaps the block by collision_tolerance there,
+    # and nowhere before by more
+    tol = TrackingOptions().collision_tolerance
     gap = _core.segment_rect_distance(c.position, c.position, (2.0, 0.0, 3.0, 2.0))
-    assert gap == pytest.approx(0.2, abs=1e-6)
+    assert gap == pytest.approx(0.2 - tol, abs=1e-6)
     traj = rep.trajectory[:, :2]
     before = traj[rep.times < c.time_s - 1e-9]
-    assert d.first_collision(before) is None
+    assert d.first_collision(before, -tol - 1e-9) is None
     assert rep.times[c.step] <= c.time_s <= rep.times[c.step + 1]
+    assert rep.min_obstacle_distance < -tol and rep.nearest_obstacle == "block"
     json.dumps(rep.to_dict(), allow_nan=False)
 
 
@@ -305,10 +308,16 @@ def test_collision_point_is_exact_for_a_straight_drive_into_an_obstacle():
     d = m.decompose()
     traj = np.column_stack([np.linspace(0.5, 4.5, 401), np.full(401, 1.0)])  # 1 cm steps, dt 0.01 s
     rep = verify_trajectory(traj, d, true_dfa(), path=traj)
+    tol = TrackingOptions().collision_tolerance
     assert rep.collision is not None
-    assert rep.collision.position == pytest.approx((1.8, 1.0), abs=1e-9)
-    assert rep.collision.time_s == pytest.approx((1.8 - 0.5) / 0.01 * 0.01, abs=1e-9)
+    assert rep.collision.position == pytest.approx((1.8 + tol, 1.0), abs=1e-9)
+    assert rep.collision.time_s == pytest.approx((1.8 + tol - 0.5) / 0.01 * 0.01, abs=1e-9)
     assert rep.collision.obstacle == "wall"
+    assert f"collision_tolerance={tol:g} m" in rep.reason
+    # without a tolerance, the first touch at exactly the radius
+    exact = verify_trajectory(traj, d, true_dfa(), path=traj, options={"collision_tolerance": 0.0})
+    assert exact.collision is not None
+    assert exact.collision.position == pytest.approx((1.8, 1.0), abs=1e-9)
 
 
 def test_leaving_the_workspace_is_a_collision_with_the_boundary():
@@ -318,7 +327,9 @@ def test_leaving_the_workspace_is_a_collision_with_the_boundary():
     rep = verify_trajectory(traj, d, true_dfa(), path=traj)
     assert rep.collision is not None and rep.collision.obstacle == "workspace boundary"
     assert rep.collision.obstacle_index == -1
-    assert rep.collision.position[1] == pytest.approx(0.1, abs=1e-9)
+    assert rep.collision.position[1] == pytest.approx(0.1 - TrackingOptions().collision_tolerance, abs=1e-9)
+    assert rep.nearest_obstacle == "workspace boundary"
+    assert rep.min_obstacle_distance == pytest.approx(0.05 - 0.1)
 
 
 def test_stage_end_barely_inside_a_cell_is_entered():

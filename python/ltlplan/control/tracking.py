@@ -39,6 +39,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .clearance import RectDistance, boundary_distance, segment_rect_distance
 from .diff_drive import DiffDriveRobot, wrap_angle
 from .pid import PidController
 
@@ -112,6 +113,12 @@ class TrackingOptions:
     cross_track_limit
         If set (m), verification also fails when the maximum cross-track error exceeds it.
         Default ``None``.
+    collision_tolerance
+        How far (m) the robot's disc may overlap an obstacle or the workspace boundary before
+        verification calls it a collision: a collision is a driven step whose exact distance
+        from the robot's centre to an obstacle rectangle is below ``robot_radius -
+        collision_tolerance`` (the planner's rule, disc against rectangle with round corners,
+        less this tolerance for the simulated robot's rounding). Default 0.001.
     """
 
     wheel_base: float = 0.3
@@ -135,6 +142,7 @@ class TrackingOptions:
     switch_radius: float = 0.04
     goal_tolerance: float = 0.03
     cross_track_limit: float | None = None
+    collision_tolerance: float = 1e-3
 
     def __post_init__(self) -> None:
         def number(name: str) -> float:
@@ -156,7 +164,7 @@ class TrackingOptions:
             "waypoint_spacing",
             "goal_tolerance",
         )
-        non_negative = ("kp", "ki", "kd", "integral_limit", "min_speed", "switch_radius")
+        non_negative = ("kp", "ki", "kd", "integral_limit", "min_speed", "switch_radius", "collision_tolerance")
         for name in positive:
             if number(name) <= 0.0:
                 raise ValueError(f"tracking option {name}: must be > 0, got {getattr(self, name)!r}")
@@ -678,7 +686,8 @@ class TrackingReport:
     Attributes
     ----------
     passed
-        All checks passed: no collision, the trajectory stays in free cells, its label trace
+        All checks passed: no collision (the robot's disc keeps its exact distance from every
+        obstacle and the workspace boundary, less ``collision_tolerance``), its label trace
         is accepted by the task's DFA, it ended in the final goal, the tracker finished in
         time and (if ``cross_track_limit`` is set) the cross-track error stayed within it.
     reason
@@ -713,7 +722,10 @@ class TrackingReport:
     label_trace
         Sorted region names of each cell the driven trajectory passes through, in order.
     cell_trace
-        The cells themselves (-1: outside the free cells).
+        The cells themselves, one per letter of ``label_trace``; -1 for a stretch outside
+        every cell (by an obstacle corner, where the disc is clear of the obstacle but the
+        centre is inside the rectangle the obstacle was grown into for the cells): its letter
+        is the set of regions containing it.
     cell_entry_times
         Approximate time the trajectory entered each cell of ``cell_trace`` (s).
     dfa_states
@@ -729,6 +741,16 @@ class TrackingReport:
         Length of the driven and of the planned path (m).
     steps
         Simulation steps.
+    robot_radius
+        Radius of the robot disc that was checked (m).
+    min_obstacle_distance
+        Smallest distance from the robot's disc to an obstacle or the workspace boundary
+        along the driven trajectory (m; exact, swept between poses; negative: overlap). A
+        collision is an overlap beyond ``collision_tolerance``.
+    min_obstacle_distance_time_s, min_obstacle_distance_position
+        When and where (robot centre, end of the step) it occurred.
+    nearest_obstacle
+        Name of the obstacle it is measured to, or ``"workspace boundary"``.
     options
         The tracking options used.
     """
@@ -762,6 +784,10 @@ class TrackingReport:
     path_length: float
     steps: int
     robot_radius: float
+    min_obstacle_distance: float = math.inf
+    min_obstacle_distance_time_s: float = 0.0
+    min_obstacle_distance_position: tuple[float, float] = (math.nan, math.nan)
+    nearest_obstacle: str = ""
     options: TrackingOptions = field(default_factory=TrackingOptions)
 
     def summary(self) -> str:
@@ -769,7 +795,8 @@ class TrackingReport:
         verdict = "PASSED" if self.passed else "FAILED"
         return (
             f"tracking {verdict}: {self.reason}; cross-track max {self.max_cross_track_error:.3f} m, "
-            f"rms {self.rms_cross_track_error:.3f} m; {self.duration_s:.2f} s, {self.steps} steps"
+            f"rms {self.rms_cross_track_error:.3f} m; closest to obstacles {self.min_obstacle_distance:.3f} m "
+            f"({self.nearest_obstacle}); {self.duration_s:.2f} s, {self.steps} steps"
         )
 
     def to_dict(self, *, arrays: bool = True) -> dict[str, Any]:
@@ -802,6 +829,10 @@ class TrackingReport:
             "path_length": self.path_length,
             "steps": self.steps,
             "robot_radius": self.robot_radius,
+            "min_obstacle_distance": num(self.min_obstacle_distance),
+            "min_obstacle_distance_time_s": self.min_obstacle_distance_time_s,
+            "min_obstacle_distance_position": [num(v) for v in self.min_obstacle_distance_position],
+            "nearest_obstacle": self.nearest_obstacle,
             "options": self.options.to_dict(),
         }
         if arrays:
@@ -814,6 +845,197 @@ class TrackingReport:
         return d
 
 
+# --------------------------------------------------------------------------------------------
+# exact distances to obstacles along a driven trajectory, and its label trace
+# --------------------------------------------------------------------------------------------
+_INDEX_CACHE: dict[int, tuple[Any, RectDistance]] = {}
+
+
+def _obstacle_index(core_map: Any) -> RectDistance:
+    """The broad phase over a map's obstacle rectangles (kept for the last few maps)."""
+    hit = _INDEX_CACHE.get(id(core_map))
+    if hit is not None and hit[0] is core_map:
+        return hit[1]
+    rects = np.array([o.rect for o in core_map.obstacles], dtype=float).reshape(-1, 4)
+    index = RectDistance(rects)
+    if len(_INDEX_CACHE) >= 8:
+        _INDEX_CACHE.pop(next(iter(_INDEX_CACHE)))
+    _INDEX_CACHE[id(core_map)] = (core_map, index)
+    return index
+
+
+@dataclass
+class StepDistances:
+    """Per step ``points[i] -> points[i + 1]`` of a polyline (one entry for a single point):
+    the exact distance from the robot's centre to the nearest obstacle rectangle and to the
+    workspace boundary (what :func:`obstacle_distances` returns).
+
+    Attributes
+    ----------
+    obstacle_distance
+        Smallest signed distance from the step to an obstacle rectangle (m; negative: the
+        centre enters the rectangle, by that depth); ``inf`` where no obstacle lies within
+        ``reach``.
+    obstacle
+        Index of that obstacle in the map (-1 where none).
+    boundary_distance
+        Smallest signed distance from the step to the workspace boundary (m; negative outside).
+    reach
+        Distance up to which obstacles were searched; the smallest ``obstacle_distance`` of the
+        polyline is always found.
+    """
+
+    obstacle_distance: np.ndarray
+    obstacle: np.ndarray
+    boundary_distance: np.ndarray
+    reach: float
+
+    def clearance(self, radius: float) -> np.ndarray:
+        """Distance from the robot's disc to the nearest obstacle or the boundary, per step
+        (m; negative: overlap)."""
+        return np.minimum(self.obstacle_distance, self.boundary_distance) - radius
+
+    @property
+    def obstacle_is_nearest(self) -> np.ndarray:
+        return (self.obstacle >= 0) & (self.obstacle_distance <= self.boundary_distance)
+
+    def name(self, core_map: Any, k: int) -> str:
+        if self.obstacle_is_nearest[k]:
+            return str(core_map.obstacles[int(self.obstacle[k])].name)
+        return "workspace boundary"
+
+    def first_contact(self, core_map: Any, k: int, a: np.ndarray, b: np.ndarray, threshold: float) -> float:
+        """Smallest fraction f of step k (from a to b) at which the centre comes closer than
+        ``threshold`` to what is nearest on that step (bisection on the exact distance)."""
+        if self.obstacle_is_nearest[k]:
+            rect = np.asarray(core_map.obstacles[int(self.obstacle[k])].rect, dtype=float)[None, :]
+
+            def dist(f: float) -> float:
+                return float(segment_rect_distance(a[None, :], (a + f * (b - a))[None, :], rect, signed=True)[0])
+
+        else:
+            bounds = tuple(float(v) for v in core_map.workspace)
+
+            def dist(f: float) -> float:
+                return float(boundary_distance(a[None, :], (a + f * (b - a))[None, :], bounds)[0])  # type: ignore[arg-type]
+
+        if dist(0.0) < threshold:
+            return 0.0
+        lo, hi = 0.0, 1.0
+        for _ in range(50):
+            mid = 0.5 * (lo + hi)
+            if dist(mid) < threshold:
+                hi = mid
+            else:
+                lo = mid
+        return hi
+
+
+def obstacle_distances(core_map: Any, points: ArrayLike) -> StepDistances:
+    """Exact distances from every step of a polyline to the map's obstacles and boundary.
+
+    The distance is the planner's: Euclidean distance from the segment the robot's centre
+    sweeps to each obstacle rectangle (so a disc of radius ``r`` touches an obstacle when it is
+    below ``r``; corners are round). A uniform grid finds the candidates
+    (:class:`~ltlplan.control.clearance.RectDistance`).
+    """
+    p = _as_points(points, "points")
+    if len(p) == 0:
+        raise ValueError("points: empty")
+    index = _obstacle_index(core_map)
+    radius = float(core_map.robot_radius)
+    near = index.nearest(p, reach=max(1.0, 4.0 * radius))
+    a = p[:-1] if len(p) > 1 else p
+    b = p[1:] if len(p) > 1 else p
+    wall = boundary_distance(a, b, tuple(float(v) for v in core_map.workspace))  # type: ignore[arg-type]
+    return StepDistances(near.distance, near.obstacle, wall, near.reach)
+
+
+def _letters_along(a: np.ndarray, b: np.ndarray, regions: Sequence[tuple[str, Rect]]) -> list[tuple[str, ...]]:
+    """The sets of regions containing the points of segment [a, b], in order along it."""
+    d = b - a
+    cuts = {0.0, 1.0}
+    for _, r in regions:
+        for k in (0, 1):
+            if d[k] != 0.0:
+                for edge in (r[k], r[k + 2]):
+                    f = (edge - a[k]) / d[k]
+                    if 0.0 < f < 1.0:
+                        cuts.add(float(f))
+    ts = sorted(cuts)
+    out: list[tuple[str, ...]] = []
+    for t0, t1 in zip(ts, ts[1:]) if len(ts) > 1 else [(0.0, 0.0)]:
+        m = a + 0.5 * (t0 + t1) * d
+        letter = tuple(sorted(n for n, r in regions if r[0] < m[0] < r[2] and r[1] < m[1] < r[3]))
+        if not out or out[-1] != letter:
+            out.append(letter)
+    if not out:
+        m = a
+        out.append(tuple(sorted(n for n, r in regions if r[0] < m[0] < r[2] and r[1] < m[1] < r[3])))
+    return out
+
+
+def _trace(
+    decomposition: _core.Decomposition, core_map: Any, pts: np.ndarray
+) -> tuple[list[int], list[list[str]], list[int | None]]:
+    """Cells, letters and entry points (indices into ``pts``, ``None`` if crossed between two
+    points) of a polyline's label trace.
+
+    Inside the cells this is the core's trace (one letter per visited cell). A stretch outside
+    every cell (cell -1: the robot's centre by an obstacle corner, where the disc is clear of
+    the obstacle but inside the rectangle the obstacle was grown into) gets the letter of the
+    regions containing it; a stretch with the letter of the cell before or after it adds
+    nothing (it is part of the same visit).
+    """
+    cells = [int(c) for c in decomposition.trace_polyline(pts)]
+    if -1 not in cells:
+        located = np.asarray(decomposition.locate_many(pts))
+        run_starts = np.flatnonzero(np.r_[True, located[1:] != located[:-1]]) if len(located) else np.zeros(0, int)
+        run_cells = located[run_starts].tolist()
+        entries: list[int | None] = []
+        j = 0
+        for c in cells:
+            k = j
+            while k < len(run_cells) and run_cells[k] != c:
+                k += 1
+            if k < len(run_cells):
+                entries.append(int(run_starts[k]))
+                j = k + 1
+            else:
+                entries.append(None)
+        return cells, [sorted(decomposition.label_names(c)) for c in cells], entries
+    regions = [(str(r.name), tuple(float(v) for v in r.rect)) for r in core_map.regions]
+    letter_of: dict[int, tuple[str, ...]] = {}
+
+    def cell_letter(c: int) -> tuple[str, ...]:
+        if c not in letter_of:
+            letter_of[c] = tuple(sorted(decomposition.label_names(c)))
+        return letter_of[c]
+
+    items: list[tuple[int, tuple[str, ...], int]] = []
+
+    def push(c: int, letter: tuple[str, ...], k: int) -> None:
+        if items and items[-1][1] == letter and (items[-1][0] == c or c == -1):
+            return  # the same cell, or a gap continuing the visit before it
+        if c >= 0 and items and items[-1][0] == -1 and items[-1][1] == letter:
+            k = items[-1][2]
+            items.pop()  # a gap that is the start of this cell's visit
+            if items and items[-1][0] == c:
+                return
+        items.append((c, letter, k))
+
+    steps = [(pts[k], pts[k + 1], k) for k in range(len(pts) - 1)] if len(pts) > 1 else [(pts[0], pts[0], 0)]
+    for a, b, k in steps:
+        for c in decomposition.trace_polyline(np.array([a, b])):
+            c = int(c)
+            if c >= 0:
+                push(c, cell_letter(c), k)
+            else:
+                for letter in _letters_along(a, b, regions):
+                    push(-1, letter, k)
+    return [c for c, _, _ in items], [list(x) for _, x, _ in items], [k for _, _, k in items]
+
+
 def _dedupe(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Points without consecutive duplicates and the original index of each kept point."""
     if len(points) <= 1:
@@ -822,22 +1044,6 @@ def _dedupe(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     keep[1:] = np.any(np.diff(points, axis=0) != 0.0, axis=1)
     idx = np.flatnonzero(keep)
     return points[idx], idx
-
-
-def _first_contact(decomposition: _core.Decomposition, a: np.ndarray, b: np.ndarray, margin: float) -> float:
-    """Smallest fraction t of segment [a, b] at which the robot touches something (bisection)."""
-    pa = (float(a[0]), float(a[1]))
-    if not decomposition.segment_valid(pa, pa, margin):
-        return 0.0
-    lo, hi = 0.0, 1.0
-    for _ in range(40):
-        mid = 0.5 * (lo + hi)
-        pm = (float(a[0] + mid * (b[0] - a[0])), float(a[1] + mid * (b[1] - a[1])))
-        if decomposition.segment_valid(pa, pm, margin):
-            lo = mid
-        else:
-            hi = mid
-    return hi
 
 
 def _fmt_point(p: Sequence[float]) -> str:
@@ -866,8 +1072,10 @@ def verify_trajectory(
         A :class:`Simulation` (its path, times, options and cross-track windows are used),
         or an ``(M, 2)`` / ``(M, 3)`` array of positions / poses.
     decomposition
-        The core cell decomposition the plan was made on (its map gives obstacles and the
-        robot radius; collision checks are the core's exact swept-disc tests).
+        The core cell decomposition the plan was made on (its map gives obstacles, regions
+        and the robot radius). Collisions are decided by the exact distance from every step
+        of the trajectory to every obstacle rectangle (:func:`obstacle_distances`), as the
+        planner decides them, less ``collision_tolerance``.
     dfa
         The task's core DFA.
     path
@@ -876,7 +1084,7 @@ def verify_trajectory(
         Time of each pose (default ``k * options.dt``; ignored with a Simulation).
     options
         Tracking options (``robot_radius``, ``goal_tolerance``, ``cross_track_limit``,
-        ``dt``); ignored with a Simulation, which carries its own.
+        ``collision_tolerance``, ``dt``); ignored with a Simulation, which carries its own.
     route_cells
         Cells of the high-level route; visits to other cells are listed in
         ``off_route_cells``.
@@ -928,19 +1136,26 @@ def verify_trajectory(
             f"tracking option robot_radius ({radius}) is smaller than the map's robot_radius ({map_radius}); "
             "the cells are built for the map's radius, so set robot_radius in the map instead"
         )
-    margin = radius - map_radius
     xy = np.ascontiguousarray(poses[:, :2])
     failures: list[str] = []
 
-    # 1. collisions: exact swept-disc test along every step
+    # 1. collisions and clearance: exact disc-vs-rectangle distance along every step
     pts, idx = _dedupe(xy)
+    near = obstacle_distances(core_map, pts)
+    tol = float(opts.collision_tolerance)
+    clear = near.clearance(radius)
+    k_min = int(np.argmin(clear))
+    k_min_pose = int(idx[min(k_min + 1, len(idx) - 1)]) if len(pts) > 1 else int(idx[0])
+    min_obstacle_distance = float(clear[k_min])
+    nearest_name = near.name(core_map, k_min)
     collision: CollisionInfo | None = None
-    hit = decomposition.first_collision(pts, margin)
-    if hit is not None:
-        i, o = int(hit[0]), int(hit[1])
+    hits = np.flatnonzero(clear < -tol)
+    if len(hits):
+        i = int(hits[0])
+        o = int(near.obstacle[i]) if near.obstacle_is_nearest[i] else -1
         a = pts[i]
         b = pts[i + 1] if i + 1 < len(pts) else pts[i]
-        frac = _first_contact(decomposition, a, b, margin)
+        frac = near.first_contact(core_map, i, a, b, radius - tol)
         pos = a + frac * (b - a)
         k0 = int(idx[i])
         k1 = int(idx[i + 1]) if i + 1 < len(pts) else k0
@@ -952,43 +1167,17 @@ def verify_trajectory(
         what = f"obstacle '{name}'" if o >= 0 else "the workspace boundary"
         failures.append(
             f"collision: the robot (radius {radius:g} m) touches {what} at t={time_s:.2f} s, "
-            f"position {_fmt_point(pos)}"
+            f"position {_fmt_point(pos)} (overlap {-float(clear[i]) * 1e3:.1f} mm, tolerance "
+            f"collision_tolerance={tol:g} m)"
         )
 
-    # 2. the label trace of the driven trajectory
-    cells = [int(c) for c in decomposition.trace_polyline(pts)]
-    located = np.asarray(decomposition.locate_many(pts))
-    # time of entering each traced cell: match the trace against the cells at the poses
-    run_starts = (
-        np.flatnonzero(np.r_[True, located[1:] != located[:-1]]) if len(located) else np.zeros(0, int)
-    )
-    run_cells = located[run_starts].tolist()
-    entry_times: list[float | None] = []
-    j = 0
-    for c in cells:
-        k = j
-        while k < len(run_cells) and run_cells[k] != c:
-            k += 1
-        if k < len(run_cells):
-            entry_times.append(float(t[idx[run_starts[k]]]))
-            j = k + 1
-        else:
-            entry_times.append(None)
-    if -1 in cells:
-        pos_out = cells.index(-1)
-        when = entry_times[pos_out]
-        if collision is None:
-            where = ""
-            if when is not None:
-                k = int(np.searchsorted(t, when))
-                where = f" at t={when:.2f} s near {_fmt_point(xy[min(k, len(xy) - 1)])}"
-            failures.append(
-                f"the trajectory leaves the free cells{where} "
-                "(enters a grown obstacle or leaves the workspace)"
-            )
-    label_trace = [sorted(decomposition.label_names(c)) for c in cells if c >= 0]
+    # 2. the label trace of the driven trajectory: one letter per visited cell. Where the
+    # robot's centre is outside every cell without touching anything (the cells are the free
+    # space less the obstacles grown into rectangles; the disc may pass closer to a corner,
+    # as the planner's exact test allows), the letter is the set of regions containing it.
+    cells, label_trace, entry_steps = _trace(decomposition, core_map, pts)
+    entry_times: list[float | None] = [None if k is None else float(t[idx[k]]) for k in entry_steps]
     free_cells = [c for c in cells if c >= 0]
-    free_times = [entry_times[k] for k, c in enumerate(cells) if c >= 0]
 
     # 3. the DFA on the label trace
     q = int(dfa.initial)
@@ -997,32 +1186,33 @@ def verify_trajectory(
     dfa_failure: str | None = None
     trap = dfa.trap
     accepting = set(dfa.accepting)
+    def where(k: int) -> str:
+        return f"cell {cells[k]}" if cells[k] >= 0 else "a point outside the cells, by an obstacle corner"
+
     for k, letter in enumerate(label_trace):
         try:
             q = int(dfa.step(q, letter))
         except ValueError:
             dfa_failure = (
-                f"task: the trajectory's letter {_fmt_letter(letter)} (cell {free_cells[k]}) "
+                f"task: the trajectory's letter {_fmt_letter(letter)} ({where(k)}) "
                 "is not in the DFA's alphabet"
             )
             break
         states.append(q)
         if trap is not None and q == trap and dfa_failure is None:
-            when = free_times[k]
+            when = entry_times[k]
             at = f" at t={when:.2f} s" if when is not None else ""
             dfa_failure = (
-                f"task violated: entering cell {free_cells[k]} {_fmt_letter(letter)}{at} sends the DFA to "
+                f"task violated: entering {where(k)} {_fmt_letter(letter)}{at} sends the DFA to "
                 f"its trap state (visited so far: {_fmt_trace(label_trace[: k + 1])})"
             )
-    if dfa_failure is None and -1 not in cells:
+    if dfa_failure is None:
         accepted = q in accepting
         if not accepted:
             dfa_failure = (
                 f"task not completed: the label trace {_fmt_trace(label_trace)} ends in non-accepting "
                 f"DFA state {q}"
             )
-    elif dfa_failure is None:
-        dfa_failure = "task: the label trace is undefined where the trajectory leaves the free cells"
     if dfa_failure is not None:
         failures.append(dfa_failure)
 
@@ -1097,6 +1287,10 @@ def verify_trajectory(
         path_length=plan_len,
         steps=len(poses) - 1,
         robot_radius=radius,
+        min_obstacle_distance=min_obstacle_distance,
+        min_obstacle_distance_time_s=float(t[k_min_pose]),
+        min_obstacle_distance_position=(float(xy[k_min_pose, 0]), float(xy[k_min_pose, 1])),
+        nearest_obstacle=nearest_name,
         options=opts,
     )
 
