@@ -1,0 +1,233 @@
+"""Plan and drive every task of the robot-size benchmark maps with every planner, and verify.
+
+Maps (benchmarks/maps/, written by benchmarks/make_maps.py): an office floor (20 x 12 m,
+robot radius 0.3 m, 1.2 m doors, furniture, a wet floor across half the corridor), a
+warehouse floor (radius 0.35 m, 1.2 m aisles, 1.0 and 1.4 m doors, no-go zones), two walls
+with 0.2 m slots for a point robot, a maze for a robot of radius 0.25 m, 2,000 and 10,000
+random rectangles. Each map carries one task of every kind (visit, sequence, coverage, choice,
+reach-avoid, avoid-until, future avoidance, avoidance after a visit, patrol, response,
+counting).
+
+For every map x task x planner x seed, ``ltlplan.plan(map, task, planner=..., seed=...,
+verify=True)`` runs with the default options, and the table gives per map and planner:
+
+* planned: plans that came back ``solved``;
+* verified: solved plans whose driven trajectory passed verification (``result.tracking``);
+* first solution: median of decomposition + DFA + product search + every stage's
+  ``first_solution_s`` (solved plans), in ms;
+* length: median planned path length (m);
+* clearance: the smallest distance from the robot's disc to an obstacle or the workspace
+  boundary along the driven trajectory (exact segment-to-rectangle distances, measured here
+  with ``ltlplan/control/clearance.py`` of this tree, so every version of the planner is
+  measured by the same code): the median over the runs and the worst run;
+* failures, grouped by reason (numbers replaced by ``#``).
+
+    PYTHONPATH=python .venv/bin/python benchmarks/robot_size.py --seeds 10
+    PYTHONPATH=python .venv/bin/python benchmarks/robot_size.py --seeds 2 --maps office slots \\
+        --planners rrt rrtconnect --json out.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import json
+import math
+import re
+import statistics
+import sys
+import time
+from collections import Counter, defaultdict
+from pathlib import Path
+
+import numpy as np
+
+import ltlplan
+from ltlplan import _core
+
+ROOT = Path(__file__).resolve().parents[1]
+MAPS_DIR = ROOT / "benchmarks" / "maps"
+MAPS = ("office", "warehouse", "slots", "maze_robot", "random2000", "random10000")
+PLANNERS = ("rrt", "rrtconnect", "prm", "rrtstar", "prmstar")
+
+
+def _clearance_module():
+    """This tree's clearance code, loaded from its file (not from the ltlplan on the path)."""
+    path = ROOT / "python" / "ltlplan" / "control" / "clearance.py"
+    spec = importlib.util.spec_from_file_location("_robot_size_clearance", path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # dataclasses look their module up there
+    spec.loader.exec_module(module)
+    return module
+
+
+clearance = _clearance_module()
+
+
+def default_planners() -> list[str]:
+    out = list(PLANNERS)
+    if _core.has_ompl():
+        out.append("ompl:RRTConnect")
+    return out
+
+
+def driven_clearance(traj: np.ndarray, index, bounds, radius: float) -> float:
+    """Smallest distance from the robot's disc to an obstacle or the boundary along ``traj``."""
+    xy = np.asarray(traj, dtype=float)[:, :2]
+    if len(xy) > 1:
+        keep = np.r_[True, np.any(np.diff(xy, axis=0) != 0.0, axis=1)]
+        xy = xy[keep]
+    near = index.nearest(xy, reach=max(1.0, 4.0 * radius))
+    a = xy[:-1] if len(xy) > 1 else xy
+    b = xy[1:] if len(xy) > 1 else xy
+    wall = clearance.boundary_distance(a, b, bounds)
+    return float(min(near.distance.min(), wall.min()) - radius)
+
+
+def reason_key(text: str) -> str:
+    """A failure message without its numbers and details, for grouping."""
+    t = re.sub(r"\(.*?\)", "", text)
+    t = re.sub(r"'[^']*'", "'#'", t)
+    t = re.sub(r"[-+]?\d+(\.\d+)?(e[-+]?\d+)?", "#", t)
+    for cut in (" at t=", " at #", ";", " near "):
+        if cut in t:
+            t = t[: t.index(cut)]
+    t = re.sub(r"\s+", " ", t).strip(" .:")
+    return t[:90]
+
+
+def first_solution_s(res) -> float:
+    t = res.timings
+    total = t.get("decomposition_s", 0.0) + t.get("dfa_s", 0.0) + t.get("product_search_s", 0.0)
+    stages = list(res.stages)
+    if stages and all(hasattr(s, "first_solution_s") for s in stages):
+        return total + sum(float(s.first_solution_s) for s in stages)
+    return total + t.get("low_level_s", 0.0)
+
+
+def run_one(m, index, task: str, planner: str, seed: int) -> dict:
+    row: dict = {"planner": planner, "seed": seed}
+    t0 = time.perf_counter()
+    try:
+        res = ltlplan.plan(m, task, planner=planner, seed=seed, verify=True)
+    except (ValueError, RuntimeError) as e:  # a planner that refuses the input
+        row.update(status="error", message=str(e), solved=False, verified=False, failures=[f"error: {e}"])
+        row["wall_s"] = time.perf_counter() - t0
+        return row
+    row["wall_s"] = time.perf_counter() - t0
+    row["status"] = str(res.status)
+    row["message"] = res.message
+    row["solved"] = res.solved
+    row["timings"] = dict(res.timings)
+    if not res.solved:
+        row.update(verified=False, failures=[f"{res.status}: {res.message}"])
+        return row
+    rep = res.tracking
+    row["first_solution_s"] = first_solution_s(res)
+    row["path_length"] = res.path_length
+    row["verified"] = bool(rep.passed)
+    row["failures"] = list(rep.failures)
+    radius = float(rep.robot_radius)
+    row["min_clearance"] = driven_clearance(rep.trajectory, index, tuple(m.workspace), radius)
+    row["planned_min_clearance"] = driven_clearance(np.asarray(res.path), index, tuple(m.workspace), radius)
+    if hasattr(rep, "min_obstacle_distance"):
+        row["report_min_obstacle_distance"] = rep.min_obstacle_distance
+    return row
+
+
+def fmt_ms(v: list[float]) -> str:
+    if not v:
+        return "-"
+    x = 1e3 * statistics.median(v)
+    return f"{x:.3g}" if x < 1000 else f"{x:,.0f}"
+
+
+def table(rows: list[dict]) -> str:
+    by: dict[tuple[str, str], list[dict]] = defaultdict(list)
+    for r in rows:
+        by[(r["map"], r["planner"])].append(r)
+    out = [
+        "| map | planner | runs | planned | verified | first solution, median ms | length, median m "
+        "| driven clearance, median / worst m | failures (count) |",
+        "|---|---|---:|---:|---:|---:|---:|---:|---|",
+    ]
+    for (mp, pl), rs in by.items():
+        solved = [r for r in rs if r["solved"]]
+        ver = [r for r in rs if r["verified"]]
+        fs = [r["first_solution_s"] for r in solved]
+        ln = [r["path_length"] for r in solved]
+        cl = [r["min_clearance"] for r in solved]
+        reasons: Counter[str] = Counter()
+        for r in rs:
+            if not r["verified"]:
+                for f in r["failures"]:
+                    reasons[reason_key(f)] += 1
+        rtext = "; ".join(f"{k} ({n})" for k, n in reasons.most_common(4))
+        if len(reasons) > 4:
+            rtext += f"; {len(reasons) - 4} more"
+        cl_text = f"{statistics.median(cl):.3f} / {min(cl):.3f}" if cl else "-"
+        out.append(
+            f"| {mp} | {pl} | {len(rs)} | {len(solved)} | {len(ver)} | {fmt_ms(fs)} | "
+            f"{statistics.median(ln):.2f} | {cl_text} | {rtext or '-'} |"
+            if ln
+            else f"| {mp} | {pl} | {len(rs)} | 0 | 0 | - | - | - | {rtext or '-'} |"
+        )
+    return "\n".join(out)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--seeds", type=int, default=10, help="seeds 0..N-1 (default 10)")
+    ap.add_argument("--maps", nargs="+", default=list(MAPS), help=f"maps in benchmarks/maps (default {' '.join(MAPS)})")
+    ap.add_argument("--planners", nargs="+", default=None, help="default: the five built-in ones and ompl:RRTConnect with OMPL")
+    ap.add_argument("--tasks", nargs="+", default=None, help="task names (default: every task of the map)")
+    ap.add_argument("--json", type=Path, default=None, help="write every run to this file")
+    ap.add_argument("--table", type=Path, nargs="+", default=None, help="print the table of runs saved with --json")
+    args = ap.parse_args(argv)
+    if args.table:
+        saved = [r for f in args.table for r in json.loads(f.read_text())]
+        print(table(saved))
+        return 0
+    if args.seeds < 1:
+        ap.error("--seeds: must be >= 1")
+    planners = args.planners or default_planners()
+    from ltlplan.plan import check_planner
+
+    for p in planners:
+        check_planner(p)
+    rows: list[dict] = []
+    t_start = time.perf_counter()
+    print(f"ltlplan from {Path(ltlplan.__file__).parent}; planners {' '.join(planners)}; seeds 0..{args.seeds - 1}", file=sys.stderr)
+    for name in args.maps:
+        path = MAPS_DIR / f"{name}.json"
+        if not path.exists():
+            ap.error(f"--maps: no map {path}")
+        m = ltlplan.Map.from_json(path)
+        index = clearance.RectDistance(np.array([o.rect for o in m.obstacles], dtype=float).reshape(-1, 4))
+        tasks = m.tasks
+        names = args.tasks or list(tasks)
+        t_map = time.perf_counter()
+        for tn in names:
+            if tn not in tasks:
+                ap.error(f"--tasks: map {name} has no task {tn!r} (it has {', '.join(tasks)})")
+            for seed in range(args.seeds):
+                for pl in planners:  # planners take turns per seed
+                    row = run_one(m, index, tasks[tn]["ltl"], pl, seed)
+                    row.update(map=name, task=tn)
+                    rows.append(row)
+        print(f"{name}: {len(names)} tasks x {args.seeds} seeds x {len(planners)} planners in {time.perf_counter() - t_map:.1f} s", file=sys.stderr)
+    print(table(rows))
+    print(f"\n{len(rows)} runs in {time.perf_counter() - t_start:.1f} s", file=sys.stderr)
+    if args.json is not None:
+        def clean(v):
+            if isinstance(v, float) and not math.isfinite(v):
+                return None
+            return v
+
+        args.json.write_text(json.dumps([{k: clean(v) for k, v in r.items()} for r in rows], indent=1, default=float))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
