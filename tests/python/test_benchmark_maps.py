@@ -102,3 +102,33 @@ def test_slot_maps_have_point_robot_and_0_2_m_slots():
         obs = sorted((tuple(o.rect) for o in m.obstacles), key=lambda r: (r[0], r[1]))
         slots = [b[1] - a[3] for a, b in zip(obs[::2], obs[1::2])]
         assert slots and all(s == pytest.approx(0.2) for s in slots)
+
+
+# ------------------------------------------------------------------------------------------
+# the small maps, planned with default options by every planner, driven and verified
+# ------------------------------------------------------------------------------------------
+SMALL_TASKS = [(name, kind) for name in make_maps.SMALL_MAPS for kind in sorted(KINDS)]
+PLANNERS = ["rrt", "rrtconnect", "prm", "rrtstar", "prmstar"] + (["ompl:RRTConnect"] if _core.has_ompl() else [])
+_loaded: dict[str, ltlplan.Map] = {}
+
+
+def small_map(name: str) -> ltlplan.Map:
+    if name not in _loaded:
+        _loaded[name] = ltlplan.Map.from_json(MAPS / f"{name}.json")
+    return _loaded[name]
+
+
+@pytest.mark.parametrize("planner", PLANNERS)
+@pytest.mark.parametrize(("name", "kind"), SMALL_TASKS)
+def test_small_map_task_is_solved_and_verified_with_default_options(name, kind, planner):
+    m = small_map(name)
+    task = m.tasks[kind]["ltl"]
+    for seed in (0, 1):
+        res = ltlplan.plan(m, task, planner=planner, seed=seed, verify=True)
+        assert res.solved, f"seed {seed}: {res.status}: {res.message}"
+        rep = res.tracking
+        assert rep.passed, f"seed {seed}: {rep.reason}"
+        assert rep.accepted and rep.collision is None
+        assert rep.min_obstacle_distance >= -rep.options.collision_tolerance
+        # the plan's own trace satisfies the task too
+        assert res.dfa.accepts([sorted(x) for x in res.label_trace()])
