@@ -108,6 +108,7 @@ if(LTLPLAN_BUILD_TESTS)
     tests/cpp/test_nearest.cpp
     tests/cpp/test_planners.cpp
     tests/cpp/test_plan.cpp
+    tests/cpp/test_channel.cpp
     tests/cpp/test_shortening.cpp
     tests/cpp/test_visibility.cpp
   )

@@ -177,6 +177,12 @@ void bindPlanning(py::module_& m) {
       .def_property_readonly("graph_nodes", [](const StageResult& s) { return s.plan.graph_nodes; })
       .def_property_readonly("graph_edges", [](const StageResult& s) { return s.plan.graph_edges; })
       .def_property_readonly("time_s", [](const StageResult& s) { return s.plan.time_s; })
+      .def_property_readonly("source", [](const StageResult& s) { return s.source; },
+                             "\"sampling\" (the planner's path) or \"channel\" (the route-channel path)")
+      .def_property_readonly("channel_path", [](const StageResult& s) { return pointsToArray(s.channel_path); },
+                             "the stage's route-channel path (empty with low_level=\"sampling\")")
+      .def_property_readonly("radius_only", [](const StageResult& s) { return s.radius_only; },
+                             "the stage's motions were checked against the robot radius alone")
       .def_property_readonly("graph_points", [](const StageResult& s) { return pointsToArray(s.plan.graph.nodes); },
                              "Tree/roadmap nodes (with record_graph=True).")
       .def_property_readonly("graph_edge_index", [](const StageResult& s) { return edgesToArray(s.plan.graph.edges); },

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <tuple>
 
 #include "ltlplan/sampling/planner.hpp"
 
@@ -67,6 +68,8 @@ std::vector<Vec2> funnelPath(const Vec2& start, const std::vector<Portal>& porta
   return path;
 }
 
+double portalShrink(double width, double shrink) { return std::min(shrink, kPortalShare * width); }
+
 Portal shrinkPortal(const Portal& p, double shrink_left, double shrink_right) {
   const Vec2& l = p.left;
   const Vec2& r = p.right;
@@ -109,12 +112,15 @@ Vec2 pointAt(const std::vector<Vec2>& path, const std::vector<double>& cum, doub
 
 /// A stage's channel: the portals up to (and including) the one into the goal cell, each end
 /// pulled in by its own amount, and the direction that leads into the goal.
+constexpr double kInside = 1e-5;  // least distance past the goal portal a stage ends
+
 struct Sleeve {
   std::vector<Portal> raw;
   std::vector<double> shrink_left;
   std::vector<double> shrink_right;
   std::vector<Portal> portals;  // raw portals shrunk
   Vec2 inward;
+  double depth = 0.0;  // how far past the goal portal the stage ends
 
   void update() {
     portals.resize(raw.size());
@@ -143,8 +149,11 @@ bool makeSleeve(const Decomposition& d, const std::vector<Vec2>& piece, double s
 
 bool makeSleeveFromCells(const Decomposition& d, const std::vector<int>& simple, double shrink, Sleeve* out) {
   if (simple.size() < 2 || !channelPortals(d, simple, 0.0, &out->raw)) return false;
-  out->shrink_left.assign(out->raw.size(), shrink);
-  out->shrink_right.assign(out->raw.size(), shrink);
+  out->shrink_left.resize(out->raw.size());
+  for (std::size_t i = 0; i < out->raw.size(); ++i) {
+    out->shrink_left[i] = portalShrink((out->raw[i].right - out->raw[i].left).norm(), shrink);
+  }
+  out->shrink_right = out->shrink_left;
   out->update();
   const int e = d.findEdge(simple[simple.size() - 2], simple.back());
   switch (d.edges()[static_cast<std::size_t>(e)].side) {
@@ -153,6 +162,11 @@ bool makeSleeveFromCells(const Decomposition& d, const std::vector<int>& simple,
     case Side::Top: out->inward = Vec2(0, 1); break;
     case Side::Bottom: out->inward = Vec2(0, -1); break;
   }
+  // The stage ends inside its goal cell by the clearance, as far as the cell allows: a visit
+  // keeps the same room for a tracking controller as a pass by an obstacle does.
+  const Rect& goal = d.cell(simple.back()).rect;
+  const double extent = out->inward.x() != 0.0 ? goal.width() : goal.height();
+  out->depth = std::max(kInside, std::min(shrink, 0.45 * extent));
   return true;
 }
 
@@ -176,10 +190,9 @@ bool widenAt(Sleeve* s, const Vec2& a, const Vec2& b, double step) {
   return found;
 }
 
-constexpr double kInside = 1e-5;  // how far past the goal portal a stage ends
 
 Vec2 entryPoint(const Sleeve& s, double t) {
-  return s.entry().left + t * (s.entry().right - s.entry().left) + kInside * s.inward;
+  return s.entry().left + t * (s.entry().right - s.entry().left) + s.depth * s.inward;
 }
 
 std::vector<std::vector<Vec2>> pullStrings(const std::vector<Sleeve>& sleeves, const Vec2& start) {
@@ -231,7 +244,9 @@ std::vector<std::vector<Vec2>> pullStrings(const std::vector<Sleeve>& sleeves, c
     }
   }
   std::vector<std::vector<Vec2>> out;
-  for (std::size_t k = 0; k < n; ++k) out.push_back(funnelPath(via(k), sleeves[k].portals, via(k + 1)));
+  for (std::size_t k = 0; k < n; ++k) {
+    out.push_back(funnelPath(via(k), sleeves[k].portals, via(k + 1)));
+  }
   return out;
 }
 
@@ -261,9 +276,69 @@ void tightenStage(const PlanningProblem& problem, std::vector<Vec2>* path_io, in
   }
 }
 
+/// Make a -> b valid by bending it around the cell corners nearest to it: the point of the
+/// segment closest to a corner is pushed away from the corner to a little more than `clearance`
+/// (an obstacle's grown corner and a forbidden cell's corner are cell corners), recursively on
+/// both halves up to `depth` bends. The points to insert between a and b go to *out.
+bool bendAroundCorners(const PlanningProblem& problem, const Decomposition& d, const Vec2& a, const Vec2& b,
+                       bool from_start, bool last, double clearance, int depth, std::vector<Vec2>* out) {
+  out->clear();
+  if (problem.motionValid(a, b, from_start)) return true;
+  if (depth == 0) return false;
+  const Vec2 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  if (len2 == 0.0) return false;
+  const double push = 1.05 * clearance + 1e-5;
+  const double reach = push + 1e-6;
+  std::vector<int> cells;
+  d.cellsIntersecting(Rect(std::min(a.x(), b.x()) - reach, std::min(a.y(), b.y()) - reach, std::max(a.x(), b.x()) + reach,
+                           std::max(a.y(), b.y()) + reach),
+                      &cells);
+  std::vector<std::pair<double, Vec2>> corners;
+  for (int c : cells) {
+    const Rect& r = d.cell(c).rect;
+    for (const Vec2& v : {Vec2(r.xmin, r.ymin), Vec2(r.xmax, r.ymin), Vec2(r.xmin, r.ymax), Vec2(r.xmax, r.ymax)}) {
+      const double dist = pointSegmentDistance(v, a, b);
+      if (dist < reach && (v - a).norm() > 1e-9 && (v - b).norm() > 1e-9) corners.push_back({dist, v});
+    }
+  }
+  std::sort(corners.begin(), corners.end(), [](const auto& x, const auto& y) {
+    return std::tie(x.first, x.second.x(), x.second.y()) < std::tie(y.first, y.second.x(), y.second.y());
+  });
+  corners.erase(std::unique(corners.begin(), corners.end(), [](const auto& x, const auto& y) { return x.second == y.second; }),
+                corners.end());
+  if (corners.size() > 3) corners.resize(3);
+  const Vec2 normal = Vec2(-ab.y(), ab.x()) / std::sqrt(len2);
+  std::vector<Vec2> left;
+  std::vector<Vec2> right;
+  for (const auto& [dist, v] : corners) {
+    const double t = std::clamp((v - a).dot(ab) / len2, 0.0, 1.0);
+    const Vec2 q = a + t * ab;
+    std::vector<Vec2> dirs;
+    if ((q - v).norm() > 1e-12) {
+      dirs.push_back((q - v) / (q - v).norm());
+    } else {
+      dirs = {normal, -normal};
+    }
+    for (const Vec2& dir : dirs) {
+      const Vec2 w = v + push * dir;
+      if (problem.isGoal(w)) continue;
+      if (!bendAroundCorners(problem, d, a, w, from_start, false, clearance, depth - 1, &left)) continue;
+      if (!bendAroundCorners(problem, d, w, b, false, last, clearance, depth - 1, &right)) continue;
+      out->assign(left.begin(), left.end());
+      out->push_back(w);
+      out->insert(out->end(), right.begin(), right.end());
+      return true;
+    }
+  }
+  return false;
+}
+
 /// Validate a pulled piece, pushing segments that graze something off it sideways
-/// (a -> a + dn -> b + dn -> b). True when the piece ends up valid for its stage.
-bool repairPiece(const PlanningProblem& problem, std::vector<Vec2>* piece, double clearance) {
+/// (a -> a + dn -> b + dn -> b, d from a hair to twice the clearance: a thin cell keeps only a
+/// share of it) or bending them around the corners they pass too closely. True
+/// when the piece ends up valid for its stage.
+bool repairPiece(const PlanningProblem& problem, const Decomposition& dec, std::vector<Vec2>* piece, double clearance) {
   std::vector<Vec2>& p = *piece;
   if (p.size() < 2 || !problem.isGoal(p.back())) return false;
   for (std::size_t i = 1; i < p.size(); ++i) {
@@ -276,7 +351,8 @@ bool repairPiece(const PlanningProblem& problem, std::vector<Vec2>* piece, doubl
     if (len == 0.0) return false;
     const Vec2 n(-d.y() / len, d.x() / len);
     bool fixed = false;
-    for (double delta : {1e-6, clearance + 1e-6, 2.0 * clearance + 1e-6}) {
+    for (double delta : {1e-6, 0.125 * clearance + 1e-6, 0.25 * clearance + 1e-6, 0.5 * clearance + 1e-6,
+                         clearance + 1e-6, 2.0 * clearance + 1e-6}) {
       for (double side : {1.0, -1.0}) {
         const Vec2 a2 = a + side * delta * n;
         const Vec2 b2 = b + side * delta * n;
@@ -295,14 +371,87 @@ bool repairPiece(const PlanningProblem& problem, std::vector<Vec2>* piece, doubl
       }
       if (fixed) break;
     }
-    if (!fixed) return false;
+    if (!fixed) {
+      const bool last = i + 1 == p.size();
+      if (!last && problem.isGoal(b)) return false;
+      std::vector<Vec2> mid;
+      if (!bendAroundCorners(problem, dec, a, b, from_start, last, clearance, 3, &mid)) return false;
+      p.insert(p.begin() + static_cast<std::ptrdiff_t>(i), mid.begin(), mid.end());
+      i += mid.size();
+    }
   }
   return true;
 }
 
+/// Round the string's bends around the portal ends it was pulled in from. A vertex v of the pulled
+/// string that is a shrunk portal end lies at distance s from the raw end k (a grown obstacle's or a
+/// cell's corner), but the segments leaving v at an angle come closer to k than s. Replace v by
+/// points on the circle of radius s around k, from the tangent point of the incoming string to that
+/// of the outgoing one, circumscribed (radius s / cos(half step)) so that every chord keeps s. An
+/// arc with a point where the stage may not place one (another obstacle or cell closer than s)
+/// keeps its vertex instead.
+std::vector<Vec2> roundCorners(const PlanningProblem& problem, const std::vector<Vec2>& path, const Sleeve& sl) {
+  if (path.size() < 3) return path;
+  constexpr double kTwoPi = 2.0 * M_PI;
+  std::vector<Vec2> out = {path[0]};
+  for (std::size_t i = 1; i + 1 < path.size(); ++i) {
+    const Vec2& v = path[i];
+    Vec2 k = v;
+    bool found = false;
+    for (std::size_t j = 0; j < sl.portals.size() && !found; ++j) {
+      if (v == sl.portals[j].left && sl.shrink_left[j] > 0.0) {
+        k = sl.raw[j].left;
+        found = true;
+      } else if (v == sl.portals[j].right && sl.shrink_right[j] > 0.0) {
+        k = sl.raw[j].right;
+        found = true;
+      }
+    }
+    const Vec2 prev = out.back();
+    const Vec2 next = path[i + 1];
+    const double r = (v - k).norm();
+    const double turn = cross(v - prev, next - v);
+    const Vec2 dp = prev - k;
+    const Vec2 dn = next - k;
+    if (!found || r <= 0.0 || turn == 0.0 || dp.norm() <= 1.001 * r || dn.norm() <= 1.001 * r) {
+      out.push_back(v);
+      continue;
+    }
+    const double sgn = turn > 0.0 ? 1.0 : -1.0;  // left turn: the string winds counter-clockwise about k
+    const double t_in = std::atan2(dp.y(), dp.x()) + sgn * std::acos(r / dp.norm());
+    const double t_out = std::atan2(dn.y(), dn.x()) - sgn * std::acos(r / dn.norm());
+    double span = std::fmod(sgn * (t_out - t_in), kTwoPi);
+    if (span < 0.0) span += kTwoPi;
+    // The arc must bulge towards v's side of k (into the channel); a raw end in the middle of a
+    // wall, or tangents that do not wind around k the short way, keep the vertex.
+    const double mid = t_in + sgn * 0.5 * span;
+    const Vec2 side = (v - k) / r;
+    if (span > M_PI || std::cos(mid) * side.x() + std::sin(mid) * side.y() < 0.0) {
+      out.push_back(v);
+      continue;
+    }
+    const int n = std::max(1, static_cast<int>(std::ceil(span / (M_PI / 12.0))));
+    const double radius = r / std::cos(0.5 * span / n) * (1.0 + 1e-9);
+    std::vector<Vec2> arc;
+    for (int j = 0; j <= n; ++j) {
+      const double t = t_in + sgn * span * j / n;
+      arc.push_back(k + radius * Vec2(std::cos(t), std::sin(t)));
+      if (!problem.isValid(arc.back()) || problem.isGoal(arc.back())) break;
+    }
+    if (arc.size() == static_cast<std::size_t>(n) + 1 && problem.isValid(arc.back()) && !problem.isGoal(arc.back())) {
+      out.insert(out.end(), arc.begin(), arc.end());
+    } else {
+      out.push_back(v);
+    }
+  }
+  out.push_back(path.back());
+  return out;
+}
+
 /// Pull strings through the sleeves and repair them; empty when no valid result was found.
-std::vector<std::vector<Vec2>> pullAndRepair(const std::vector<ProblemFactory>& stages, std::vector<Sleeve>& sleeves,
-                                             const Vec2& start, double clearance, std::size_t* checks) {
+std::vector<std::vector<Vec2>> pullAndRepair(const Decomposition& d, const std::vector<ProblemFactory>& stages,
+                                             std::vector<Sleeve>& sleeves, const Vec2& start, double clearance,
+                                             std::size_t* checks) {
   // Where a pulled string violates a stage's rules it is repaired locally: a segment that runs
   // along an obstacle or forbidden edge is pushed off it (by a hair, or by the clearance), and a
   // bend too close to something pulls its portal end further in for the next round.
@@ -312,7 +461,14 @@ std::vector<std::vector<Vec2>> pullAndRepair(const std::vector<ProblemFactory>& 
     bool widened = false;
     for (std::size_t k = 0; k < next.size(); ++k) {
       const auto problem = stages[k](next[k].front());
-      const bool piece_ok = repairPiece(*problem, &next[k], clearance);
+      // The string with its bends rounded about the portal ends, else as pulled.
+      std::vector<Vec2> rounded = roundCorners(*problem, next[k], sleeves[k]);
+      bool piece_ok = repairPiece(*problem, d, &rounded, clearance);
+      if (piece_ok) {
+        next[k] = std::move(rounded);
+      } else {
+        piece_ok = repairPiece(*problem, d, &next[k], clearance);
+      }
       if (!piece_ok) {
         for (std::size_t i = 1; i < next[k].size(); ++i) {
           if (problem->motionValid(next[k][i - 1], next[k][i], i == 1)) continue;
@@ -408,6 +564,28 @@ void shortcutStage(const PlanningProblem& problem, std::vector<Vec2>* path_io, R
   tightenStage(problem, &path, 4);
 }
 
+std::vector<Vec2> channelPath(const Decomposition& d, const ProblemFactory& stage, const std::vector<int>& cells,
+                              const Vec2& start, double clearance, std::size_t* motion_checks) {
+  // Loops cannot occur in a shortest route's stage, but a re-routed one may repeat a cell:
+  // keep the first visit of each cell and jump to its last.
+  std::vector<int> simple;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    std::size_t last = i;
+    for (std::size_t j = i + 1; j < cells.size(); ++j) {
+      if (cells[j] == cells[i]) last = j;
+    }
+    simple.push_back(cells[i]);
+    i = last;
+  }
+  std::vector<Sleeve> sleeves(1);
+  if (!makeSleeveFromCells(d, simple, clearance + 1e-6, &sleeves[0])) return {};
+  std::size_t checks = 0;
+  auto pulled = pullAndRepair(d, {stage}, sleeves, start, clearance, &checks);
+  if (motion_checks != nullptr) *motion_checks += checks;
+  if (pulled.empty()) return {};
+  return std::move(pulled.front());
+}
+
 std::vector<std::vector<Vec2>> shortenStages(const Decomposition& d, const std::vector<ProblemFactory>& stages,
                                              std::vector<std::vector<Vec2>> pieces, const ShortenOptions& o,
                                              Rng& rng, ShortenStats* stats) {
@@ -459,7 +637,7 @@ std::vector<std::vector<Vec2>> shortenStages(const Decomposition& d, const std::
   }
   std::vector<std::vector<Vec2>> best;
   for (auto& sleeves : candidates) {
-    auto pulled = pullAndRepair(stages, sleeves, pieces.front().front(), o.clearance, &stats->motion_checks);
+    auto pulled = pullAndRepair(d, stages, sleeves, pieces.front().front(), o.clearance, &stats->motion_checks);
     if (!pulled.empty() && (best.empty() || total(pulled) < total(best))) best = std::move(pulled);
   }
   if (!best.empty() && total(best) < total(pieces) - 1e-9) {

@@ -38,6 +38,14 @@ Corridor corridorFromString(const std::string& s) {
   throw std::invalid_argument("corridor: '" + s + "' is not one of \"route\", \"safe\"");
 }
 
+std::string toString(LowLevel l) { return l == LowLevel::Channel ? "channel" : "sampling"; }
+
+LowLevel lowLevelFromString(const std::string& s) {
+  if (s == "channel") return LowLevel::Channel;
+  if (s == "sampling") return LowLevel::Sampling;
+  throw std::invalid_argument("low_level: '" + s + "' is not one of \"channel\", \"sampling\"");
+}
+
 std::string toString(PlanStatus s) {
   switch (s) {
     case PlanStatus::Solved: return "solved";
@@ -70,13 +78,13 @@ PlanOptions PlanOptions::fromJson(const nlohmann::json& j) {
   // The keys in the order they are read (and checked).
   enum Key {
     kPlanner, kHighLevel, kSeed, kStepSize, kGoalBias, kMaxIterations, kNumSamples, kKNeighbors,
-    kNearestNeighbors, kRecordGraph, kAnytimeIterations, kClearance, kCorridor, kTimeout, kPortalStep,
+    kNearestNeighbors, kRecordGraph, kAnytimeIterations, kClearance, kLowLevel, kCorridor, kTimeout, kPortalStep,
     kMaxExpansions, kShorten, kShortenIterations, kMaxReplans, kNumKeys
   };
   static constexpr std::array<std::string_view, kNumKeys> kNames = {
       "planner", "high_level", "seed", "step_size", "goal_bias", "max_iterations",
       "num_samples", "k_neighbors", "nearest_neighbors", "record_graph", "anytime_iterations", "clearance",
-      "corridor", "timeout_s", "portal_step", "max_expansions", "shorten", "shorten_iterations",
+      "low_level", "corridor", "timeout_s", "portal_step", "max_expansions", "shorten", "shorten_iterations",
       "max_replans"};
   // One pass over the given keys (an options object has a handful of them).
   std::array<const nlohmann::json*, kNumKeys> given{};
@@ -108,6 +116,7 @@ PlanOptions PlanOptions::fromJson(const nlohmann::json& j) {
     o.sampling.anytime_iterations = getUInt64(*at(kAnytimeIterations), name(kAnytimeIterations));
   }
   if (at(kClearance)) o.clearance = getDouble(*at(kClearance), name(kClearance));
+  if (at(kLowLevel)) o.low_level = lowLevelFromString(str(kLowLevel));
   if (at(kCorridor)) o.corridor = corridorFromString(str(kCorridor));
   if (at(kTimeout)) o.timeout_s = getDouble(*at(kTimeout), name(kTimeout));
   if (at(kPortalStep)) o.portal_step = getDouble(*at(kPortalStep), name(kPortalStep));
@@ -132,6 +141,7 @@ nlohmann::json PlanOptions::toJson() const {
           {"record_graph", sampling.record_graph},
           {"anytime_iterations", sampling.anytime_iterations},
           {"clearance", clearance},
+          {"low_level", toString(low_level)},
           {"corridor", toString(corridor)},
           {"timeout_s", timeout_s},
           {"portal_step", portal_step},
@@ -175,7 +185,9 @@ nlohmann::json PlanResult::toJson() const {
                          {"motion_checks", s.plan.motion_checks},
                          {"graph_nodes", s.plan.graph_nodes},
                          {"graph_edges", s.plan.graph_edges},
-                         {"time_s", s.plan.time_s}};
+                         {"time_s", s.plan.time_s},
+                         {"source", s.source},
+                         {"radius_only", s.radius_only}};
     if (!s.goal_region.empty()) {
       js["goal_region"] = s.goal_region;
       js["excluded_regions"] = s.excluded_regions;
@@ -308,7 +320,7 @@ GoalSchedule goalSchedule(const TransitionSystem& ts) {
 }
 
 std::unique_ptr<CellStageProblem> makeStageProblem(const TransitionSystem& ts, const Stage& st, const Vec2& start,
-                                                   Corridor corridor, double clearance) {
+                                                   Corridor corridor, double clearance, CellClearances clearances) {
   const Decomposition& d = ts.decomposition();
   const Dfa& dfa = ts.dfa();
   if (st.target_cell < 0) throw std::invalid_argument("stage problem: the final stage has no target");
@@ -331,16 +343,16 @@ std::unique_ptr<CellStageProblem> makeStageProblem(const TransitionSystem& ts, c
   roles[static_cast<std::size_t>(st.target_cell)] = CellRole::Target;
   if (sample_cells.empty()) sample_cells.push_back(entry);  // nodes may sit in the cell being left
   return std::make_unique<CellStageProblem>(d, std::move(roles), std::move(sample_cells), std::vector<int>{st.target_cell},
-                                            start, clearance);
+                                            start, clearance, std::move(clearances));
 }
 
 std::unique_ptr<RegionStageProblem> makeLegProblem(const Decomposition& d, const ScheduledLeg& leg, const Vec2& start,
-                                                   double clearance) {
+                                                   double clearance, CellClearances clearances) {
   const Map& m = d.map();
   std::vector<Rect> excluded;
   for (const auto& n : leg.excluded) excluded.push_back(m.regions[static_cast<std::size_t>(m.regionIndex(n))].rect);
   return std::make_unique<RegionStageProblem>(d, m.regions[static_cast<std::size_t>(m.regionIndex(leg.goal))].rect,
-                                              std::move(excluded), start, clearance);
+                                              std::move(excluded), start, clearance, std::move(clearances));
 }
 
 namespace {
@@ -433,22 +445,67 @@ void planHierarchical(const TransitionSystem& ts, const SamplingPlanner& planner
   std::size_t stage_index = 0;
   int replans = 0;
   std::size_t k = 0;
+  const auto t_cl = Clock::now();
+  const CellClearances clearances = std::make_shared<const std::vector<double>>(cellClearances(d, o.clearance));
+  r->timings.low_level_s += std::chrono::duration<double>(Clock::now() - t_cl).count();
   while (k + 1 < route.stages.size()) {
     const Stage st = route.stages[k];
-    const auto problem = makeStageProblem(ts, st, p, o.corridor, o.clearance);
-    Rng rng = stageRng(o.seed, stage_index + 1000 * static_cast<std::size_t>(replans));
     StageResult sr;
     sr.index = static_cast<int>(stage_index);
     sr.dfa_state = st.dfa_state;
     sr.cells = st.cells;
     sr.target_cell = st.target_cell;
-    sr.plan = planner.solve(*problem, rng, o.sampling, deadline);
+    // The route-channel path: the route's cells are free, convex and joined by portals, so a
+    // path through the portals exists; it is built with the soft clearance, and with the robot
+    // radius alone where the clearance cannot be kept along the channel.
+    double stage_clearance = o.clearance;
+    CellClearances stage_clearances = clearances;
+    std::size_t channel_checks = 0;
+    const auto t_channel = Clock::now();
+    if (o.low_level == LowLevel::Channel) {
+      std::vector<int> channel = st.cells;
+      channel.push_back(st.target_cell);
+      sr.channel_path = channelPath(d, [&](const Vec2& s) -> std::unique_ptr<PlanningProblem> {
+        return makeStageProblem(ts, st, s, o.corridor, o.clearance, clearances);
+      }, channel, p, o.clearance, &channel_checks);
+      if (sr.channel_path.empty() && o.clearance > 0.0) {
+        sr.channel_path = channelPath(d, [&](const Vec2& s) -> std::unique_ptr<PlanningProblem> {
+          return makeStageProblem(ts, st, s, o.corridor, 0.0);
+        }, channel, p, 0.0, &channel_checks);
+        if (!sr.channel_path.empty()) {
+          sr.radius_only = true;
+          stage_clearance = 0.0;
+          stage_clearances = nullptr;
+        }
+      }
+    }
+    const double channel_s = std::chrono::duration<double>(Clock::now() - t_channel).count();
+    const auto problem = makeStageProblem(ts, st, p, o.corridor, stage_clearance, stage_clearances);
+    Rng rng = stageRng(o.seed, stage_index + 1000 * static_cast<std::size_t>(replans));
+    SamplingOptions sampling = o.sampling;
+    if (!sr.channel_path.empty()) sampling.initial_path = &sr.channel_path;
+    sr.plan = planner.solve(*problem, rng, sampling, deadline);
+    if (o.cancel && o.cancel->load()) {  // stopped (e.g. Ctrl-C), even if a solution was at hand
+      accumulate(r, sr);
+      r->stages.push_back(sr);
+      r->status = PlanStatus::Cancelled;
+      r->message = "planning was cancelled";
+      return;
+    }
+    if (sr.plan.status != PlannerStatus::Solved && !sr.channel_path.empty()) {
+      // The sampler found nothing within its budget: the channel path is the stage's solution.
+      sr.plan.status = PlannerStatus::Solved;
+      sr.plan.path = sr.channel_path;
+      sr.source = "channel";
+    }
+    sr.plan.time_s += channel_s;
+    sr.plan.motion_checks += channel_checks;
     accumulate(r, sr);
     if (sr.plan.status == PlannerStatus::Solved) {
       r->stages.push_back(sr);
       for (int c : st.cells) executed.push_back({c, st.dfa_state});
-      factories.push_back([&ts, st, &o](const Vec2& s) -> std::unique_ptr<PlanningProblem> {
-        return makeStageProblem(ts, st, s, o.corridor, o.clearance);
+      factories.push_back([&ts, st, &o, stage_clearance, stage_clearances](const Vec2& s) -> std::unique_ptr<PlanningProblem> {
+        return makeStageProblem(ts, st, s, o.corridor, stage_clearance, stage_clearances);
       });
       p = sr.plan.path.back();
       ++stage_index;
@@ -521,9 +578,10 @@ void planGoalScheduling(const TransitionSystem& ts, const SamplingPlanner& plann
   }
   Vec2 p = m.start;
   std::vector<ProblemFactory> factories;
+  const CellClearances clearances = std::make_shared<const std::vector<double>>(cellClearances(d, o.clearance));
   for (std::size_t k = 0; k < schedule.legs.size(); ++k) {
     const ScheduledLeg& leg = schedule.legs[k];
-    const auto problem = makeLegProblem(d, leg, p, o.clearance);
+    const auto problem = makeLegProblem(d, leg, p, o.clearance, clearances);
     Rng rng = stageRng(o.seed, k);
     StageResult sr;
     sr.index = static_cast<int>(k);
@@ -537,8 +595,8 @@ void planGoalScheduling(const TransitionSystem& ts, const SamplingPlanner& plann
       stageFailed(r, sr, "leg " + std::to_string(k) + " (to " + leg.goal + ")");
       return;
     }
-    factories.push_back([&d, leg, &o](const Vec2& s) -> std::unique_ptr<PlanningProblem> {
-      return makeLegProblem(d, leg, s, o.clearance);
+    factories.push_back([&d, leg, &o, clearances](const Vec2& s) -> std::unique_ptr<PlanningProblem> {
+      return makeLegProblem(d, leg, s, o.clearance, clearances);
     });
     p = sr.plan.path.back();
   }

@@ -62,6 +62,18 @@ inline void recordTree(StagePlan* out, const NearestNeighbors& nn, const std::ve
   for (int i = 1; i < nn.size(); ++i) out->graph.edges.push_back({parent[static_cast<std::size_t>(i)], i});
 }
 
+/// The options carry an initial path that starts at the problem's start, ends in its goal and
+/// enters the goal only at its last point.
+inline bool usableInitialPath(const PlanningProblem& p, const SamplingOptions& o) {
+  if (o.initial_path == nullptr || o.initial_path->size() < 2) return false;
+  const std::vector<Vec2>& path = *o.initial_path;
+  if (path.front() != p.start() || !p.isGoal(path.back())) return false;
+  for (std::size_t i = 1; i + 1 < path.size(); ++i) {
+    if (p.isGoal(path[i])) return false;
+  }
+  return true;
+}
+
 /// Truncate a path after its first point in the goal set (a stage ends on entering it).
 inline void cutAtGoal(const PlanningProblem& p, std::vector<Vec2>* path) {
   for (std::size_t i = 1; i < path->size(); ++i) {

@@ -74,6 +74,29 @@ StagePlan Prm::solve(const PlanningProblem& problem, Rng& rng, const SamplingOpt
   bool timed_out = false;
   double best = std::numeric_limits<double>::infinity();
   std::size_t stop_at = o.max_iterations;
+  if (star_ && detail::usableInitialPath(problem, o)) {
+    // The given path is the first solution: its points become nodes joined in order (directed
+    // out of the start and into the goal, as every roadmap edge there).
+    const std::vector<Vec2>& init = *o.initial_path;
+    for (std::size_t i = 1; i < init.size(); ++i) {
+      addNode(init[i]);
+      const int u = static_cast<int>(i) - 1;
+      const int v = static_cast<int>(i);
+      const double len = (init[i] - init[i - 1]).norm();
+      adj[static_cast<std::size_t>(u)].push_back({v, len});
+      if (u != 0 && !goal[static_cast<std::size_t>(v)]) adj[static_cast<std::size_t>(v)].push_back({u, len});
+      tried.insert((static_cast<std::uint64_t>(u) << 32) | static_cast<std::uint32_t>(v));
+      ++out.graph_edges;
+    }
+    double c = 0.0;
+    const auto nodes = shortestToGoal(adj, goal, &c);
+    if (!nodes.empty()) {
+      best = c;
+      for (int v : nodes) out.path.push_back(nn->point(v));
+      out.status = PlannerStatus::Solved;
+      stop_at = std::min(stop_at, o.anytime_iterations);
+    }
+  }
   while (drawn < stop_at && !timed_out) {
     // Growth round: draw samples, then connect each new node to its nearest neighbours.
     const int first_new = nn->size();

@@ -35,6 +35,16 @@ StagePlan RrtStar::solve(const PlanningProblem& problem, Rng& rng, const Samplin
   std::vector<int> near;
   std::vector<int> stack;
   std::size_t stop_at = o.max_iterations;
+  if (best_goal < 0 && detail::usableInitialPath(problem, o)) {
+    // The given path is the first solution: a chain of tree nodes from the root.
+    const std::vector<Vec2>& init = *o.initial_path;
+    int par = 0;
+    for (std::size_t i = 1; i < init.size(); ++i) {
+      par = addNode(init[i], par, cost[static_cast<std::size_t>(par)] + (init[i] - init[i - 1]).norm());
+    }
+    best_goal = par;
+    stop_at = std::min(o.max_iterations, o.anytime_iterations);
+  }
   for (std::size_t it = 0; it < stop_at; ++it) {
     if (detail::pastDeadline(o, deadline, it)) {
       if (best_goal < 0) out.status = PlannerStatus::Timeout;

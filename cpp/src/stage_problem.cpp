@@ -32,7 +32,77 @@ double obstacleClearance(const CollisionChecker& cc, const Vec2& p, double reach
   return best - cc.robotRadius();
 }
 
+/// Smallest per-cell clearance of the cells in `cells` (`fallback` when there are none).
+double smallestOf(const std::vector<double>& clearances, const std::vector<int>& cells, double fallback) {
+  double m = std::numeric_limits<double>::infinity();
+  for (int c : cells) m = std::min(m, clearances[static_cast<std::size_t>(c)]);
+  return std::isfinite(m) ? m : fallback;
+}
+
 }  // namespace
+
+namespace {
+
+/// Half the free width across a cell along one axis: for every line through the cell parallel
+/// to `axis` (0: rows at fixed y, measured in x; 1: columns at fixed x, measured in y), the free
+/// interval on it between the nearest grown obstacles beside the cell and the bounds, halved; the
+/// smallest over all lines (the width only changes where a grown obstacle's edge starts or ends,
+/// so one line per interval between those edges is exact).
+double halfWidthAcross(const Rect& cell, const std::vector<Rect>& grown, const Rect& bounds, int axis, std::vector<double>* cuts) {
+  const double lo = axis == 0 ? cell.ymin : cell.xmin;
+  const double hi = axis == 0 ? cell.ymax : cell.xmax;
+  cuts->assign({lo, hi});
+  for (const Rect& g : grown) {
+    const double v0 = axis == 0 ? g.ymin : g.xmin;
+    const double v1 = axis == 0 ? g.ymax : g.xmax;
+    if (v0 > lo && v0 < hi) cuts->push_back(v0);
+    if (v1 > lo && v1 < hi) cuts->push_back(v1);
+  }
+  std::sort(cuts->begin(), cuts->end());
+  double smallest = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k + 1 < cuts->size(); ++k) {
+    if ((*cuts)[k + 1] <= (*cuts)[k]) continue;
+    const double at = 0.5 * ((*cuts)[k] + (*cuts)[k + 1]);
+    double left = axis == 0 ? bounds.xmin : bounds.ymin;
+    double right = axis == 0 ? bounds.xmax : bounds.ymax;
+    const double cmin = axis == 0 ? cell.xmin : cell.ymin;
+    const double cmax = axis == 0 ? cell.xmax : cell.ymax;
+    for (const Rect& g : grown) {
+      const double a0 = axis == 0 ? g.ymin : g.xmin;
+      const double a1 = axis == 0 ? g.ymax : g.xmax;
+      if (!(a0 < at && at < a1)) continue;
+      const double b0 = axis == 0 ? g.xmin : g.ymin;
+      const double b1 = axis == 0 ? g.xmax : g.ymax;
+      if (b1 <= cmin + 1e-12) left = std::max(left, b1);
+      if (b0 >= cmax - 1e-12) right = std::min(right, b0);
+    }
+    smallest = std::min(smallest, 0.5 * (right - left));
+  }
+  return smallest;
+}
+
+}  // namespace
+
+std::vector<double> cellClearances(const Decomposition& d, double clearance) {
+  std::vector<double> out(static_cast<std::size_t>(d.numCells()), clearance);
+  if (!(clearance > 0.0)) return out;
+  const CollisionChecker& cc = d.collision();
+  const Rect& bounds = cc.bounds();  // the robot's centre cannot go beyond: it narrows a passage too
+  const double cap = clearance / kClearanceShare;  // half-width from which the full clearance is kept
+  const double reach = cc.robotRadius() + 2.0 * cap;
+  std::vector<int> cand;
+  std::vector<Rect> grown;
+  std::vector<double> cuts;
+  for (int c = 0; c < d.numCells(); ++c) {
+    const Rect& r = d.cell(c).rect;
+    cc.candidates(Rect(r.xmin - reach, r.ymin - reach, r.xmax + reach, r.ymax + reach), &cand);
+    grown.clear();
+    for (int k : cand) grown.push_back(cc.obstacles()[static_cast<std::size_t>(k)].inflated(cc.robotRadius()));
+    const double half = std::min(halfWidthAcross(r, grown, bounds, 0, &cuts), halfWidthAcross(r, grown, bounds, 1, &cuts));
+    out[static_cast<std::size_t>(c)] = std::min(clearance, kClearanceShare * std::max(half, 0.0));
+  }
+  return out;
+}
 
 bool respectsOneWay(const std::vector<OneWayZone>& zones, const Vec2& a, const Vec2& b) {
   const Vec2 d = b - a;
@@ -49,30 +119,40 @@ bool respectsOneWay(const std::vector<OneWayZone>& zones, const Vec2& a, const V
 
 CellStageProblem::CellStageProblem(const Decomposition& decomposition, std::vector<CellRole> roles,
                                    std::vector<int> sample_cells, std::vector<int> target_cells,
-                                   const Vec2& start, double clearance)
+                                   const Vec2& start, double clearance, CellClearances clearances)
     : d_(decomposition), roles_(std::move(roles)), sample_cells_(std::move(sample_cells)),
       target_cells_(std::move(target_cells)), start_(start), clearance_(clearance),
-      bounds_(decomposition.map().configurationBounds()) {
+      clearances_(std::move(clearances)), bounds_(decomposition.map().configurationBounds()) {
   if (roles_.size() != static_cast<std::size_t>(d_.numCells())) {
     throw std::invalid_argument("stage problem: one role per cell is needed");
   }
   if (!(clearance_ >= 0.0) || !std::isfinite(clearance_)) throw std::invalid_argument("clearance must be >= 0");
+  if (clearances_ && clearances_->size() != roles_.size()) {
+    throw std::invalid_argument("stage problem: one clearance per cell is needed");
+  }
   sample_cum_ = cumulativeAreas(d_, sample_cells_);
   target_cum_ = cumulativeAreas(d_, target_cells_);
   sample_area_ = sample_cum_.empty() ? 0.0 : sample_cum_.back();
-  start_clearance_ = clearance_;
-  if (clearance_ > 0.0) {
+  start_clearance_ = marginAt(start_);
+  if (start_clearance_ > 0.0) {
+    const double local = start_clearance_;
     std::vector<int> cand;
-    d_.cellsIntersecting(segmentBox(start_, start_, clearance_), &cand);
+    d_.cellsIntersecting(segmentBox(start_, start_, local), &cand);
     for (int c : cand) {
       const Rect& r = d_.cell(c).rect;
       const CellRole role = roles_[static_cast<std::size_t>(c)];
       if (role == CellRole::Allowed || role == CellRole::Outside || r.contains(start_)) continue;
       start_clearance_ = std::min(start_clearance_, pointRectDistance(start_, r));
     }
-    start_clearance_ = std::min(start_clearance_, obstacleClearance(d_.collision(), start_, clearance_ + d_.collision().robotRadius()));
+    start_clearance_ = std::min(start_clearance_, obstacleClearance(d_.collision(), start_, local + d_.collision().robotRadius()));
     start_clearance_ = std::max(start_clearance_, 0.0);
   }
+}
+
+double CellStageProblem::marginAt(const Vec2& p) const {
+  if (!clearances_) return clearance_;
+  d_.cellsIntersecting(segmentBox(p, p, 0.0), &touch_);
+  return smallestOf(*clearances_, touch_, clearance_);
 }
 
 Vec2 CellStageProblem::sampleIn(const std::vector<int>& cells, const std::vector<double>& cumulative, Rng& rng) const {
@@ -125,8 +205,9 @@ bool CellStageProblem::isValid(const Vec2& p) const {
   if (c < 0) return false;
   const CellRole role = roles_[static_cast<std::size_t>(c)];
   if (role != CellRole::Allowed && role != CellRole::Target) return false;
-  if (!clearOf(p, p, clearance_, -1, role == CellRole::Target ? c : -1)) return false;
-  return d_.collision().pointValid(p, clearance_);
+  const double margin = marginAt(p);
+  if (!clearOf(p, p, margin, -1, role == CellRole::Target ? c : -1)) return false;
+  return d_.collision().pointValid(p, margin);
 }
 
 bool CellStageProblem::motionValid(const Vec2& a, const Vec2& b, bool from_start) const {
@@ -159,25 +240,60 @@ bool CellStageProblem::motionValid(const Vec2& a, const Vec2& b, bool from_start
     reached = std::max(reached, cr.t1);
   }
   if (crossings.empty() || reached < 1.0 - kGap) return false;
+  // A motion that ends on the target's boundary leads into it (the next motion enters): it need
+  // not keep clearance from it.
+  for (std::size_t i = 0; i < target_cells_.size() && entering < 0; ++i) {
+    if (d_.cell(target_cells_[i]).rect.contains(b)) entering = target_cells_[i];
+  }
   if (!respectsOneWay(d_.map().one_way, a, b)) return false;
-  const double margin = from_start ? std::min(clearance_, start_clearance_) : clearance_;
+  // The soft clearance here: the smallest of the cells passed and of those touched at the ends.
+  double local = clearance_;
+  if (clearances_) {
+    local = std::min(marginAt(a), marginAt(b));
+    for (const CellCrossing& cr : crossings) local = std::min(local, (*clearances_)[static_cast<std::size_t>(cr.cell)]);
+  }
+  const double margin = from_start ? std::min(local, start_clearance_) : local;
   if (!clearOf(a, b, margin, leaving, entering)) return false;
   if (!d_.collision().segmentValid(a, b, margin)) return false;
-  // A start closer than `clearance` to forbidden space may be left with the smaller margin, but
-  // the motion must end where the full clearance holds, or nothing could continue from there.
-  if (margin < clearance_) return clearOf(b, b, clearance_, leaving, entering) && d_.collision().pointValid(b, clearance_);
+  // A start closer than its clearance to forbidden space may be left with the smaller margin,
+  // but the motion must end where the clearance holds, or nothing could continue from there.
+  if (margin < local) {
+    const double end = marginAt(b);
+    return clearOf(b, b, end, leaving, entering) && d_.collision().pointValid(b, end);
+  }
   return true;
 }
 
 RegionStageProblem::RegionStageProblem(const Decomposition& decomposition, const Rect& goal,
-                                       std::vector<Rect> excluded, const Vec2& start, double clearance)
+                                       std::vector<Rect> excluded, const Vec2& start, double clearance,
+                                       CellClearances clearances)
     : d_(decomposition), goal_(goal), excluded_(std::move(excluded)), start_(start), clearance_(clearance),
-      bounds_(decomposition.map().configurationBounds()) {
+      clearances_(std::move(clearances)), bounds_(decomposition.map().configurationBounds()) {
   if (!(clearance_ >= 0.0) || !std::isfinite(clearance_)) throw std::invalid_argument("clearance must be >= 0");
-  start_clearance_ = clearance_;
+  if (clearances_ && clearances_->size() != static_cast<std::size_t>(d_.numCells())) {
+    throw std::invalid_argument("stage problem: one clearance per cell is needed");
+  }
+  const double local = marginAt(start_);
+  start_clearance_ = local;
   for (const Rect& r : excluded_) start_clearance_ = std::min(start_clearance_, pointRectDistance(start_, r));
-  start_clearance_ = std::min(start_clearance_, obstacleClearance(d_.collision(), start_, clearance_ + d_.collision().robotRadius()));
+  start_clearance_ = std::min(start_clearance_, obstacleClearance(d_.collision(), start_, local + d_.collision().robotRadius()));
   start_clearance_ = std::max(start_clearance_, 0.0);
+}
+
+double RegionStageProblem::marginAt(const Vec2& p) const {
+  if (!clearances_) return clearance_;
+  thread_local std::vector<int> cells;
+  d_.cellsIntersecting(segmentBox(p, p, 0.0), &cells);
+  return smallestOf(*clearances_, cells, clearance_);
+}
+
+double RegionStageProblem::marginAlong(const Vec2& a, const Vec2& b) const {
+  if (!clearances_) return clearance_;
+  thread_local std::vector<CellCrossing> crossings;
+  d_.traceSegment(a, b, &crossings);
+  double m = std::min(marginAt(a), marginAt(b));
+  for (const CellCrossing& cr : crossings) m = std::min(m, (*clearances_)[static_cast<std::size_t>(cr.cell)]);
+  return m;
 }
 
 Vec2 RegionStageProblem::sampleFree(Rng& rng) const {
@@ -193,22 +309,24 @@ bool RegionStageProblem::sampleGoal(Rng& rng, Vec2* out) const {
 
 bool RegionStageProblem::isValid(const Vec2& p) const {
   if (!bounds_.contains(p)) return false;
+  const double margin = marginAt(p);
   for (const Rect& r : excluded_) {
-    if (r.contains(p) || pointRectDistance(p, r) < clearance_) return false;
+    if (r.contains(p) || pointRectDistance(p, r) < margin) return false;
   }
-  return d_.collision().pointValid(p, clearance_);
+  return d_.collision().pointValid(p, margin);
 }
 
 bool RegionStageProblem::motionValid(const Vec2& a, const Vec2& b, bool from_start) const {
   ++motion_checks_;
   if (!bounds_.contains(a) || !bounds_.contains(b)) return false;
-  const double margin = from_start ? std::min(clearance_, start_clearance_) : clearance_;
+  const double local = marginAlong(a, b);
+  const double margin = from_start ? std::min(local, start_clearance_) : local;
   for (const Rect& r : excluded_) {
     if (margin > 0.0 ? segmentRectDistance(a, b, r) < margin : segmentCrossesInterior(a, b, r)) return false;
   }
   if (!respectsOneWay(d_.map().one_way, a, b)) return false;
   if (!d_.collision().segmentValid(a, b, margin)) return false;
-  return margin >= clearance_ || isValid(b);  // see CellStageProblem::motionValid
+  return margin >= local || isValid(b);  // see CellStageProblem::motionValid
 }
 
 }  // namespace ltlplan

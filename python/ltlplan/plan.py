@@ -272,7 +272,7 @@ def plan(
         Options of the tracker (see :class:`ltlplan.control.TrackingOptions`).
     **options
         Planner options (``step_size``, ``goal_bias``, ``max_iterations``, ``num_samples``,
-        ``k_neighbors``, ``clearance``, ``corridor``, ``timeout_s``, ``record_graph``,
+        ``k_neighbors``, ``clearance``, ``low_level``, ``corridor``, ``timeout_s``, ``record_graph``,
         ``nearest_neighbors``, ``max_expansions``); see :func:`default_options`.
 
     Returns

@@ -122,14 +122,28 @@ TEST(Plan, UnsatisfiableIsAStatus) {
 }
 
 TEST(Plan, LowLevelBudgetFailureIsAStatus) {
+  // Pure sampling (the paper's mode): a stage whose sampler runs out of iterations fails.
   const auto d = Decomposition::build(testing::paperMap(), {true});
   PlanOptions o;
   o.sampling.max_iterations = 2;
   o.sampling.goal_bias = 0.0;
+  o.low_level = LowLevel::Sampling;
   const PlanResult r = plan(*d, testing::sequentialDfa(), o);
   EXPECT_EQ(r.status, PlanStatus::LowLevelFailure);
   EXPECT_NE(r.message.find("max_iterations=2"), std::string::npos) << r.message;
   EXPECT_TRUE(r.path.empty());
+  // With the route channel the same budget still solves: the channel path stands in.
+  o.low_level = LowLevel::Channel;
+  const PlanResult c = plan(*d, testing::sequentialDfa(), o);
+  ASSERT_EQ(c.status, PlanStatus::Solved) << c.message;
+  EXPECT_TRUE(testing::sequentialDfa().accepts(labelTrace(*d, c.path)));
+  int from_channel = 0;
+  for (const StageResult& s : c.stages) {
+    EXPECT_FALSE(s.channel_path.empty());
+    from_channel += s.source == "channel" ? 1 : 0;
+  }
+  EXPECT_GT(from_channel, 0);
+  for (std::size_t i = 1; i < c.path.size(); ++i) EXPECT_TRUE(d->collision().segmentValid(c.path[i - 1], c.path[i]));
 }
 
 TEST(Plan, OptionsJson) {
@@ -173,14 +187,15 @@ TEST(Plan, RunConfig) {
 namespace ltlplan {
 namespace {
 
-// A wall with a slot too narrow for the clearance (the short way) and a wide gap (the long way).
+// A wall with a 20 um slot, 2 m long (the short way: random samples practically never thread
+// it) and a wide gap (the long way).
 std::shared_ptr<Map> slotMap() {
   auto m = std::make_shared<Map>();
   m->workspace = Rect(0, 0, 10, 4);
   m->start = Vec2(1, 2);
   m->regions.push_back({"g", Rect(8.5, 1.5, 9.5, 2.5), "", {}});
-  m->obstacles.push_back({"low", ObstacleShape::Rectangle, Rect(4, 0, 6, 1.925)});
-  m->obstacles.push_back({"high", ObstacleShape::Rectangle, Rect(4, 2.075, 6, 3.0)});
+  m->obstacles.push_back({"low", ObstacleShape::Rectangle, Rect(4, 0, 6, 1.99999)});
+  m->obstacles.push_back({"high", ObstacleShape::Rectangle, Rect(4, 2.00001, 6, 3.0)});
   m->validate();
   return m;
 }
@@ -192,22 +207,31 @@ TEST(Plan, FeedbackReroutesAroundAStageThatFails) {
   o.sampling.max_iterations = 3000;
   o.clearance = 0.1;
   o.corridor = Corridor::Route;
+  o.low_level = LowLevel::Sampling;  // the feedback loop serves pure sampling
   const PlanResult r = plan(*d, reach, o);
   ASSERT_EQ(r.status, PlanStatus::Solved) << r.message;
   EXPECT_GE(r.replans, 1);
   // The path goes over the wall through the wide gap, not through the slot.
   bool over = false;
-  for (const Vec2& p : r.path) over |= p.y() > 3.0 && p.x() > 4.0 && p.x() < 6.0;
+  for (const Vec2& p : r.path) over |= p.y() > 3.0 && p.x() >= 4.0 && p.x() <= 6.0;
   EXPECT_TRUE(over);
   EXPECT_TRUE(reach.accepts(labelTrace(*d, r.path)));
   o.max_replans = 0;
   const PlanResult no = plan(*d, reach, o);
   EXPECT_EQ(no.status, PlanStatus::LowLevelFailure);
-  // Without clearance the slot is fine and no re-routing is needed.
-  o.clearance = 0.0;
+  // The route channel threads the slot: no re-routing, and the path goes through it, keeping
+  // a share of the slot's half-width from both walls.
+  o.low_level = LowLevel::Channel;
   const PlanResult thin = plan(*d, reach, o);
   ASSERT_EQ(thin.status, PlanStatus::Solved) << thin.message;
   EXPECT_EQ(thin.replans, 0);
+  bool through = false;
+  for (std::size_t i = 1; i < thin.path.size(); ++i) {
+    through |= thin.path[i].x() > 4.0 && thin.path[i - 1].x() < 6.0 && std::abs(thin.path[i].y() - 2.0) < 0.00001;
+    EXPECT_TRUE(d->collision().segmentValid(thin.path[i - 1], thin.path[i]));
+  }
+  EXPECT_TRUE(through);
+  EXPECT_TRUE(reach.accepts(labelTrace(*d, thin.path)));
 }
 
 TEST(Plan, ShorteningNeverLengthensAndKeepsTheTaskSatisfied) {
@@ -220,7 +244,20 @@ TEST(Plan, ShorteningNeverLengthensAndKeepsTheTaskSatisfied) {
     ASSERT_EQ(r.status, PlanStatus::Solved);
     EXPECT_LE(pathLength(r.path), pathLength(r.raw_path) + 1e-9);
     EXPECT_TRUE(dfa.accepts(labelTrace(*d, r.path)));
-    for (std::size_t i = 1; i < r.path.size(); ++i) EXPECT_TRUE(d->collision().segmentValid(r.path[i - 1], r.path[i], o.clearance));
+    // Hard: the robot radius everywhere; soft: the clearance wherever the cells passed allow it.
+    const std::vector<double> soft = cellClearances(*d, o.clearance);
+    for (std::size_t i = 1; i < r.path.size(); ++i) {
+      EXPECT_TRUE(d->collision().segmentValid(r.path[i - 1], r.path[i]));
+      double keep = o.clearance;
+      std::vector<int> touched;
+      for (const Vec2& p : {r.path[i - 1], r.path[i]}) {
+        d->cellsIntersecting(Rect(p.x(), p.y(), p.x(), p.y()), &touched);
+        for (int c : touched) keep = std::min(keep, soft[static_cast<std::size_t>(c)]);
+      }
+      for (const CellCrossing& cr : d->traceSegment(r.path[i - 1], r.path[i])) keep = std::min(keep, soft[static_cast<std::size_t>(cr.cell)]);
+      // The first stage leaves the start, which may itself be closer than its clearance.
+      if (i > 1) EXPECT_TRUE(d->collision().segmentValid(r.path[i - 1], r.path[i], keep - 1e-9)) << i << " keep " << keep << " dist " << d->collision().segmentDistance(r.path[i - 1], r.path[i]) << " at " << r.path[i - 1].transpose() << " -> " << r.path[i].transpose();
+    }
     o.shorten = false;
     const PlanResult raw = plan(*d, dfa, o);
     ASSERT_EQ(raw.path.size(), raw.raw_path.size());

@@ -171,9 +171,24 @@ def test_plan_option_errors(paper_map):
 
 
 def test_budget_failure_is_a_status(paper_map):
-    res = ltlplan.plan(paper_map, SEQUENTIAL_DFA, max_iterations=2, goal_bias=0.0)
+    # Pure sampling: a stage whose sampler runs out of iterations fails.
+    res = ltlplan.plan(paper_map, SEQUENTIAL_DFA, max_iterations=2, goal_bias=0.0, low_level="sampling")
     assert res.status == ltlplan.PlanStatus.LOW_LEVEL_FAILURE
     assert "max_iterations=2" in res.message
+    # With the route channel (the default) the channel path stands in for the sampler.
+    res = ltlplan.plan(paper_map, SEQUENTIAL_DFA, max_iterations=2, goal_bias=0.0)
+    assert res.solved, res.message
+    assert "channel" in [s.source for s in res.stages]
+    assert all(len(s.channel_path) >= 2 for s in res.stages)
+    path = res.path
+    assert all(res.decomposition.segment_valid(tuple(path[i - 1]), tuple(path[i])) for i in range(1, len(path)))
+    assert res.options["low_level"] == "channel"
+
+
+def test_low_level_option_is_checked(paper_map):
+    with pytest.raises(ValueError, match="low_level: 'grid' is not one of"):
+        ltlplan.plan(paper_map, SEQUENTIAL_DFA, low_level="grid")
+    assert ltlplan.default_options()["low_level"] == "channel"
 
 
 def test_plans_run_in_parallel_threads(paper_map):

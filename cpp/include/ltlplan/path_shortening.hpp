@@ -25,6 +25,13 @@ struct Portal {
 /// "simple stupid funnel" string-pulling algorithm; exact for a channel of convex cells).
 std::vector<Vec2> funnelPath(const Vec2& start, const std::vector<Portal>& portals, const Vec2& end);
 
+/// How much of a portal's length string pulling keeps clear at each end: the portal is shrunk by
+/// min(shrink, kPortalShare * width) at both ends, so a narrow door or slot keeps its middle
+/// kPortalShare-complement open instead of closing. kPortalShare > kClearanceShare / 2 keeps the
+/// shrunk ends beyond the soft clearance of a door or slot (see cellClearances).
+constexpr double kPortalShare = 0.3;
+double portalShrink(double width, double shrink);
+
 /// The portal with its left end moved shrink_left (m) towards the right and its right end
 /// shrink_right towards the left; a portal narrower than both together becomes one point.
 Portal shrinkPortal(const Portal& p, double shrink_left, double shrink_right);
@@ -41,6 +48,15 @@ void shortcutStage(const PlanningProblem& problem, std::vector<Vec2>* path, Rng&
 
 /// Builds stage k's problem for a given start point.
 using ProblemFactory = std::function<std::unique_ptr<PlanningProblem>(const Vec2& start)>;
+
+/// The route-channel path of one stage: from `start` through the portals between consecutive
+/// `cells` (the stage's route cells followed by its target cell), each shrunk at both ends by
+/// portalShrink(width, clearance), string-pulled (funnel algorithm, with the entry point into the
+/// target placed by golden-section search) and repaired locally where it grazes something. The
+/// result is valid for the stage's problem (every segment checked by its motionValid); empty when
+/// no valid path was found. `motion_checks` (optional) is increased by the checks made.
+std::vector<Vec2> channelPath(const Decomposition& d, const ProblemFactory& stage, const std::vector<int>& cells,
+                              const Vec2& start, double clearance, std::size_t* motion_checks = nullptr);
 
 struct ShortenOptions {
   std::size_t iterations = 100;

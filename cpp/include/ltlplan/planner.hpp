@@ -32,6 +32,16 @@ enum class Corridor {
 std::string toString(Corridor c);
 Corridor corridorFromString(const std::string& s);  // "route" | "safe"
 
+/// How each stage of a route gets its path.
+enum class LowLevel {
+  Channel,   // the route-channel path (string-pulled through the stage's portals) is every stage's
+             // guaranteed solution; the sampling planner runs with its budget and its path is used
+             // when it finds one; RRT* and PRM* start from the channel path and improve on it
+  Sampling,  // the paper's pure sampling: a stage fails when the planner finds no path
+};
+std::string toString(LowLevel l);
+LowLevel lowLevelFromString(const std::string& s);  // "channel" | "sampling"
+
 struct PlanOptions {
   std::string planner = "rrt";
   HighLevel high_level = HighLevel::Dijkstra;
@@ -42,9 +52,12 @@ struct PlanOptions {
     s.step_size = 0.0;
     return s;
   }();
-  /// Distance (m) motions keep from cells they may not enter and from obstacles (beyond the
-  /// robot radius), so that a tracking controller has room.
+  /// Preferred distance (m) from cells a stage may not enter and from obstacles (beyond the
+  /// robot radius), so that a tracking controller has room. A preference, not a wall: where the
+  /// free space is narrower, motions keep a share of the local half-width (cellClearances).
   double clearance = 0.1;
+  /// Hierarchical planning: where a stage's path comes from (see LowLevel).
+  LowLevel low_level = LowLevel::Channel;
   Corridor corridor = Corridor::Safe;
   /// Wall-clock budget for the whole plan call (s).
   double timeout_s = 60.0;
@@ -64,8 +77,9 @@ struct PlanOptions {
   std::shared_ptr<std::atomic<bool>> cancel;
 
   /// Keys: planner, high_level, seed, step_size, goal_bias, max_iterations, num_samples,
-  /// k_neighbors, nearest_neighbors, record_graph, anytime_iterations, clearance, corridor,
-  /// timeout_s, max_expansions, shorten, shorten_iterations, max_replans. Unknown keys are errors.
+  /// k_neighbors, nearest_neighbors, record_graph, anytime_iterations, clearance, low_level,
+  /// corridor, timeout_s, portal_step, max_expansions, shorten, shorten_iterations, max_replans.
+  /// Unknown keys are errors.
   static PlanOptions fromJson(const nlohmann::json& j);
   nlohmann::json toJson() const;
   /// Throws std::invalid_argument naming the bad field.
@@ -91,8 +105,17 @@ struct StageResult {
   /// Goal scheduling: the region to reach and the regions avoided.
   std::string goal_region;
   std::vector<std::string> excluded_regions;
-  /// What the planner returned (raw) ...
+  /// What the planner returned (raw; with low_level "channel" the route-channel path when the
+  /// sampling planner found none) ...
   StagePlan plan;
+  /// Where plan.path comes from: "sampling" (the planner, RRT* / PRM* possibly starting from the
+  /// channel path) or "channel" (the route-channel path).
+  std::string source = "sampling";
+  /// Hierarchical: the stage's route-channel path (empty with low_level "sampling").
+  std::vector<Vec2> channel_path;
+  /// The soft clearance could not be kept through the channel: the stage's motions were checked
+  /// against the robot radius alone.
+  bool radius_only = false;
   /// ... and the stage's part of the final path (after shortening).
   std::vector<Vec2> path;
 };
@@ -152,12 +175,14 @@ GoalSchedule goalSchedule(const TransitionSystem& ts);
 /// The low-level problem of one route stage starting at `start`: sampling in the stage's
 /// cells that keep its DFA state, motions through them (or, with Corridor::Safe, through any
 /// cell that keeps the state), ending on entry into the stage's target cell.
+/// `clearances`: the soft clearance per cell (cellClearances); null = `clearance` everywhere.
 std::unique_ptr<CellStageProblem> makeStageProblem(const TransitionSystem& ts, const Stage& stage, const Vec2& start,
-                                                   Corridor corridor, double clearance);
+                                                   Corridor corridor, double clearance,
+                                                   CellClearances clearances = nullptr);
 
 /// The low-level problem of one goal-scheduling leg.
 std::unique_ptr<RegionStageProblem> makeLegProblem(const Decomposition& d, const ScheduledLeg& leg, const Vec2& start,
-                                                   double clearance);
+                                                   double clearance, CellClearances clearances = nullptr);
 
 /// Plan a path whose label trace the DFA accepts. Never throws for tasks that have no solution
 /// (the status says so); throws std::invalid_argument for inconsistent input.

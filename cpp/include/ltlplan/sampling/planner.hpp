@@ -42,6 +42,11 @@ struct SamplingOptions {
   /// Set to true (from any thread or a signal handler) to stop planning; the planner then
   /// returns with status Timeout. Not owned; may be null.
   const std::atomic<bool>* cancel = nullptr;
+  /// A valid path from the start into the goal to begin with (not owned; may be null; not part
+  /// of the JSON). RRT* and PRM* take it as their first solution: its points become tree /
+  /// roadmap nodes joined in order, and they spend anytime_iterations improving on it. The
+  /// other planners ignore it. The caller guarantees that every segment is a valid motion.
+  const std::vector<Vec2>* initial_path = nullptr;
 };
 
 /// A tree or roadmap, for plots and statistics.

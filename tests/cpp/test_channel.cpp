@@ -1,0 +1,316 @@
+// The route channel as every stage's guaranteed path, and the soft clearance: whenever the route
+// search finds a route, the plan is solved and every segment passes the exact check for the
+// robot's radius; narrow doors and slots stay open; the clearance is kept where there is room.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "ltlplan/path_shortening.hpp"
+#include "ltlplan/planner.hpp"
+#include "ltlplan/stage_problem.hpp"
+#include "test_util.hpp"
+
+namespace ltlplan {
+namespace {
+
+std::vector<std::vector<std::string>> trace(const Decomposition& d, const std::vector<Vec2>& path) {
+  std::vector<std::vector<std::string>> out;
+  for (int c : d.tracePolyline(path)) {
+    EXPECT_GE(c, 0) << "the path leaves the free cells";
+    if (c >= 0) out.push_back(d.labelNames(c));
+  }
+  return out;
+}
+
+void expectExactlyFree(const Decomposition& d, const std::vector<Vec2>& path) {
+  ASSERT_GE(path.size(), 1U);
+  EXPECT_EQ((path.front() - d.map().start).norm(), 0.0);
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    EXPECT_TRUE(d.collision().segmentValid(path[i - 1], path[i])) << "segment " << i;
+  }
+}
+
+/// F a & G !b over every letter of {a, b}: 0 = not yet, 1 = done, 2 = trap.
+Dfa reachAvoid() {
+  return testing::dfaOverAllLetters({"a", "b"}, 3, 0, {1}, [](int q, int mask) {
+    if (q == 2 || (mask & 2) != 0) return 2;
+    return q == 1 || (mask & 1) != 0 ? 1 : 0;
+  }, 2);
+}
+
+/// F(a & F b) over every letter of {a, b}.
+Dfa sequence() {
+  return testing::dfaOverAllLetters({"a", "b"}, 3, 0, {2}, [](int q, int mask) {
+    if (q == 0) return (mask & 1) != 0 ? 1 : 0;
+    if (q == 1) return (mask & 2) != 0 ? 2 : 1;
+    return 2;
+  }, -1);
+}
+
+/// Random rectangles anywhere (not on a grid), a random radius, random start and regions: doors
+/// and slots of every width, many only a little wider than the robot.
+std::shared_ptr<Map> randomRealMap(unsigned seed) {
+  std::mt19937 rng(seed);
+  auto u = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    auto m = std::make_shared<Map>();
+    m->workspace = Rect(0, 0, 10, 10);
+    m->robot_radius = seed % 3 == 0 ? 0.0 : u(0.02, 0.4);
+    const int n = 4 + static_cast<int>(seed % 12);
+    for (int i = 0; i < n; ++i) {
+      const double x = u(0, 9.5);
+      const double y = u(0, 9.5);
+      m->obstacles.push_back({"o" + std::to_string(i), ObstacleShape::Rectangle,
+                              Rect(x, y, std::min(10.0, x + u(0.1, 4.0)), std::min(10.0, y + u(0.1, 4.0)))});
+    }
+    for (const char* name : {"a", "b"}) {
+      const double x = u(0, 9);
+      const double y = u(0, 9);
+      m->regions.push_back({name, Rect(x, y, x + u(0.3, 2.0), y + u(0.3, 2.0)), "", {}});
+    }
+    m->start = Vec2(u(0.5, 9.5), u(0.5, 9.5));
+    bool blocked = false;
+    for (const auto& o : m->obstacles) blocked |= o.rect.inflated(m->robot_radius + 1e-3).contains(m->start);
+    if (blocked) continue;
+    try {
+      m->validate();
+      Decomposition::build(m);
+    } catch (const std::invalid_argument&) {
+      continue;
+    }
+    return m;
+  }
+  throw std::runtime_error("randomRealMap: no valid map");
+}
+
+TEST(Channel, RouteFoundMeansSolvedOnRandomMaps) {
+  int routes = 0;
+  int from_channel = 0;
+  for (unsigned seed = 1; seed <= 60; ++seed) {
+    const auto m = randomRealMap(seed);
+    const auto d = Decomposition::build(m);
+    for (const Dfa& dfa : {reachAvoid(), sequence()}) {
+      const TransitionSystem ts(*d, dfa);
+      SearchOptions so;
+      const Route route = searchProduct(ts, so);
+      for (const char* planner : {"rrt", "rrtconnect", "prm", "rrtstar", "prmstar"}) {
+        PlanOptions o;
+        o.planner = planner;
+        o.seed = seed;
+        o.clearance = seed % 2 == 0 ? 0.1 : 0.3;
+        o.sampling.max_iterations = 300;  // small: the channel path often has to stand in
+        o.sampling.anytime_iterations = 100;
+        const PlanResult r = plan(*d, dfa, o);
+        if (route.status != SearchStatus::Solved) {
+          EXPECT_EQ(r.status, PlanStatus::Unsatisfiable) << seed;
+          continue;
+        }
+        ++routes;
+        ASSERT_EQ(r.status, PlanStatus::Solved) << "seed " << seed << " " << planner << ": " << r.message;
+        expectExactlyFree(*d, r.path);
+        EXPECT_TRUE(dfa.accepts(trace(*d, r.path))) << seed << " " << planner;
+        for (const StageResult& s : r.stages) {
+          EXPECT_FALSE(s.channel_path.empty()) << "seed " << seed << " " << planner << " stage " << s.index;
+          from_channel += s.source == "channel" ? 1 : 0;
+        }
+      }
+    }
+  }
+  EXPECT_GT(routes, 100);       // the claim was tested on many routes
+  EXPECT_GT(from_channel, 10);  // and the channel path had to stand in on some
+}
+
+// Two walls with 0.2 m slots at different heights, a point robot, the default clearance 0.1.
+std::shared_ptr<Map> twoSlots() {
+  auto m = std::make_shared<Map>();
+  m->workspace = Rect(0, 0, 10, 10);
+  m->start = Vec2(1, 8);
+  m->regions.push_back({"a", Rect(8.5, 8.5, 9.5, 9.5), "", {}});
+  m->obstacles.push_back({"w1a", ObstacleShape::Rectangle, Rect(3.0, 0.0, 3.3, 4.9)});
+  m->obstacles.push_back({"w1b", ObstacleShape::Rectangle, Rect(3.0, 5.1, 3.3, 10.0)});
+  m->obstacles.push_back({"w2a", ObstacleShape::Rectangle, Rect(6.0, 0.0, 6.3, 2.9)});
+  m->obstacles.push_back({"w2b", ObstacleShape::Rectangle, Rect(6.0, 3.1, 6.3, 10.0)});
+  m->validate();
+  return m;
+}
+
+TEST(Channel, SlotsForAPointRobotStayOpen) {
+  const auto d = Decomposition::build(twoSlots());
+  const Dfa dfa({"a"}, {{}, {"a"}}, 2, 0, {1}, {{0, 1}, {1, 1}}, -1);
+  for (const std::string planner : samplingPlannerNames()) {
+    if (planner.rfind("ompl:", 0) == 0) continue;
+    for (std::uint64_t seed = 0; seed < 3; ++seed) {
+      PlanOptions o;
+      o.planner = planner;
+      o.seed = seed;
+      const PlanResult r = plan(*d, dfa, o);
+      ASSERT_EQ(r.status, PlanStatus::Solved) << planner << ": " << r.message;
+      expectExactlyFree(*d, r.path);
+      EXPECT_TRUE(dfa.accepts(trace(*d, r.path)));
+      // Through both slots, and off their walls by a share of the half-width (0.1 m).
+      double closest = 1e9;
+      for (std::size_t i = 1; i < r.path.size(); ++i) closest = std::min(closest, d->collision().segmentDistance(r.path[i - 1], r.path[i]));
+      EXPECT_GT(closest, 0.01) << planner;
+    }
+  }
+  // The sampler alone threads the slots too: the soft clearance leaves them open.
+  PlanOptions o;
+  o.low_level = LowLevel::Sampling;
+  o.planner = "rrtconnect";
+  const PlanResult r = plan(*d, dfa, o);
+  ASSERT_EQ(r.status, PlanStatus::Solved) << r.message;
+  expectExactlyFree(*d, r.path);
+}
+
+// An office floor: 20 x 12 m, robot radius 0.3 m, a corridor with 1.2 m doors to six rooms,
+// desks, and a wet patch across half the corridor that must never be entered.
+std::shared_ptr<Map> office() {
+  auto m = std::make_shared<Map>();
+  m->workspace = Rect(0, 0, 20, 12);
+  m->robot_radius = 0.3;
+  m->start = Vec2(1, 6);
+  int k = 0;
+  auto wall = [&](double x0, double y0, double x1, double y1) {
+    m->obstacles.push_back({"w" + std::to_string(k++), ObstacleShape::Rectangle, Rect(x0, y0, x1, y1)});
+  };
+  for (double y0 : {4.9, 7.0}) {
+    double x = 0.0;
+    for (double door : {2.4, 7.4, 12.4, 17.4}) {
+      wall(x, y0, door, y0 + 0.1);
+      x = door + 1.2;
+    }
+    wall(x, y0, 20.0, y0 + 0.1);
+  }
+  for (double xw : {5.0, 10.0, 15.0}) {
+    wall(xw - 0.05, 0.0, xw + 0.05, 4.9);
+    wall(xw - 0.05, 7.1, xw + 0.05, 12.0);
+  }
+  for (double x0 : {0.5, 5.5, 10.5, 15.5}) {
+    for (double y0 : {0.5, 8.0}) {
+      wall(x0 + 0.5, y0 + 1.0, x0 + 2.3, y0 + 1.8);
+      wall(x0 + 3.0, y0 + 0.2, x0 + 3.6, y0 + 0.8);
+    }
+  }
+  m->regions.push_back({"a", Rect(16.0, 10.0, 17.5, 11.5), "", {}});
+  m->regions.push_back({"b", Rect(9.0, 5.0, 11.0, 6.1), "", {}});
+  m->validate();
+  return m;
+}
+
+TEST(Channel, OfficeDoorsForARobotOfRealSize) {
+  const auto d = Decomposition::build(office());
+  const Dfa dfa = reachAvoid();  // lab a, never the wet patch b
+  for (const std::string planner : {"rrt", "rrtconnect", "prm", "rrtstar", "prmstar"}) {
+    for (std::uint64_t seed = 0; seed < 3; ++seed) {
+      PlanOptions o;
+      o.planner = planner;
+      o.seed = seed;
+      const PlanResult r = plan(*d, dfa, o);
+      ASSERT_EQ(r.status, PlanStatus::Solved) << planner << ": " << r.message;
+      expectExactlyFree(*d, r.path);
+      EXPECT_TRUE(dfa.accepts(trace(*d, r.path)));
+      // The doors leave 0.3 m each side of the robot's centre: the full clearance fits there. The
+      // narrowest place of the route, the 0.7 m between a desk and a cabinet in the target room,
+      // leaves 0.05 m each side: the path keeps half of that.
+      double closest = 1e9;
+      for (std::size_t i = 1; i < r.path.size(); ++i) closest = std::min(closest, d->collision().segmentDistance(r.path[i - 1], r.path[i]));
+      EXPECT_GE(closest, 0.3 + 0.5 * 0.05 - 1e-6) << planner << " " << seed;
+      EXPECT_LE(closest, 0.3 + 0.05) << planner << " " << seed;
+    }
+  }
+}
+
+TEST(Channel, CellClearancesAgreeWithABruteForceFreeRadius) {
+  for (unsigned seed = 1; seed <= 15; ++seed) {
+    const auto d = Decomposition::build(randomRealMap(seed + 100));
+    const double clearance = 0.2;
+    const std::vector<double> soft = cellClearances(*d, clearance);
+    ASSERT_EQ(soft.size(), static_cast<std::size_t>(d->numCells()));
+    const CollisionChecker& cc = d->collision();
+    const Rect& b = cc.bounds();
+    for (int c = 0; c < d->numCells(); ++c) {
+      // Oracle: walk outwards from the cell along dense rows and columns, in steps, over every
+      // obstacle grown by the radius, until something blocks.
+      const Rect& r = d->cell(c).rect;
+      auto blocked = [&](const Vec2& p) {
+        if (!b.contains(p)) return true;
+        for (const Rect& o : cc.obstacles()) {
+          if (o.inflated(cc.robotRadius()).containsStrict(p)) return true;
+        }
+        return false;
+      };
+      constexpr int kLines = 200;
+      constexpr double kStep = 1e-3;
+      double w = 1e9;
+      for (int axis = 0; axis < 2; ++axis) {
+        for (int k = 0; k < kLines; ++k) {
+          const double t = (k + 0.5) / kLines;
+          double lo = axis == 0 ? r.xmin : r.ymin;
+          double hi = axis == 0 ? r.xmax : r.ymax;
+          const double at = axis == 0 ? r.ymin + t * r.height() : r.xmin + t * r.width();
+          auto pt = [&](double v) { return axis == 0 ? Vec2(v, at) : Vec2(at, v); };
+          while (!blocked(pt(lo - kStep)) && hi - lo < 2.0) lo -= kStep;
+          while (!blocked(pt(hi + kStep)) && hi - lo < 2.0) hi += kStep;
+          w = std::min(w, 0.5 * (hi - lo));
+        }
+      }
+      const double v = soft[static_cast<std::size_t>(c)];
+      EXPECT_GE(v, 0.0);
+      EXPECT_LE(v, clearance);
+      // The oracle steps by kStep and may step over a short narrowing between its lines.
+      EXPECT_LE(v, kClearanceShare * (w + kStep) + 1e-9) << "cell " << c;
+      EXPECT_GE(v, std::min(clearance, kClearanceShare * (w - kStep)) - 1e-9 - 0.02) << "cell " << c;
+    }
+  }
+  // A strip between two obstacles: the clearance is a share of its half-width, not the open
+  // space at its ends.
+  auto m = std::make_shared<Map>();
+  m->workspace = Rect(0, 0, 10, 10);
+  m->start = Vec2(1, 1);
+  m->obstacles.push_back({"l", ObstacleShape::Rectangle, Rect(4.0, 4.0, 4.95, 6.0)});
+  m->obstacles.push_back({"r", ObstacleShape::Rectangle, Rect(5.05, 4.0, 6.0, 6.0)});
+  m->validate();
+  const auto d = Decomposition::build(m);
+  const std::vector<double> soft = cellClearances(*d, 0.1);
+  const int strip = d->locate(Vec2(5.0, 5.0));
+  ASSERT_GE(strip, 0);
+  EXPECT_NEAR(soft[static_cast<std::size_t>(strip)], 0.5 * 0.05, 0.01);
+  EXPECT_DOUBLE_EQ(soft[static_cast<std::size_t>(d->locate(Vec2(1.0, 1.0)))], 0.1);
+}
+
+TEST(Channel, OptimisingPlannersImproveOnTheChannelPath) {
+  const auto d = Decomposition::build(testing::paperMap());
+  const Dfa dfa = testing::sequentialDfa();
+  for (const std::string planner : {"rrtstar", "prmstar"}) {
+    PlanOptions o;
+    o.planner = planner;
+    o.shorten = false;
+    const PlanResult r = plan(*d, dfa, o);
+    ASSERT_EQ(r.status, PlanStatus::Solved) << r.message;
+    for (const StageResult& s : r.stages) {
+      ASSERT_FALSE(s.channel_path.empty());
+      EXPECT_EQ(s.source, "sampling");
+      // Seeded with the channel path, the raw result is never longer than it.
+      EXPECT_LE(pathLength(s.plan.path), pathLength(s.channel_path) + 1e-9) << planner << " stage " << s.index;
+      EXPECT_EQ(s.plan.first_solution_s, 0.0);
+    }
+  }
+}
+
+TEST(Channel, OptionSpelling) {
+  const PlanOptions o = PlanOptions::fromJson(nlohmann::json::parse(R"({"low_level": "sampling"})"));
+  EXPECT_EQ(o.low_level, LowLevel::Sampling);
+  EXPECT_EQ(PlanOptions().low_level, LowLevel::Channel);
+  EXPECT_EQ(PlanOptions::fromJson(o.toJson()).toJson(), o.toJson());
+  try {
+    PlanOptions::fromJson(nlohmann::json::parse(R"({"low_level": "grid"})"));
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("low_level: 'grid' is not one of"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace ltlplan
