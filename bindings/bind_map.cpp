@@ -1,5 +1,7 @@
 // Map, decomposition, collision checks and geometry.
 
+#include <chrono>
+#include <cmath>
 #include <string_view>
 
 #include "common.hpp"
@@ -420,12 +422,23 @@ void bindMap(py::module_& m) {
         return d.collision().segmentDistance(toPoint(a), toPoint(b));
       }, py::arg("a"), py::arg("b"));
 
-  m.def("decompose", [](const std::shared_ptr<Map>& map, bool merge) {
+  py::register_exception<DeadlineExceeded>(m, "DeadlineExceeded", PyExc_TimeoutError);
+  m.attr("DEFAULT_MAX_CELLS") = DecompositionOptions::kDefaultMaxCells;
+  m.def("decompose", [](const std::shared_ptr<Map>& map, bool merge, double timeout_s, std::size_t max_cells) {
     DecompositionOptions o;
     o.merge = merge;
+    o.max_cells = max_cells;
+    if (!(timeout_s >= 0.0) || !std::isfinite(timeout_s)) throw std::invalid_argument("timeout_s: must be a finite number >= 0 (seconds; 0 = none)");
+    if (timeout_s > 0.0) {
+      o.deadline = std::chrono::steady_clock::now() +
+                   std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(timeout_s));
+    }
     py::gil_scoped_release release;
     return std::const_pointer_cast<Decomposition>(Decomposition::build(map, o));
-  }, py::arg("map"), py::arg("merge") = true, "Rectangular cell decomposition of the map's free space.");
+  }, py::arg("map"), py::arg("merge") = true, py::arg("timeout_s") = 0.0,
+     py::arg("max_cells") = DecompositionOptions::kDefaultMaxCells,
+     "Rectangular cell decomposition of the map's free space. timeout_s > 0: raise DeadlineExceeded (a "
+     "TimeoutError) when it takes longer; more than max_cells cells (0 = no limit): ValueError with the numbers.");
 
   m.def("shortest_path", [](const std::vector<std::tuple<double, double, double, double>>& obstacles,
                             const std::tuple<double, double, double, double>& bounds, const std::pair<double, double>& start,

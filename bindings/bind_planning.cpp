@@ -183,6 +183,8 @@ void bindPlanning(py::module_& m) {
                              "the stage's route-channel path (empty with low_level=\"sampling\")")
       .def_property_readonly("radius_only", [](const StageResult& s) { return s.radius_only; },
                              "the stage's motions were checked against the robot radius alone")
+      .def_property_readonly("clearance_share", [](const StageResult& s) { return s.clearance_share; },
+                             "share of the soft clearance the stage kept (1, 0.25 or 0)")
       .def_property_readonly("graph_points", [](const StageResult& s) { return pointsToArray(s.plan.graph.nodes); },
                              "Tree/roadmap nodes (with record_graph=True).")
       .def_property_readonly("graph_edge_index", [](const StageResult& s) { return edgesToArray(s.plan.graph.edges); },
@@ -220,7 +222,7 @@ void bindPlanning(py::module_& m) {
         return d;
       });
 
-  m.def("plan", [](const Decomposition& d, const Dfa& dfa, const py::object& options, bool handle_sigint) {
+  m.def("plan", [](const Decomposition& d, const Dfa& dfa, const py::object& options, bool handle_sigint, double elapsed_s) {
     // Options as a dict (converted without going through text) or as JSON text.
     PlanOptions o = PlanOptions::fromJson(py::isinstance<py::str>(options)
                                               ? parseJson(options.cast<std::string>(), "options")
@@ -229,11 +231,15 @@ void bindPlanning(py::module_& m) {
     // Ctrl-C while the GIL is released: a C-level SIGINT handler raises the cancel flag, the
     // planners stop at their next check, and the caller sees status "cancelled".
     SigintToFlag guard(handle_sigint ? o.cancel.get() : nullptr);
+    if (!(elapsed_s >= 0.0) || !std::isfinite(elapsed_s)) throw std::invalid_argument("elapsed_s: must be a finite number >= 0 (seconds)");
+    const auto start = Clock::now() - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(elapsed_s));
     py::gil_scoped_release release;
-    return plan(d, dfa, o);
+    return plan(d, dfa, o, start);
   }, py::arg("decomposition"), py::arg("dfa"), py::arg("options") = py::dict(), py::arg("handle_sigint") = false,
+     py::arg("elapsed_s") = 0.0,
      "Plan with options given as a dict or JSON text (keys as in the JSON config). With handle_sigint (main "
-     "thread only), Ctrl-C stops planning and the result has status \"cancelled\".");
+     "thread only), Ctrl-C stops planning and the result has status \"cancelled\". elapsed_s: time the caller "
+     "already spent (decomposition, DFA); timeout_s counts it.");
 
   m.def("planner_names", &samplingPlannerNames, "Low-level planners this build offers.");
   m.def("has_ompl", &hasOmpl, "Whether the OMPL backend (planner=\"ompl:<Name>\") was built in.");

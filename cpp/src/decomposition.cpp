@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <map>
 #include <tuple>
@@ -59,6 +60,14 @@ class Interner {
   std::map<std::vector<int>, int> ids_;
   std::vector<std::vector<int>> sets_;
 };
+
+std::string sizeMessage(std::size_t cells, std::size_t limit, const std::string& what) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "max_cells: %s %zu cells (about %.1f GB); the limit is max_cells=%zu",
+                what.c_str(), cells,
+                static_cast<double>(cells) * static_cast<double>(DecompositionOptions::kBytesPerCell) / 1e9, limit);
+  return buf;
+}
 
 void sortUnique(std::vector<double>* v) {
   std::sort(v->begin(), v->end());
@@ -132,8 +141,17 @@ void Decomposition::buildMerged() {
       global_ys.push_back(it.rect.ymax);
     }
     sortUnique(&global_ys);
+    const std::size_t grid = (xs_.size() - 1) * (global_ys.size() - 1);
+    if (options_.max_cells > 0 && grid > options_.max_cells) {
+      throw std::invalid_argument(sizeMessage(grid, options_.max_cells,
+                                              "the unmerged grid (merge=false) would have up to " +
+                                                  std::to_string(xs_.size() - 1) + " x " +
+                                                  std::to_string(global_ys.size() - 1) + " =") +
+                                  "; use merge=true (cells with equal labels merged) or raise max_cells");
+    }
   }
   const int num_slabs = static_cast<int>(xs_.size()) - 1;
+  const bool timed = options_.deadline != std::chrono::steady_clock::time_point::max();
 
   // Items starting / ending at each slab boundary, grouped by boundary (counting sort).
   const auto slots = static_cast<std::size_t>(num_slabs) + 2;
@@ -196,6 +214,16 @@ void Decomposition::buildMerged() {
   std::vector<Interval> merged;
 
   for (int k = 0; k < num_slabs; ++k) {
+    if (timed && (k & 15) == 0 && std::chrono::steady_clock::now() > options_.deadline) {
+      throw DeadlineExceeded("decomposition: the time budget (timeout_s) ran out after " + std::to_string(k) + " of " +
+                             std::to_string(num_slabs) + " slabs (" + std::to_string(cells_.size()) + " cells so far)");
+    }
+    if (options_.max_cells > 0 && cells_.size() > options_.max_cells) {
+      throw std::invalid_argument(sizeMessage(cells_.size(), options_.max_cells,
+                                              "the decomposition reached more than") +
+                                  " after " + std::to_string(k) + " of " + std::to_string(num_slabs) +
+                                  " slabs; raise max_cells");
+    }
     for (int n = end_at[static_cast<std::size_t>(k)]; n < end_at[static_cast<std::size_t>(k) + 1]; ++n) {
       const int id = ends[static_cast<std::size_t>(n)];
       const Item& it = items[static_cast<std::size_t>(id)];

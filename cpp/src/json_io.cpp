@@ -42,12 +42,16 @@ RunConfig RunConfig::fromJson(const nlohmann::json& j, const std::string& base_d
     c.decomposition.merge = json_util::getBool(rest.at("merge"), "merge");
     rest.erase("merge");
   }
+  if (rest.contains("max_cells")) {
+    c.decomposition.max_cells = json_util::getUInt64(rest.at("max_cells"), "max_cells");
+    rest.erase("max_cells");
+  }
   try {
     c.options = PlanOptions::fromJson(rest);
   } catch (const std::invalid_argument& e) {
     std::string msg = e.what();
     const std::string prefix = "options: unknown key";
-    if (msg.rfind(prefix, 0) == 0) msg = "config: unknown key" + msg.substr(prefix.size()) + ", map, dfa, merge";
+    if (msg.rfind(prefix, 0) == 0) msg = "config: unknown key" + msg.substr(prefix.size()) + ", map, dfa, merge, max_cells";
     throw std::invalid_argument(msg);
   }
   return c;
@@ -60,11 +64,27 @@ RunConfig RunConfig::fromFile(const std::string& path) {
 
 nlohmann::json runConfig(const RunConfig& config) {
   const auto t0 = std::chrono::steady_clock::now();
-  const auto d = Decomposition::build(config.map, config.decomposition);
+  // timeout_s covers the decomposition too.
+  DecompositionOptions dopt = config.decomposition;
+  dopt.deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                           std::chrono::duration<double>(config.options.timeout_s));
+  std::shared_ptr<const Decomposition> d;
+  try {
+    d = Decomposition::build(config.map, dopt);
+  } catch (const DeadlineExceeded& e) {
+    PlanResult r;
+    r.status = PlanStatus::Timeout;
+    r.message = e.what();
+    r.options = config.options;
+    r.timings.decomposition_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.timings.total_s = r.timings.decomposition_s;
+    nlohmann::json out = r.toJson();
+    out["warnings"] = config.map->warnings;
+    return out;
+  }
   const double t_dec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  PlanResult r = plan(*d, *config.dfa, config.options);
+  PlanResult r = plan(*d, *config.dfa, config.options, t0);
   r.timings.decomposition_s = t_dec;
-  r.timings.total_s += t_dec;
   nlohmann::json out = r.toJson();
   out["decomposition"] = {{"merge", config.decomposition.merge},
                           {"num_cells", d->numCells()},

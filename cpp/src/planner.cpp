@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <set>
 #include <stdexcept>
 #include <string_view>
@@ -187,7 +188,8 @@ nlohmann::json PlanResult::toJson() const {
                          {"graph_edges", s.plan.graph_edges},
                          {"time_s", s.plan.time_s},
                          {"source", s.source},
-                         {"radius_only", s.radius_only}};
+                         {"radius_only", s.radius_only},
+                         {"clearance_share", s.clearance_share}};
     if (!s.goal_region.empty()) {
       js["goal_region"] = s.goal_region;
       js["excluded_regions"] = s.excluded_regions;
@@ -468,14 +470,24 @@ void planHierarchical(const TransitionSystem& ts, const SamplingPlanner& planner
       sr.channel_path = channelPath(d, [&](const Vec2& s) -> std::unique_ptr<PlanningProblem> {
         return makeStageProblem(ts, st, s, o.corridor, o.clearance, clearances);
       }, channel, p, o.clearance, &channel_checks);
-      if (sr.channel_path.empty() && o.clearance > 0.0) {
+      // Where the channel cannot keep the clearance, a quarter of it, else the radius alone.
+      for (const double scale : {0.25, 0.0}) {
+        if (!sr.channel_path.empty() || !(o.clearance > 0.0)) break;
+        CellClearances scaled;
+        if (scale > 0.0) {
+          std::vector<double> v = *clearances;
+          for (double& x : v) x *= scale;
+          scaled = std::make_shared<const std::vector<double>>(std::move(v));
+        }
+        const double c = scale * o.clearance;
         sr.channel_path = channelPath(d, [&](const Vec2& s) -> std::unique_ptr<PlanningProblem> {
-          return makeStageProblem(ts, st, s, o.corridor, 0.0);
-        }, channel, p, 0.0, &channel_checks);
+          return makeStageProblem(ts, st, s, o.corridor, c, scaled);
+        }, channel, p, c, &channel_checks);
         if (!sr.channel_path.empty()) {
-          sr.radius_only = true;
-          stage_clearance = 0.0;
-          stage_clearances = nullptr;
+          sr.radius_only = scale == 0.0;
+          sr.clearance_share = scale;
+          stage_clearance = c;
+          stage_clearances = scaled;
         }
       }
     }
@@ -607,7 +619,10 @@ void planGoalScheduling(const TransitionSystem& ts, const SamplingPlanner& plann
 }  // namespace
 
 PlanResult plan(const Decomposition& decomposition, const Dfa& dfa, const PlanOptions& options_in) {
-  const auto t0 = Clock::now();
+  return plan(decomposition, dfa, options_in, Clock::now());
+}
+
+PlanResult plan(const Decomposition& decomposition, const Dfa& dfa, const PlanOptions& options_in, Clock::time_point t0) {
   options_in.validate();
   PlanOptions options = options_in;
   if (options.cancel) {
@@ -622,7 +637,13 @@ PlanResult plan(const Decomposition& decomposition, const Dfa& dfa, const PlanOp
   const TransitionSystem ts(decomposition, dfa);
   const auto planner = makeSamplingPlanner(options.planner);
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.timeout_s));
-  if (options.high_level == HighLevel::None) {
+  if (Clock::now() > deadline) {  // the caller's phases (decomposition, DFA) used the budget up
+    r.status = PlanStatus::Timeout;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "the time budget (timeout_s=%g) ran out before planning began (%.3g s spent before)",
+                  options.timeout_s, std::chrono::duration<double>(Clock::now() - t0).count());
+    r.message = buf;
+  } else if (options.high_level == HighLevel::None) {
     planGoalScheduling(ts, *planner, options, deadline, &r);
   } else {
     planHierarchical(ts, *planner, options, deadline, &r);

@@ -165,15 +165,25 @@ class Map:
         return list(self._core.warnings)
 
     # decomposition ------------------------------------------------------------------------
-    def decompose(self, merge: bool = True) -> _core.Decomposition:
+    def decompose(
+        self, merge: bool = True, *, timeout_s: float | None = None, max_cells: int | None = None
+    ) -> _core.Decomposition:
         """Rectangular cell decomposition of the free space (cached per ``merge``).
 
         ``merge=False`` gives the paper's grid (every edge of every rectangle cuts the whole
-        map); ``merge=True`` merges neighbouring cells with equal labels.
+        map); ``merge=True`` merges neighbouring cells with equal labels. ``timeout_s``: raise
+        ``TimeoutError`` (``_core.DeadlineExceeded``) when building takes longer. ``max_cells``
+        (default 4,000,000; 0 = no limit): refuse a larger decomposition with a ``ValueError``
+        that gives the cell count and the memory it would take.
         """
         merge = bool(merge)
         if merge not in self._decompositions:
-            self._decompositions[merge] = _core.decompose(self._core, merge)
+            self._decompositions[merge] = _core.decompose(
+                self._core,
+                merge,
+                0.0 if timeout_s is None else float(timeout_s),
+                _core.DEFAULT_MAX_CELLS if max_cells is None else int(max_cells),
+            )
         return self._decompositions[merge]
 
     def __repr__(self) -> str:

@@ -56,6 +56,11 @@ def default_options() -> dict[str, Any]:
     return json.loads(_core.default_plan_options_json())
 
 
+@functools.lru_cache(maxsize=1)
+def _default_timeout() -> float:
+    return float(default_options()["timeout_s"])
+
+
 @dataclass
 class PlanResult:
     """What :func:`plan` returns.
@@ -242,6 +247,7 @@ def plan(
     high_level: str = "dijkstra",
     seed: int = 0,
     merge: bool = True,
+    max_cells: int | None = None,
     verify: bool = False,
     tracking: dict[str, Any] | None = None,
     **options: Any,
@@ -265,6 +271,9 @@ def plan(
         Seed of every random choice; the same seed and input give the same path.
     merge
         Merge cells with equal labels (``False``: the paper's grid).
+    max_cells
+        Size guard of the decomposition (default 4,000,000 cells; 0 = none): a larger one is
+        refused with a ``ValueError`` giving its size, before the unmerged grid is built.
     verify
         Drive a differential-drive robot along the path with the PID tracker and verify the
         trajectory; the report is ``result.tracking``.
@@ -284,19 +293,29 @@ def plan(
     Raises
     ------
     ValueError
-        Invalid map, formula, options, or propositions that are not regions of the map.
+        Invalid map, formula, options, or propositions that are not regions of the map; a
+        decomposition larger than ``max_cells``.
+    TimeoutError
+        The decomposition alone took longer than ``timeout_s`` (``_core.DeadlineExceeded``; a
+        budget that runs out later gives the status ``timeout``).
     """
     t0 = time.perf_counter()
     m = Map.coerce(map)
+    # timeout_s covers every phase: the decomposition gets what is left of it, the core is told
+    # how much was spent before it (decomposition, DFA).
+    timeout_s = options.get("timeout_s", _default_timeout())
+    if not isinstance(timeout_s, (int, float)) or isinstance(timeout_s, bool) or not timeout_s > 0:
+        raise ValueError("timeout_s: must be a finite number > 0 (seconds)")
     t_dec = time.perf_counter()
-    decomposition = m.decompose(merge=merge)
+    left = float(timeout_s) - (t_dec - t0)
+    decomposition = m.decompose(merge=merge, timeout_s=max(left, 1e-6), max_cells=max_cells)
     dec_s = time.perf_counter() - t_dec
     t_dfa = time.perf_counter()
     dfa, formula = resolve_task(task, m, decomposition)
     dfa_s = time.perf_counter() - t_dfa
     opts = {"planner": planner, "high_level": high_level, "seed": seed, **options}
     in_main = threading.current_thread() is threading.main_thread()
-    core_result = _core.plan(decomposition, dfa, opts, in_main)
+    core_result = _core.plan(decomposition, dfa, opts, in_main, time.perf_counter() - t0)
     if core_result.status == "cancelled" and in_main:
         raise KeyboardInterrupt("planning was interrupted")
     timings = core_result.timings

@@ -314,3 +314,65 @@ TEST(Channel, OptionSpelling) {
 
 }  // namespace
 }  // namespace ltlplan
+
+namespace ltlplan {
+namespace {
+
+std::shared_ptr<Map> manyObstacles(int n) {
+  std::mt19937 rng(7);
+  auto u = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  auto m = std::make_shared<Map>();
+  m->workspace = Rect(0, 0, 100, 100);
+  m->start = Vec2(0.5, 0.5);
+  for (int i = 0; i < n; ++i) {
+    const double x = u(2, 98);
+    const double y = u(2, 98);
+    m->obstacles.push_back({"o" + std::to_string(i), ObstacleShape::Rectangle, Rect(x, y, x + u(0.1, 1), y + u(0.1, 1))});
+  }
+  m->validate();
+  return m;
+}
+
+TEST(Budgets, SizeGuardRefusesWithTheNumbers) {
+  const auto m = manyObstacles(300);
+  DecompositionOptions o;
+  o.merge = false;
+  o.max_cells = 10000;  // the grid of 300 rectangles has about 600 x 600 cells
+  try {
+    Decomposition::build(m, o);
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("max_cells=10000"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("unmerged grid"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("GB"), std::string::npos) << msg;
+  }
+  // The merged decomposition of the same map is far smaller and passes; a tighter limit stops it.
+  o.merge = true;
+  const auto d = Decomposition::build(m, o);
+  EXPECT_LT(static_cast<std::size_t>(d->numCells()), o.max_cells);
+  o.max_cells = static_cast<std::size_t>(d->numCells()) / 2;
+  EXPECT_THROW(Decomposition::build(m, o), std::invalid_argument);
+  o.max_cells = 0;  // no limit
+  EXPECT_EQ(Decomposition::build(m, o)->numCells(), d->numCells());
+}
+
+TEST(Budgets, DeadlineCoversTheDecompositionAndThePlan) {
+  const auto m = manyObstacles(300);
+  DecompositionOptions o;
+  o.deadline = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+  EXPECT_THROW(Decomposition::build(m, o), DeadlineExceeded);
+  o.deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  const auto d = Decomposition::build(m, o);
+  // A plan whose caller already spent its whole budget times out instead of planning.
+  const Dfa dfa({}, {{}}, 1, 0, {}, {{0}}, -1);  // accepts nothing: the search would run to the end
+  PlanOptions po;
+  po.timeout_s = 1.0;
+  const PlanResult late = plan(*d, dfa, po, Clock::now() - std::chrono::seconds(2));
+  EXPECT_EQ(late.status, PlanStatus::Timeout) << late.message;
+  const PlanResult now = plan(*d, dfa, po, Clock::now());
+  EXPECT_EQ(now.status, PlanStatus::Unsatisfiable) << now.message;
+}
+
+}  // namespace
+}  // namespace ltlplan

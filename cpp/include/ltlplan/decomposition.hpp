@@ -1,7 +1,10 @@
 #pragma once
 // Rectangular cell decomposition of the free space, with labels and directed adjacency.
 
+#include <chrono>
+#include <cstddef>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -42,10 +45,27 @@ struct CellCrossing {
   double t1 = 0.0;
 };
 
+/// Building a decomposition ran past DecompositionOptions::deadline.
+class DeadlineExceeded : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 struct DecompositionOptions {
   /// Merge neighbouring cells with equal labels into larger rectangles. `false` gives the
   /// paper's grid: every x and y edge of every obstacle, region and zone cuts the whole map.
   bool merge = true;
+  /// Stop with DeadlineExceeded once this time has passed (checked between slabs of the
+  /// sweep). Planning callers pass the deadline of the whole call, so that timeout_s covers the
+  /// decomposition too. Default: none.
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+  /// Size guard: a decomposition with more cells is refused (std::invalid_argument naming
+  /// max_cells, with the cell count and the memory it would take); for the unmerged grid the
+  /// count is known before anything is built. 0 = no limit.
+  std::size_t max_cells = kDefaultMaxCells;
+  static constexpr std::size_t kDefaultMaxCells = 4000000;
+  /// Memory (bytes) a cell takes with its slab entry, adjacency and labels, for the guard's message.
+  static constexpr std::size_t kBytesPerCell = 360;
 };
 
 class Decomposition {

@@ -113,9 +113,11 @@ struct StageResult {
   std::string source = "sampling";
   /// Hierarchical: the stage's route-channel path (empty with low_level "sampling").
   std::vector<Vec2> channel_path;
-  /// The soft clearance could not be kept through the channel: the stage's motions were checked
-  /// against the robot radius alone.
+  /// The soft clearance could not be kept through the channel, nor a quarter of it: the stage's
+  /// motions were checked against the robot radius alone. (With a quarter, clearance_share is
+  /// 0.25.)
   bool radius_only = false;
+  double clearance_share = 1.0;
   /// ... and the stage's part of the final path (after shortening).
   std::vector<Vec2> path;
 };
@@ -187,5 +189,8 @@ std::unique_ptr<RegionStageProblem> makeLegProblem(const Decomposition& d, const
 /// Plan a path whose label trace the DFA accepts. Never throws for tasks that have no solution
 /// (the status says so); throws std::invalid_argument for inconsistent input.
 PlanResult plan(const Decomposition& decomposition, const Dfa& dfa, const PlanOptions& options);
+/// The same, with timeout_s counted from `start` (when the caller began, e.g. before it built the
+/// decomposition and the DFA), so that the budget covers every phase.
+PlanResult plan(const Decomposition& decomposition, const Dfa& dfa, const PlanOptions& options, Clock::time_point start);
 
 }  // namespace ltlplan
