@@ -412,6 +412,72 @@ void finishPath(const Decomposition& d, const std::vector<ProblemFactory>& facto
   }
 }
 
+/// Why a task that has no route for the robot's radius might have one for a point: the route a
+/// point robot would take and the first gap on it too narrow for the robot, with the numbers.
+/// Empty when the radius is not the reason (or the check runs past the deadline).
+std::string radiusReason(const TransitionSystem& ts, SearchAlgorithm algorithm, Clock::time_point deadline) {
+  const Decomposition& d = ts.decomposition();
+  const Map& m = d.map();
+  if (!(m.robot_radius > 0.0)) return "";
+  try {
+    auto point = std::make_shared<Map>(m);
+    point->robot_radius = 0.0;
+    DecompositionOptions dopt = d.options();
+    dopt.deadline = deadline;
+    const auto d0 = Decomposition::build(point, dopt);
+    const TransitionSystem ts0(*d0, ts.dfa());
+    SearchOptions so;
+    so.algorithm = algorithm;
+    so.timeout_s = std::max(1e-3, std::chrono::duration<double>(deadline - Clock::now()).count());
+    const Route r0 = searchProduct(ts0, so);
+    if (r0.status != SearchStatus::Solved) return "";
+    const double need = 2.0 * m.robot_radius;
+    for (std::size_t i = 0; i + 1 < r0.steps.size(); ++i) {
+      const int e = d0->findEdge(r0.steps[i].cell, r0.steps[i + 1].cell);
+      if (e < 0) continue;
+      const CellEdge& edge = d0->edges()[static_cast<std::size_t>(e)];
+      const Vec2 mid = edge.midpoint();
+      if (d.locate(mid) >= 0) continue;  // the robot's centre fits here
+      // The gap: the free stretch of the portal's line around its midpoint, between obstacles.
+      const bool horizontal = edge.side == Side::Top || edge.side == Side::Bottom;
+      const double at = horizontal ? mid.x() : mid.y();
+      const double line = horizontal ? mid.y() : mid.x();
+      double lo = horizontal ? m.workspace.xmin : m.workspace.ymin;
+      double hi = horizontal ? m.workspace.xmax : m.workspace.ymax;
+      std::string lo_name = "the workspace boundary";
+      std::string hi_name = "the workspace boundary";
+      for (const Obstacle& ob : m.obstacles) {
+        const Rect& r = ob.rect;
+        const double a0 = horizontal ? r.ymin : r.xmin;
+        const double a1 = horizontal ? r.ymax : r.xmax;
+        if (!(a0 <= line && line <= a1)) continue;
+        const double b0 = horizontal ? r.xmin : r.ymin;
+        const double b1 = horizontal ? r.xmax : r.ymax;
+        if (b1 <= at && b1 > lo) {
+          lo = b1;
+          lo_name = "'" + ob.name + "'";
+        }
+        if (b0 >= at && b0 < hi) {
+          hi = b0;
+          hi_name = "'" + ob.name + "'";
+        }
+      }
+      const double width = hi - lo;
+      if (width >= need) continue;
+      char buf[320];
+      std::snprintf(buf, sizeof buf,
+                    "; the task has a route for a point robot, but it passes a gap %.3g m wide at (%.3g, %.3g) "
+                    "(between %s and %s): the robot (robot_radius %.3g m) needs %.3g m",
+                    width, mid.x(), mid.y(), lo_name.c_str(), hi_name.c_str(), m.robot_radius, need);
+      return buf;
+    }
+    return "; the task has a route for a point robot: the robot's radius (robot_radius " +
+           std::to_string(m.robot_radius) + " m) closes it";
+  } catch (const std::exception&) {
+    return "";  // a letter the DFA does not know, a deadline: no reason to give
+  }
+}
+
 void planHierarchical(const TransitionSystem& ts, const SamplingPlanner& planner, const PlanOptions& o,
                       Clock::time_point deadline, PlanResult* r) {
   const Decomposition& d = ts.decomposition();
@@ -438,6 +504,7 @@ void planHierarchical(const TransitionSystem& ts, const SamplingPlanner& planner
   if (route.status != SearchStatus::Solved) {
     r->status = route.status == SearchStatus::BudgetExhausted ? PlanStatus::Timeout : PlanStatus::Unsatisfiable;
     r->message = route.message;
+    if (r->status == PlanStatus::Unsatisfiable) r->message += radiusReason(ts, so.algorithm, deadline);
     return;
   }
   // Executed route steps (completed stages) and the stage factories for shortening.

@@ -376,3 +376,32 @@ TEST(Budgets, DeadlineCoversTheDecompositionAndThePlan) {
 
 }  // namespace
 }  // namespace ltlplan
+
+namespace ltlplan {
+namespace {
+
+TEST(Messages, ARouteClosedByTheRadiusSaysWhereAndByHowMuch) {
+  // Two rooms joined by a 0.55 m door; the robot is 0.6 m wide.
+  auto m = std::make_shared<Map>();
+  m->workspace = Rect(0, 0, 10, 5);
+  m->robot_radius = 0.3;
+  m->start = Vec2(1, 2.5);
+  m->regions.push_back({"a", Rect(8, 2, 9, 3), "", {}});
+  m->obstacles.push_back({"south", ObstacleShape::Rectangle, Rect(5, 0, 5.2, 2.225)});
+  m->obstacles.push_back({"north", ObstacleShape::Rectangle, Rect(5, 2.775, 5.2, 5)});
+  m->validate();
+  const auto d = Decomposition::build(m);
+  const Dfa reach({"a"}, {{}, {"a"}}, 2, 0, {1}, {{0, 1}, {1, 1}}, -1);
+  const PlanResult r = plan(*d, reach, PlanOptions{});
+  ASSERT_EQ(r.status, PlanStatus::Unsatisfiable);
+  EXPECT_NE(r.message.find("gap 0.55 m wide"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("needs 0.6 m"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("'south' and 'north'"), std::string::npos) << r.message;
+  // A 0.65 m door lets the robot through: solved.
+  m->obstacles[1].rect = Rect(5, 2.875, 5.2, 5);
+  const PlanResult ok = plan(*Decomposition::build(m), reach, PlanOptions{});
+  EXPECT_EQ(ok.status, PlanStatus::Solved) << ok.message;
+}
+
+}  // namespace
+}  // namespace ltlplan
