@@ -186,10 +186,7 @@ def wall_with_doors(axis: str, at: float, lo: float, hi: float, doors, thick: fl
         pieces.append((cur, hi))
     out = []
     for k, (a, b) in enumerate(pieces):
-        if axis == "x":
-            r = [a, at - thick / 2, b, at + thick / 2]
-        else:
-            r = [at - thick / 2, a, at + thick / 2, b]
+        r = [a, at - thick / 2, b, at + thick / 2] if axis == "x" else [at - thick / 2, a, at + thick / 2, b]
         out.append({"name": f"{name}{k}", "rect": [round(v, 6) for v in r]})
     return out
 
@@ -230,11 +227,25 @@ def office(name: str = "office", width: float = 20.0, rooms_per_side: int = 4, s
         # cabinet against the outer wall, away from the door
         cx = 0.5 * (x0 + x1) + rng.uniform(-0.5, 0.5)
         tw, th = rng.uniform(1.0, 1.8), rng.uniform(0.6, 1.0)
-        obstacles.append({"name": f"table_t{i}", "rect": [round(cx - tw / 2, 3), 9.3, round(cx + tw / 2, 3), round(9.3 + th, 3)]})
+        obstacles.append(
+            {
+                "name": f"table_t{i}",
+                "rect": [round(cx - tw / 2, 3), 9.3, round(cx + tw / 2, 3), round(9.3 + th, 3)],
+            }
+        )
         cx = 0.5 * (x0 + x1) + rng.uniform(-0.5, 0.5)
-        obstacles.append({"name": f"table_b{i}", "rect": [round(cx - tw / 2, 3), 2.0, round(cx + tw / 2, 3), round(2.0 + th, 3)]})
-        obstacles.append({"name": f"cabinet_t{i}", "rect": [round(x0 + 0.3, 3), 11.4, round(x0 + 1.5, 3), 12.0]})
-        obstacles.append({"name": f"cabinet_b{i}", "rect": [round(x1 - 1.5, 3), 0.0, round(x1 - 0.3, 3), 0.6]})
+        obstacles.append(
+            {
+                "name": f"table_b{i}",
+                "rect": [round(cx - tw / 2, 3), 2.0, round(cx + tw / 2, 3), round(2.0 + th, 3)],
+            }
+        )
+        obstacles.append(
+            {"name": f"cabinet_t{i}", "rect": [round(x0 + 0.3, 3), 11.4, round(x0 + 1.5, 3), 12.0]}
+        )
+        obstacles.append(
+            {"name": f"cabinet_b{i}", "rect": [round(x1 - 1.5, 3), 0.0, round(x1 - 0.3, 3), 0.6]}
+        )
     # plants and bins in the corridor, against its walls
     for k in range(rooms_per_side):
         x = (k + 0.92) * room_w - 0.4
@@ -261,10 +272,16 @@ def office(name: str = "office", width: float = 20.0, rooms_per_side: int = 4, s
             {
                 "visit": ("Go to the charging dock.", "F dock"),
                 "sequence": (f"Visit {t[0]}, then {t[1]}.", f"F({t[0]} & F {t[1]})"),
-                "coverage": (f"Visit {t[1]}, {b[0]} and the dock in any order.", f"F {t[1]} & F {b[0]} & F dock"),
+                "coverage": (
+                    f"Visit {t[1]}, {b[0]} and the dock in any order.",
+                    f"F {t[1]} & F {b[0]} & F dock",
+                ),
                 "choice": (f"Go to {t[0]} or {b[0]}, then to the dock.", f"F(({t[0]} | {b[0]}) & F dock)"),
                 "reach_avoid": ("Go to the dock and never step on the wet floor.", "F dock & G !wet_floor"),
-                "avoid_until": (f"Do not enter {t[1]} before {t[0]}; then visit {t[1]}.", f"(!{t[1]} U {t[0]}) & F {t[1]}"),
+                "avoid_until": (
+                    f"Do not enter {t[1]} before {t[0]}; then visit {t[1]}.",
+                    f"(!{t[1]} U {t[0]}) & F {t[1]}",
+                ),
                 "future_avoidance": (
                     f"Visit {t[0]}, then {t[1]}, then the charging dock; never the wet floor.",
                     f"F({t[0]} & F({t[1]} & F dock)) & G !wet_floor",
@@ -315,16 +332,30 @@ def warehouse(name: str = "warehouse", seed: int = 5) -> None:
     # pallets in the cross aisle and the bay
     for k in range(3):
         py = rng.uniform(6.5, 13.0)  # clear of the doors at y = 5 and 15
-        obstacles.append({"name": f"pallet{k}", "rect": [2.0 + 1.3 * k, round(py, 3), 3.0 + 1.3 * k, round(py + 1.0, 3)]})
+        obstacles.append(
+            {"name": f"pallet{k}", "rect": [2.0 + 1.3 * k, round(py, 3), 3.0 + 1.3 * k, round(py + 1.0, 3)]}
+        )
     regions = [
         {"name": "loading_bay", "rect": [0.0, 0.0, 1.5, 4.0]},
         {"name": "packing", "rect": [0.0, 16.0, 2.0, 20.0]},
         {"name": "charger", "rect": [28.6, 18.6, 29.8, 19.8]},
-        {"name": "pick_a", "rect": [10.0, round(aisle_centres[0] - 0.6, 3), 12.0, round(aisle_centres[0] + 0.6, 3)]},
-        {"name": "pick_b", "rect": [24.0, round(aisle_centres[3] - 0.6, 3), 26.0, round(aisle_centres[3] + 0.6, 3)]},
-        {"name": "pick_c", "rect": [13.0, round(aisle_centres[5] - 0.6, 3), 15.0, round(aisle_centres[5] + 0.6, 3)]},
+        {
+            "name": "pick_a",
+            "rect": [10.0, round(aisle_centres[0] - 0.6, 3), 12.0, round(aisle_centres[0] + 0.6, 3)],
+        },
+        {
+            "name": "pick_b",
+            "rect": [24.0, round(aisle_centres[3] - 0.6, 3), 26.0, round(aisle_centres[3] + 0.6, 3)],
+        },
+        {
+            "name": "pick_c",
+            "rect": [13.0, round(aisle_centres[5] - 0.6, 3), 15.0, round(aisle_centres[5] + 0.6, 3)],
+        },
         {"name": "forklift_lane", "rect": [cross[0], 0.0, cross[1], 8.0]},
-        {"name": "spill", "rect": [20.0, round(aisle_centres[2] - 0.6, 3), 22.0, round(aisle_centres[2] + 0.6, 3)]},
+        {
+            "name": "spill",
+            "rect": [20.0, round(aisle_centres[2] - 0.6, 3), 22.0, round(aisle_centres[2] + 0.6, 3)],
+        },
     ]
     m = {
         "schema_version": 1,
@@ -339,10 +370,19 @@ def warehouse(name: str = "warehouse", seed: int = 5) -> None:
             {
                 "visit": ("Go to pick station b.", "F pick_b"),
                 "sequence": ("Go to pick a, then pick b, then packing.", "F(pick_a & F(pick_b & F packing))"),
-                "coverage": ("Visit pick a, pick b and pick c in any order.", "F pick_a & F pick_b & F pick_c"),
+                "coverage": (
+                    "Visit pick a, pick b and pick c in any order.",
+                    "F pick_a & F pick_b & F pick_c",
+                ),
                 "choice": ("Go to pick a or pick c, then to packing.", "F((pick_a | pick_c) & F packing)"),
-                "reach_avoid": ("Go to the charger, avoiding the forklift lane.", "F charger & G !forklift_lane"),
-                "avoid_until": ("Stay out of packing until you have been to pick c; then go to packing.", "(!packing U pick_c) & F packing"),
+                "reach_avoid": (
+                    "Go to the charger, avoiding the forklift lane.",
+                    "F charger & G !forklift_lane",
+                ),
+                "avoid_until": (
+                    "Stay out of packing until you have been to pick c; then go to packing.",
+                    "(!packing U pick_c) & F packing",
+                ),
                 "future_avoidance": (
                     "Pick a, then pick b, then the charger; never the spill or the forklift lane.",
                     "F(pick_a & F(pick_b & F charger)) & G !spill & G !forklift_lane",
@@ -351,9 +391,18 @@ def warehouse(name: str = "warehouse", seed: int = 5) -> None:
                     "Go to pick b, then the loading bay; after pick b, never cross the forklift lane.",
                     "F(pick_b & F loading_bay) & G(pick_b -> G !forklift_lane)",
                 ),
-                "patrol": ("Go between pick a and pick c twice, then to the charger.", "F(pick_a & F(pick_c & F(pick_a & F(pick_c & F charger))))"),
-                "response": ("Visit pick b; whenever you are at pick b, go to packing afterwards.", "F pick_b & G(pick_b -> F packing)"),
-                "counting": ("Visit the loading bay twice.", "F(loading_bay & F(!loading_bay & F loading_bay))"),
+                "patrol": (
+                    "Go between pick a and pick c twice, then to the charger.",
+                    "F(pick_a & F(pick_c & F(pick_a & F(pick_c & F charger))))",
+                ),
+                "response": (
+                    "Visit pick b; whenever you are at pick b, go to packing afterwards.",
+                    "F pick_b & G(pick_b -> F packing)",
+                ),
+                "counting": (
+                    "Visit the loading bay twice.",
+                    "F(loading_bay & F(!loading_bay & F loading_bay))",
+                ),
             }
         ),
     }
@@ -365,14 +414,37 @@ def slots(name: str = "slots", walls: int = 2, size: float = 10.0) -> None:
     obstacles: list[dict] = []
     xs = [size * (k + 1) / (walls + 1) for k in range(walls)]
     slot_y = [0.7 * size, 0.25 * size, 0.6 * size][:walls]
-    for k, (x, y) in enumerate(zip(xs, slot_y)):
-        obstacles.append({"name": f"w{k}a", "rect": [round(x - 0.15, 6), 0.0, round(x + 0.15, 6), round(y - 0.1, 6)]})
-        obstacles.append({"name": f"w{k}b", "rect": [round(x - 0.15, 6), round(y + 0.1, 6), round(x + 0.15, 6), size]})
+    for k, (x, y) in enumerate(zip(xs, slot_y, strict=True)):
+        obstacles.append(
+            {"name": f"w{k}a", "rect": [round(x - 0.15, 6), 0.0, round(x + 0.15, 6), round(y - 0.1, 6)]}
+        )
+        obstacles.append(
+            {"name": f"w{k}b", "rect": [round(x - 0.15, 6), round(y + 0.1, 6), round(x + 0.15, 6), size]}
+        )
     regions = [
         {"name": "a", "rect": [round(size - 1.5, 3), 0.5, round(size - 0.5, 3), 1.5]},
-        {"name": "b", "rect": [round(size - 1.5, 3), round(size - 1.5, 3), round(size - 0.5, 3), round(size - 0.5, 3)]},
-        {"name": "c", "rect": [round(xs[0] + 0.8, 3), round(size / 2 - 0.5, 3), round(xs[0] + 1.8, 3), round(size / 2 + 0.5, 3)]},
-        {"name": "hazard", "rect": [round(xs[-1] + 0.5, 3), round(size / 2 - 1.0, 3), round(xs[-1] + 1.5, 3), round(size / 2 + 1.0, 3)]},
+        {
+            "name": "b",
+            "rect": [round(size - 1.5, 3), round(size - 1.5, 3), round(size - 0.5, 3), round(size - 0.5, 3)],
+        },
+        {
+            "name": "c",
+            "rect": [
+                round(xs[0] + 0.8, 3),
+                round(size / 2 - 0.5, 3),
+                round(xs[0] + 1.8, 3),
+                round(size / 2 + 0.5, 3),
+            ],
+        },
+        {
+            "name": "hazard",
+            "rect": [
+                round(xs[-1] + 0.5, 3),
+                round(size / 2 - 1.0, 3),
+                round(xs[-1] + 1.5, 3),
+                round(size / 2 + 1.0, 3),
+            ],
+        },
     ]
     m = {
         "schema_version": 1,
@@ -391,8 +463,14 @@ def slots(name: str = "slots", walls: int = 2, size: float = 10.0) -> None:
                 "choice": ("Go to a or b, then c.", "F((a | b) & F c)"),
                 "reach_avoid": ("Go to b, never through the hazard.", "F b & G !hazard"),
                 "avoid_until": ("Stay out of a until you have been to b, then go to a.", "(!a U b) & F a"),
-                "future_avoidance": ("Go to c, then b, then a; never the hazard.", "F(c & F(b & F a)) & G !hazard"),
-                "after_avoid": ("Go to b, then a; after b never the hazard.", "F(b & F a) & G(b -> G !hazard)"),
+                "future_avoidance": (
+                    "Go to c, then b, then a; never the hazard.",
+                    "F(c & F(b & F a)) & G !hazard",
+                ),
+                "after_avoid": (
+                    "Go to b, then a; after b never the hazard.",
+                    "F(b & F a) & G(b -> G !hazard)",
+                ),
                 "patrol": ("Go between a and b twice.", "F(a & F(b & F(a & F b)))"),
                 "response": ("Visit c; whenever you are in c, go to a afterwards.", "F c & G(c -> F a)"),
                 "counting": ("Visit c twice.", "F(c & F(!c & F c))"),
@@ -475,11 +553,20 @@ def robot_maze(
                 "coverage": ("Visit a, b and c.", "F a & F b & F c"),
                 "choice": ("Go to a or b, then c.", "F((a | b) & F c)"),
                 "reach_avoid": ("Find the exit without entering the trap.", "F exit & G !trap"),
-                "avoid_until": ("Keep out of the exit until you have been to b; then go to the exit.", "(!exit U b) & F exit"),
-                "future_avoidance": ("Go to c, then b, then the exit; never the trap.", "F(c & F(b & F exit)) & G !trap"),
+                "avoid_until": (
+                    "Keep out of the exit until you have been to b; then go to the exit.",
+                    "(!exit U b) & F exit",
+                ),
+                "future_avoidance": (
+                    "Go to c, then b, then the exit; never the trap.",
+                    "F(c & F(b & F exit)) & G !trap",
+                ),
                 "after_avoid": ("Go to c, then a; after c never the trap.", "F(c & F a) & G(c -> G !trap)"),
                 "patrol": ("Go between a and c twice.", "F(a & F(c & F(a & F c)))"),
-                "response": ("Visit b; whenever you are in b, go to the exit afterwards.", "F b & G(b -> F exit)"),
+                "response": (
+                    "Visit b; whenever you are in b, go to the exit afterwards.",
+                    "F b & G(b -> F exit)",
+                ),
                 "counting": ("Visit c twice.", "F(c & F(!c & F c))"),
             }
         ),
@@ -526,11 +613,23 @@ def random_field(name: str, count: int, size: float, seed: int, radius: float = 
                 "coverage": ("Visit g1, g2 and g3.", "F g1 & F g2 & F g3"),
                 "choice": ("Go to g2 or g3, then g4.", "F((g2 | g3) & F g4)"),
                 "reach_avoid": ("Go to g2, never through the zone.", "F g2 & G !zone"),
-                "avoid_until": ("Stay out of g1 until you have been to g4; then go to g1.", "(!g1 U g4) & F g1"),
-                "future_avoidance": ("Go to g4, then g2, then g1; never the zone.", "F(g4 & F(g2 & F g1)) & G !zone"),
-                "after_avoid": ("Go to g4, then g2; after g4 never the zone.", "F(g4 & F g2) & G(g4 -> G !zone)"),
+                "avoid_until": (
+                    "Stay out of g1 until you have been to g4; then go to g1.",
+                    "(!g1 U g4) & F g1",
+                ),
+                "future_avoidance": (
+                    "Go to g4, then g2, then g1; never the zone.",
+                    "F(g4 & F(g2 & F g1)) & G !zone",
+                ),
+                "after_avoid": (
+                    "Go to g4, then g2; after g4 never the zone.",
+                    "F(g4 & F g2) & G(g4 -> G !zone)",
+                ),
                 "patrol": ("Go between g4 and g3 twice.", "F(g4 & F(g3 & F(g4 & F g3)))"),
-                "response": ("Visit g3; whenever you are in g3, go to g4 afterwards.", "F g3 & G(g3 -> F g4)"),
+                "response": (
+                    "Visit g3; whenever you are in g3, go to g4 afterwards.",
+                    "F g3 & G(g3 -> F g4)",
+                ),
                 "counting": ("Visit g4 twice.", "F(g4 & F(!g4 & F g4))"),
             }
         ),
@@ -542,7 +641,9 @@ def write_map(name: str, m: dict, compact: bool = False) -> None:
     HERE.mkdir(parents=True, exist_ok=True)
     text = json.dumps(m, separators=(",", ":")) if compact else json.dumps(m, indent=1)
     (HERE / f"{name}.json").write_text(text + "\n")
-    print(f"wrote {name}: {len(m['obstacles'])} obstacles, {len(m['regions'])} regions, {len(m['tasks'])} tasks")
+    print(
+        f"wrote {name}: {len(m['obstacles'])} obstacles, {len(m['regions'])} regions, {len(m['tasks'])} tasks"
+    )
 
 
 #: The maps of benchmarks/robot_size.py and the small versions the tests use.

@@ -20,7 +20,8 @@ verify=True)`` runs with the default options, and the table gives per map and pl
   boundary along the driven trajectory (exact segment-to-rectangle distances, measured here
   with ``ltlplan/control/clearance.py`` of this tree, so every version of the planner is
   measured by the same code): the median over the runs and the worst run;
-* failures, grouped by reason (numbers replaced by ``#``).
+* failures, grouped by reason (numbers and names replaced by ``#``), with the number of runs
+  that had each (a run can fail verification for several reasons at once).
 
     PYTHONPATH=python .venv/bin/python benchmarks/robot_size.py --seeds 10
     PYTHONPATH=python .venv/bin/python benchmarks/robot_size.py --seeds 2 --maps office slots \\
@@ -97,6 +98,27 @@ def reason_key(text: str) -> str:
     return t[:90]
 
 
+#: Shorter names of the common reasons, for the table (the JSON keeps every message).
+SHORT = [
+    (
+        r"^low_level_failure: stage # : no path found within max_iterations=#.*",
+        "no path within max_iterations",
+    ),
+    (r"^timeout: .*time budget ran out.*", "timeout_s ran out"),
+    (r"^the trajectory leaves the free cells.*", "leaves the free cells"),
+    (r"^task: the label trace is undefined.*", "label trace undefined"),
+    (r"^collision: the robot touches obstacle.*", "collision with an obstacle"),
+    (r"^collision: the robot touches the workspace boundary.*", "collision with the boundary"),
+    (r"^task violated: entering (cell #|a point outside the cells, by an obstacle corner) ", "enters "),
+]
+
+
+def short_reason(key: str) -> str:
+    for pattern, repl in SHORT:
+        key = re.sub(pattern, repl, key)
+    return key
+
+
 def first_solution_s(res) -> float:
     t = res.timings
     total = t.get("decomposition_s", 0.0) + t.get("dfa_s", 0.0) + t.get("product_search_s", 0.0)
@@ -149,7 +171,7 @@ def table(rows: list[dict]) -> str:
         by[(r["map"], r["planner"])].append(r)
     out = [
         "| map | planner | runs | planned | verified | first solution, median ms | length, median m "
-        "| driven clearance, median / worst m | failures (count) |",
+        "| driven clearance, median / worst m | failures (runs) |",
         "|---|---|---:|---:|---:|---:|---:|---:|---|",
     ]
     for (mp, pl), rs in by.items():
@@ -162,7 +184,7 @@ def table(rows: list[dict]) -> str:
         for r in rs:
             if not r["verified"]:
                 for f in r["failures"]:
-                    reasons[reason_key(f)] += 1
+                    reasons[short_reason(reason_key(f))] += 1
         rtext = "; ".join(f"{k} ({n})" for k, n in reasons.most_common(4))
         if len(reasons) > 4:
             rtext += f"; {len(reasons) - 4} more"
@@ -179,11 +201,20 @@ def table(rows: list[dict]) -> str:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--seeds", type=int, default=10, help="seeds 0..N-1 (default 10)")
-    ap.add_argument("--maps", nargs="+", default=list(MAPS), help=f"maps in benchmarks/maps (default {' '.join(MAPS)})")
-    ap.add_argument("--planners", nargs="+", default=None, help="default: the five built-in ones and ompl:RRTConnect with OMPL")
+    ap.add_argument(
+        "--maps", nargs="+", default=list(MAPS), help=f"maps in benchmarks/maps (default {' '.join(MAPS)})"
+    )
+    ap.add_argument(
+        "--planners",
+        nargs="+",
+        default=None,
+        help="default: the five built-in ones and ompl:RRTConnect with OMPL",
+    )
     ap.add_argument("--tasks", nargs="+", default=None, help="task names (default: every task of the map)")
     ap.add_argument("--json", type=Path, default=None, help="write every run to this file")
-    ap.add_argument("--table", type=Path, nargs="+", default=None, help="print the table of runs saved with --json")
+    ap.add_argument(
+        "--table", type=Path, nargs="+", default=None, help="print the table of runs saved with --json"
+    )
     args = ap.parse_args(argv)
     if args.table:
         saved = [r for f in args.table for r in json.loads(f.read_text())]
@@ -198,7 +229,11 @@ def main(argv: list[str] | None = None) -> int:
         check_planner(p)
     rows: list[dict] = []
     t_start = time.perf_counter()
-    print(f"ltlplan from {Path(ltlplan.__file__).parent}; planners {' '.join(planners)}; seeds 0..{args.seeds - 1}", file=sys.stderr)
+    print(
+        f"ltlplan from {Path(ltlplan.__file__).parent}; planners {' '.join(planners)}; "
+        f"seeds 0..{args.seeds - 1}",
+        file=sys.stderr,
+    )
     for name in args.maps:
         path = MAPS_DIR / f"{name}.json"
         if not path.exists():
@@ -216,16 +251,23 @@ def main(argv: list[str] | None = None) -> int:
                     row = run_one(m, index, tasks[tn]["ltl"], pl, seed)
                     row.update(map=name, task=tn)
                     rows.append(row)
-        print(f"{name}: {len(names)} tasks x {args.seeds} seeds x {len(planners)} planners in {time.perf_counter() - t_map:.1f} s", file=sys.stderr)
+        print(
+            f"{name}: {len(names)} tasks x {args.seeds} seeds x {len(planners)} planners "
+            f"in {time.perf_counter() - t_map:.1f} s",
+            file=sys.stderr,
+        )
     print(table(rows))
     print(f"\n{len(rows)} runs in {time.perf_counter() - t_start:.1f} s", file=sys.stderr)
     if args.json is not None:
+
         def clean(v):
             if isinstance(v, float) and not math.isfinite(v):
                 return None
             return v
 
-        args.json.write_text(json.dumps([{k: clean(v) for k, v in r.items()} for r in rows], indent=1, default=float))
+        args.json.write_text(
+            json.dumps([{k: clean(v) for k, v in r.items()} for r in rows], indent=1, default=float)
+        )
     return 0
 
 

@@ -7,6 +7,7 @@ from __future__ import annotations
 import contextlib
 import importlib.util
 import io
+import itertools
 import json
 from pathlib import Path
 
@@ -91,7 +92,7 @@ def test_floor_maps_have_a_real_robot_and_doors_a_few_radii_wide(name, radius, d
         horizontal = all(r[2] - r[0] > r[3] - r[1] for r in pieces)
         k = (0, 2) if horizontal else (1, 3)
         pieces.sort(key=lambda r: r[k[0]])
-        gaps += [b[k[0]] - a[k[1]] for a, b in zip(pieces, pieces[1:])]
+        gaps += [b[k[0]] - a[k[1]] for a, b in itertools.pairwise(pieces)]
     assert gaps and min(gaps) == pytest.approx(door)
 
 
@@ -100,7 +101,7 @@ def test_slot_maps_have_point_robot_and_0_2_m_slots():
         m = ltlplan.Map.from_json(MAPS / f"{name}.json")
         assert m.robot_radius == 0.0
         obs = sorted((tuple(o.rect) for o in m.obstacles), key=lambda r: (r[0], r[1]))
-        slots = [b[1] - a[3] for a, b in zip(obs[::2], obs[1::2])]
+        slots = [b[1] - a[3] for a, b in zip(obs[::2], obs[1::2], strict=True)]
         assert slots and all(s == pytest.approx(0.2) for s in slots)
 
 
@@ -108,7 +109,9 @@ def test_slot_maps_have_point_robot_and_0_2_m_slots():
 # the small maps, planned with default options by every planner, driven and verified
 # ------------------------------------------------------------------------------------------
 SMALL_TASKS = [(name, kind) for name in make_maps.SMALL_MAPS for kind in sorted(KINDS)]
-PLANNERS = ["rrt", "rrtconnect", "prm", "rrtstar", "prmstar"] + (["ompl:RRTConnect"] if _core.has_ompl() else [])
+PLANNERS = ["rrt", "rrtconnect", "prm", "rrtstar", "prmstar"] + (
+    ["ompl:RRTConnect"] if _core.has_ompl() else []
+)
 _loaded: dict[str, ltlplan.Map] = {}
 
 

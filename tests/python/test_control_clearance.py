@@ -92,7 +92,9 @@ def test_segment_rect_distance_matches_the_core_on_random_rectangles():
     a, b = random_segments(rng, 4000)
     rects = random_rects(rng, 4000)
     got = segment_rect_distance(a, b, rects)
-    want = np.array([_core.segment_rect_distance(tuple(a[i]), tuple(b[i]), tuple(rects[i])) for i in range(len(a))])
+    want = np.array(
+        [_core.segment_rect_distance(tuple(a[i]), tuple(b[i]), tuple(rects[i])) for i in range(len(a))]
+    )
     assert np.any(want == 0.0) and np.any(want > 0.5)  # both cases occur
     assert np.max(np.abs(got - want)) < 1e-12
 
@@ -133,7 +135,9 @@ def test_rect_distance_finds_the_nearest_rectangle_of_every_step():
     res = index.polyline(walk, reach)
     a, b = walk[:-1], walk[1:]
     for k in range(len(a)):
-        d = segment_rect_distance(np.repeat(a[k : k + 1], len(rects), 0), np.repeat(b[k : k + 1], len(rects), 0), rects, signed=True)
+        d = segment_rect_distance(
+            np.repeat(a[k : k + 1], len(rects), 0), np.repeat(b[k : k + 1], len(rects), 0), rects, signed=True
+        )
         j = int(np.argmin(d))
         if d[j] <= reach:
             assert res.distance[k] == d[j] and res.obstacle[k] == j
@@ -142,7 +146,9 @@ def test_rect_distance_finds_the_nearest_rectangle_of_every_step():
     # nearest() widens the reach until something is found
     far = np.array([[40.0, 40.0], [41.0, 40.0]])
     res = index.nearest(far, reach=0.5)
-    want = segment_rect_distance(np.repeat(far[:1], len(rects), 0), np.repeat(far[1:], len(rects), 0), rects, signed=True)
+    want = segment_rect_distance(
+        np.repeat(far[:1], len(rects), 0), np.repeat(far[1:], len(rects), 0), rects, signed=True
+    )
     assert res.distance[0] == want.min() and res.reach >= want.min()
 
 
@@ -160,8 +166,14 @@ def test_obstacle_distances_on_a_map_match_brute_force():
     assert np.all(near.obstacle_distance[found] == brute[found])
     assert near.obstacle_distance.min() == brute.min()
     assert np.all(brute[~found] > near.reach)
-    wall = np.minimum.reduce([np.minimum(a[:, 0], b[:, 0]), 10.0 - np.maximum(a[:, 0], b[:, 0]),
-                              np.minimum(a[:, 1], b[:, 1]), 10.0 - np.maximum(a[:, 1], b[:, 1])])
+    wall = np.minimum.reduce(
+        [
+            np.minimum(a[:, 0], b[:, 0]),
+            10.0 - np.maximum(a[:, 0], b[:, 0]),
+            np.minimum(a[:, 1], b[:, 1]),
+            10.0 - np.maximum(a[:, 1], b[:, 1]),
+        ]
+    )
     assert np.allclose(near.boundary_distance, wall)
 
 
@@ -220,7 +232,12 @@ def test_a_robot_passing_a_corner_1_cm_too_close_collides(radius):
 def test_collision_tolerance_is_the_overlap_allowed_and_applies_to_a_point_robot():
     m = make_map(obstacles=[("wall", (2.0, 0.0, 3.0, 2.0))], radius=0.0)
     d = m.decompose()
-    for depth, tol, collides in [(0.0005, 1e-3, False), (0.002, 1e-3, True), (0.0005, 0.0, True), (0.002, 0.005, False)]:
+    for depth, tol, collides in [
+        (0.0005, 1e-3, False),
+        (0.002, 1e-3, True),
+        (0.0005, 0.0, True),
+        (0.002, 0.005, False),
+    ]:
         traj = np.array([[1.0, 1.0], [2.0 + depth, 1.0], [1.0, 1.2]])
         rep = verify_trajectory(traj, d, true_dfa(), path=traj, options={"collision_tolerance": tol})
         assert (rep.collision is not None) == collides, (depth, tol, rep.reason)
@@ -236,8 +253,12 @@ def test_collision_tolerance_must_be_a_finite_non_negative_number(bad):
 
 
 def test_collision_tolerance_reaches_verification_through_plan():
-    m = make_map(obstacles=[("wall", (2.0, 0.0, 3.0, 3.0))], regions=[("g", (4.0, 0.2, 4.8, 1.0))], radius=0.2)
-    res = ltlplan.plan(m, "F g", planner="rrtconnect", seed=0, verify=True, tracking={"collision_tolerance": 0.002})
+    m = make_map(
+        obstacles=[("wall", (2.0, 0.0, 3.0, 3.0))], regions=[("g", (4.0, 0.2, 4.8, 1.0))], radius=0.2
+    )
+    res = ltlplan.plan(
+        m, "F g", planner="rrtconnect", seed=0, verify=True, tracking={"collision_tolerance": 0.002}
+    )
     assert res.solved, res.message
     assert res.tracking.options.collision_tolerance == 0.002
     assert res.tracking.passed, res.reason if hasattr(res, "reason") else res.tracking.reason

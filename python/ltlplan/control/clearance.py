@@ -46,7 +46,9 @@ def _point_segment(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.hypot(p[:, 0] - q[:, 0], p[:, 1] - q[:, 1])
 
 
-def segment_rect_distance(a: np.ndarray, b: np.ndarray, rects: np.ndarray, *, signed: bool = False) -> np.ndarray:
+def segment_rect_distance(
+    a: np.ndarray, b: np.ndarray, rects: np.ndarray, *, signed: bool = False
+) -> np.ndarray:
     """Exact distance from segment ``[a[i], b[i]]`` to rectangle ``rects[i]``, row by row.
 
     Where the segment does not meet the closed rectangle (Liang-Barsky clipping), the smallest
@@ -119,7 +121,9 @@ def boundary_distance(a: np.ndarray, b: np.ndarray, bounds: tuple[float, float, 
     def inside(p: np.ndarray) -> np.ndarray:
         return np.minimum.reduce([p[:, 0] - x0, x1 - p[:, 0], p[:, 1] - y0, y1 - p[:, 1]])
 
-    return np.minimum(inside(np.asarray(a, float).reshape(-1, 2)), inside(np.asarray(b, float).reshape(-1, 2)))
+    return np.minimum(
+        inside(np.asarray(a, float).reshape(-1, 2)), inside(np.asarray(b, float).reshape(-1, 2))
+    )
 
 
 @dataclass
@@ -275,7 +279,10 @@ class RectDistance:
         if len(self.rects) == 0:
             return self.polyline(p, reach)
         span = float(
-            np.max(np.maximum(self.rects[:, 2:].max(axis=0), p.max(axis=0)) - np.minimum(self.rects[:, :2].min(axis=0), p.min(axis=0)))
+            np.max(
+                np.maximum(self.rects[:, 2:].max(axis=0), p.max(axis=0))
+                - np.minimum(self.rects[:, :2].min(axis=0), p.min(axis=0))
+            )
         )
         reach = max(float(reach), 1e-6)
         while True:

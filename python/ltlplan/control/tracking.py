@@ -32,6 +32,7 @@ pose:
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -164,7 +165,15 @@ class TrackingOptions:
             "waypoint_spacing",
             "goal_tolerance",
         )
-        non_negative = ("kp", "ki", "kd", "integral_limit", "min_speed", "switch_radius", "collision_tolerance")
+        non_negative = (
+            "kp",
+            "ki",
+            "kd",
+            "integral_limit",
+            "min_speed",
+            "switch_radius",
+            "collision_tolerance",
+        )
         for name in positive:
             if number(name) <= 0.0:
                 raise ValueError(f"tracking option {name}: must be > 0, got {getattr(self, name)!r}")
@@ -795,8 +804,9 @@ class TrackingReport:
         verdict = "PASSED" if self.passed else "FAILED"
         return (
             f"tracking {verdict}: {self.reason}; cross-track max {self.max_cross_track_error:.3f} m, "
-            f"rms {self.rms_cross_track_error:.3f} m; closest to obstacles {self.min_obstacle_distance:.3f} m "
-            f"({self.nearest_obstacle}); {self.duration_s:.2f} s, {self.steps} steps"
+            f"rms {self.rms_cross_track_error:.3f} m; closest to obstacles "
+            f"{self.min_obstacle_distance:.3f} m ({self.nearest_obstacle}); "
+            f"{self.duration_s:.2f} s, {self.steps} steps"
         )
 
     def to_dict(self, *, arrays: bool = True) -> dict[str, Any]:
@@ -911,7 +921,9 @@ class StepDistances:
             rect = np.asarray(core_map.obstacles[int(self.obstacle[k])].rect, dtype=float)[None, :]
 
             def dist(f: float) -> float:
-                return float(segment_rect_distance(a[None, :], (a + f * (b - a))[None, :], rect, signed=True)[0])
+                return float(
+                    segment_rect_distance(a[None, :], (a + f * (b - a))[None, :], rect, signed=True)[0]
+                )
 
         else:
             bounds = tuple(float(v) for v in core_map.workspace)
@@ -951,7 +963,9 @@ def obstacle_distances(core_map: Any, points: ArrayLike) -> StepDistances:
     return StepDistances(near.distance, near.obstacle, wall, near.reach)
 
 
-def _letters_along(a: np.ndarray, b: np.ndarray, regions: Sequence[tuple[str, Rect]]) -> list[tuple[str, ...]]:
+def _letters_along(
+    a: np.ndarray, b: np.ndarray, regions: Sequence[tuple[str, Rect]]
+) -> list[tuple[str, ...]]:
     """The sets of regions containing the points of segment [a, b], in order along it."""
     d = b - a
     cuts = {0.0, 1.0}
@@ -962,16 +976,12 @@ def _letters_along(a: np.ndarray, b: np.ndarray, regions: Sequence[tuple[str, Re
                     f = (edge - a[k]) / d[k]
                     if 0.0 < f < 1.0:
                         cuts.add(float(f))
-    ts = sorted(cuts)
     out: list[tuple[str, ...]] = []
-    for t0, t1 in zip(ts, ts[1:]) if len(ts) > 1 else [(0.0, 0.0)]:
+    for t0, t1 in itertools.pairwise(sorted(cuts)):  # cuts holds 0 and 1
         m = a + 0.5 * (t0 + t1) * d
         letter = tuple(sorted(n for n, r in regions if r[0] < m[0] < r[2] and r[1] < m[1] < r[3]))
         if not out or out[-1] != letter:
             out.append(letter)
-    if not out:
-        m = a
-        out.append(tuple(sorted(n for n, r in regions if r[0] < m[0] < r[2] and r[1] < m[1] < r[3])))
     return out
 
 
@@ -990,7 +1000,9 @@ def _trace(
     cells = [int(c) for c in decomposition.trace_polyline(pts)]
     if -1 not in cells:
         located = np.asarray(decomposition.locate_many(pts))
-        run_starts = np.flatnonzero(np.r_[True, located[1:] != located[:-1]]) if len(located) else np.zeros(0, int)
+        run_starts = (
+            np.flatnonzero(np.r_[True, located[1:] != located[:-1]]) if len(located) else np.zeros(0, int)
+        )
         run_cells = located[run_starts].tolist()
         entries: list[int | None] = []
         j = 0
@@ -1186,6 +1198,7 @@ def verify_trajectory(
     dfa_failure: str | None = None
     trap = dfa.trap
     accepting = set(dfa.accepting)
+
     def where(k: int) -> str:
         return f"cell {cells[k]}" if cells[k] >= 0 else "a point outside the cells, by an obstacle corner"
 
