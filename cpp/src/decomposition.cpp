@@ -334,7 +334,16 @@ void Decomposition::buildAdjacency() {
   edges_.reserve(6 * cells_.size());
   auto entry = [this](int i) -> const SlabEntry& { return slab_entries_[static_cast<std::size_t>(i)]; };
   auto rect = [this](int cell) -> const Rect& { return cells_[static_cast<std::size_t>(cell)].rect; };
+  const bool timed = options_.deadline != std::chrono::steady_clock::time_point::max();
+  auto checkDeadline = [&](int k) {
+    if (timed && (k & 15) == 0 && std::chrono::steady_clock::now() > options_.deadline) {
+      throw DeadlineExceeded("decomposition: the time budget (timeout_s) ran out while joining the " +
+                             std::to_string(cells_.size()) + " cells (slab " + std::to_string(k) + " of " +
+                             std::to_string(num_slabs) + ")");
+    }
+  };
   for (int k = 0; k < num_slabs; ++k) {
+    checkDeadline(k);
     const int b = slab_offsets_[static_cast<std::size_t>(k)];
     const int e = slab_offsets_[static_cast<std::size_t>(k) + 1];
     const double x0 = xs_[static_cast<std::size_t>(k)];
@@ -387,6 +396,7 @@ void Decomposition::buildAdjacency() {
                                 }),
                  edges_.end());
   }
+  checkDeadline(0);
   // Edges grouped by `from` (counting sort), each group ordered by `to`: the order a sort by
   // (from, to) gives, without sorting all edges.
   out_offsets_.assign(cells_.size() + 1, 0);
