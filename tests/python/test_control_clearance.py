@@ -11,7 +11,7 @@ import pytest
 
 import ltlplan
 from ltlplan import _core
-from ltlplan.control import TrackingOptions, verify_trajectory
+from ltlplan.control import TrackingOptions, simulate, verify_trajectory
 from ltlplan.control.clearance import (
     RectDistance,
     boundary_distance,
@@ -322,3 +322,58 @@ def test_a_region_edge_by_a_corner_is_seen_where_the_robot_crosses_it():
     traj = corner_pass(0.3, 0.01)
     rep = verify_trajectory(traj, d, reach_dfa("g"), path=traj)
     assert rep.accepted and ["g"] in rep.label_trace
+
+
+# ------------------------------------------------------------------------------------------
+# precise vertices: no corner cut where the path passes close to an obstacle
+# ------------------------------------------------------------------------------------------
+def test_a_corner_hugged_by_the_path_is_driven_precisely_not_cut():
+    m = make_map(obstacles=[("block", (2.0, 0.0, 3.0, 2.0))], start=(0.5, 2.002))
+    d = m.decompose()
+    path = np.array([[0.5, 2.002], [3.002, 2.002], [3.002, 0.5]])  # 2 mm around the corner
+    assert d.first_collision(path) is None
+    cut = verify_trajectory(simulate(path), d, true_dfa())
+    assert cut.collision is not None and cut.collision.obstacle == "block"  # switches 4 cm early
+    assert cut.max_cross_track_error > 0.01
+    sim = simulate(path, precise=[1])
+    rep = verify_trajectory(sim, d, true_dfa())
+    assert rep.passed, rep.reason
+    assert rep.max_cross_track_error < 0.003
+    # the robot came within precise_tolerance of the vertex
+    gap = np.min(np.linalg.norm(sim.trajectory[:, :2] - path[1], axis=1))
+    assert gap <= TrackingOptions().precise_tolerance
+    with pytest.raises(ValueError, match="precise"):
+        simulate(path, precise=[5])
+
+
+def test_track_and_verify_drives_precisely_where_the_plan_is_close_to_obstacles():
+    """Over a wall through a gap 0.21 m high for a robot of radius 0.1: the plan passes within
+    5 mm of the wall and the ceiling and turns sharply at both; the robot follows it there to
+    a few millimetres (with precise_clearance=0 it cuts those corners by centimetres)."""
+    m = make_map(
+        obstacles=[("wall", (2.0, 0.0, 2.2, 4.0)), ("ceiling", (1.5, 4.21, 2.7, 5.0))],
+        regions=[("g", (2.5, 0.3, 3.0, 0.8))],
+        radius=0.1,
+        start=(1.0, 1.0),
+    )
+    from ltlplan.control import track_and_verify
+
+    for seed in (0, 1):
+        res = ltlplan.plan(m, "F g", planner="rrtconnect", seed=seed)
+        assert res.solved, res.message
+        assert obstacle_distances(m.core, res.path).clearance(0.1).min() < 0.05
+        rep = track_and_verify(res)
+        assert rep.passed, rep.reason
+        assert rep.max_cross_track_error < 0.005
+        assert rep.min_obstacle_distance >= -rep.options.collision_tolerance
+        loose = track_and_verify(res, precise_clearance=0.0)
+        assert loose.max_cross_track_error > 0.01
+
+
+@pytest.mark.parametrize(
+    ("kw", "field"),
+    [({"precise_clearance": -0.1}, "precise_clearance"), ({"precise_tolerance": 0.0}, "precise_tolerance")],
+)
+def test_precise_options_are_checked(kw, field):
+    with pytest.raises(ValueError, match=field):
+        TrackingOptions(**kw)

@@ -120,6 +120,14 @@ class TrackingOptions:
         from the robot's centre to an obstacle rectangle is below ``robot_radius -
         collision_tolerance`` (the planner's rule, disc against rectangle with round corners,
         less this tolerance for the simulated robot's rounding). Default 0.001.
+    precise_clearance
+        :func:`track_and_verify` drives precisely through every path vertex next to a path
+        segment that passes closer than this to an obstacle (m, beyond the robot's radius):
+        the robot slows down, comes within ``precise_tolerance`` of the vertex and turns
+        there, instead of switching early and cutting the corner into the obstacle.
+        Default 0.05; 0 turns it off.
+    precise_tolerance
+        How close (m) the robot must come to such a vertex. Default 0.001.
     """
 
     wheel_base: float = 0.3
@@ -144,6 +152,8 @@ class TrackingOptions:
     goal_tolerance: float = 0.03
     cross_track_limit: float | None = None
     collision_tolerance: float = 1e-3
+    precise_clearance: float = 0.05
+    precise_tolerance: float = 0.001
 
     def __post_init__(self) -> None:
         def number(name: str) -> float:
@@ -164,6 +174,7 @@ class TrackingOptions:
             "approach_gain",
             "waypoint_spacing",
             "goal_tolerance",
+            "precise_tolerance",
         )
         non_negative = (
             "kp",
@@ -173,6 +184,7 @@ class TrackingOptions:
             "min_speed",
             "switch_radius",
             "collision_tolerance",
+            "precise_clearance",
         )
         for name in positive:
             if number(name) <= 0.0:
@@ -413,6 +425,7 @@ def simulate(
     milestones: Mapping[int, Rect | None] | Sequence[int] | None = None,
     start_pose: Sequence[float] | None = None,
     robot: DiffDriveRobot | None = None,
+    precise: Sequence[int] | None = None,
 ) -> Simulation:
     """Drive the robot along ``path`` with the PID tracker.
 
@@ -434,6 +447,10 @@ def simulate(
     robot
         The robot (its pose is overwritten by the start pose); default
         ``options.robot()``.
+    precise
+        Path vertex indices to pass precisely: each is a stop point and counts as reached
+        only within ``precise_tolerance`` (what :func:`track_and_verify` does at vertices
+        near obstacles).
 
     Returns
     -------
@@ -467,10 +484,26 @@ def simulate(
         must[j] = True
         rect_of[j] = rect
     milestone_wps = np.flatnonzero(must).tolist()
+    exact = np.zeros(K, dtype=bool)
+    if precise is not None:
+        n_path = len(wp.path_index)
+        for i in precise:
+            i = int(i)
+            if not -n_path <= i < n_path:
+                raise ValueError(f"precise: vertex index {i} is out of range for a path of {n_path} points")
+            exact[int(vertex_wp[int(wp.path_index[i])])] = True
+    # on the segments into and out of a precise vertex the robot turns (almost) in place
+    # instead of turning while it drives, which would swing it off the line
+    exact_seg = np.zeros(K, dtype=bool)
+    for j in np.flatnonzero(exact):
+        s_in = wp.segment[j]
+        exact_seg |= wp.segment == s_in
+        if j + 1 < K:
+            exact_seg |= wp.segment == wp.segment[j + 1]
 
     # stop points (milestones and sharp corners) and the along-path distance from each
     # waypoint to the next stop point at or after it
-    stop = must.copy()
+    stop = must | exact
     stop[vertex_wp[_turn_angles(clean) >= opts.turn_in_place_angle]] = True
     pts = wp.points
     piece = np.zeros(K)
@@ -516,6 +549,10 @@ def simulate(
     tip = opts.turn_in_place_angle
     r_switch = opts.switch_radius
     tol = opts.goal_tolerance
+    tol_exact = opts.precise_tolerance
+    exact_l = exact.tolist()
+    exact_seg_l = exact_seg.tolist()
+    tip_exact = min(opts.turn_in_place_angle, 0.1)
     last = K - 1
 
     poses: list[tuple[float, float, float]] = [robot.pose]
@@ -534,7 +571,11 @@ def simulate(
             dist = math.hypot(ex, ey)
             if must_l[target]:
                 rect = rect_of[target]
-                reached = dist <= tol and (rect is None or _inside(rect, x, y))
+                reached = dist <= (min(tol, tol_exact) if exact_l[target] else tol) and (
+                    rect is None or _inside(rect, x, y)
+                )
+            elif exact_l[target]:
+                reached = dist <= tol_exact
             else:
                 reached = dist <= r_switch or (ex * dx[target] + ey * dy[target]) <= 0.0
             if not reached:
@@ -551,7 +592,7 @@ def simulate(
         heading_error = wrap_angle(math.atan2(ey, ex) - robot.theta)
         omega = pid.update(heading_error, dt)
         v = min(v_max, max(k_app * (dist + to_stop[target]), v_min))
-        scale = 1.0 - abs(heading_error) / tip
+        scale = 1.0 - abs(heading_error) / (tip_exact if exact_seg_l[target] else tip)
         v = v * scale if scale > 0.0 else 0.0
         v_left, v_right = robot.saturate(v, omega)
         commands.append((v_left, v_right))
@@ -1386,6 +1427,11 @@ def track_and_verify(result: PlanResult, **options: Any) -> TrackingReport:
             "instead"
         )
     robot = opts.robot(radius=map_radius)
-    sim = simulate(path, opts, milestones=stage_milestones(result), robot=robot)
+    precise: list[int] = []
+    if opts.precise_clearance > 0.0 and len(path) > 2:
+        near = obstacle_distances(result.decomposition.map, path).clearance(robot.radius)
+        tight = near < opts.precise_clearance  # per segment
+        precise = [i for i in range(1, len(path) - 1) if tight[i - 1] or tight[i]]
+    sim = simulate(path, opts, milestones=stage_milestones(result), robot=robot, precise=precise)
     route_cells = [c for c, _ in result.route] if result.route else None
     return verify_trajectory(sim, result.decomposition, result.dfa, route_cells=route_cells)
