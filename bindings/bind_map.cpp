@@ -424,10 +424,18 @@ void bindMap(py::module_& m) {
 
   py::register_exception<DeadlineExceeded>(m, "DeadlineExceeded", PyExc_TimeoutError);
   m.attr("DEFAULT_MAX_CELLS") = DecompositionOptions::kDefaultMaxCells;
-  m.def("decompose", [](const std::shared_ptr<Map>& map, bool merge, double timeout_s, std::size_t max_cells) {
+  m.def("decompose", [](const std::shared_ptr<Map>& map, bool merge, double timeout_s, std::size_t max_cells,
+                        const py::object& progress) {
     DecompositionOptions o;
     o.merge = merge;
     o.max_cells = max_cells;
+    if (!progress.is_none()) {
+      if (!PyCallable_Check(progress.ptr())) throw std::invalid_argument("progress: must be callable (share done, 0 to 1)");
+      o.progress = [progress](double share) {
+        py::gil_scoped_acquire gil;
+        progress(share);
+      };
+    }
     if (!(timeout_s >= 0.0) || !std::isfinite(timeout_s)) throw std::invalid_argument("timeout_s: must be a finite number >= 0 (seconds; 0 = none)");
     if (timeout_s > 0.0) {
       o.deadline = std::chrono::steady_clock::now() +
@@ -436,9 +444,10 @@ void bindMap(py::module_& m) {
     py::gil_scoped_release release;
     return std::const_pointer_cast<Decomposition>(Decomposition::build(map, o));
   }, py::arg("map"), py::arg("merge") = true, py::arg("timeout_s") = 0.0,
-     py::arg("max_cells") = DecompositionOptions::kDefaultMaxCells,
+     py::arg("max_cells") = DecompositionOptions::kDefaultMaxCells, py::arg("progress") = py::none(),
      "Rectangular cell decomposition of the map's free space. timeout_s > 0: raise DeadlineExceeded (a "
-     "TimeoutError) when it takes longer; more than max_cells cells (0 = no limit): ValueError with the numbers.");
+     "TimeoutError) when it takes longer; more than max_cells cells (0 = no limit): ValueError with the numbers. "
+     "progress: called with the share done (0 to 1) now and then.");
 
   m.def("shortest_path", [](const std::vector<std::tuple<double, double, double, double>>& obstacles,
                             const std::tuple<double, double, double, double>& bounds, const std::pair<double, double>& start,

@@ -106,6 +106,7 @@ std::shared_ptr<const Decomposition> Decomposition::build(std::shared_ptr<const 
   d->buildMerged();
   d->buildAdjacency();
   d->finish();
+  if (d->options_.progress) d->options_.progress(1.0);
   return d;
 }
 
@@ -214,6 +215,7 @@ void Decomposition::buildMerged() {
   std::vector<Interval> merged;
 
   for (int k = 0; k < num_slabs; ++k) {
+    if (options_.progress && (k & 255) == 0) options_.progress(0.5 * k / num_slabs);
     if (timed && (k & 15) == 0 && std::chrono::steady_clock::now() > options_.deadline) {
       throw DeadlineExceeded("decomposition: the time budget (timeout_s) ran out after " + std::to_string(k) + " of " +
                              std::to_string(num_slabs) + " slabs (" + std::to_string(cells_.size()) + " cells so far)");
@@ -344,6 +346,7 @@ void Decomposition::buildAdjacency() {
   };
   for (int k = 0; k < num_slabs; ++k) {
     checkDeadline(k);
+    if (options_.progress && (k & 255) == 0) options_.progress(0.5 + 0.5 * k / num_slabs);
     const int b = slab_offsets_[static_cast<std::size_t>(k)];
     const int e = slab_offsets_[static_cast<std::size_t>(k) + 1];
     const double x0 = xs_[static_cast<std::size_t>(k)];

@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import os
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -166,7 +167,12 @@ class Map:
 
     # decomposition ------------------------------------------------------------------------
     def decompose(
-        self, merge: bool = True, *, timeout_s: float | None = None, max_cells: int | None = None
+        self,
+        merge: bool = True,
+        *,
+        timeout_s: float | None = None,
+        max_cells: int | None = None,
+        progress: Callable[[float], object] | None = None,
     ) -> _core.Decomposition:
         """Rectangular cell decomposition of the free space (cached per ``merge``).
 
@@ -174,7 +180,8 @@ class Map:
         map); ``merge=True`` merges neighbouring cells with equal labels. ``timeout_s``: raise
         ``TimeoutError`` (``_core.DeadlineExceeded``) when building takes longer. ``max_cells``
         (default 4,000,000; 0 = no limit): refuse a larger decomposition with a ``ValueError``
-        that gives the cell count and the memory it would take.
+        that gives the cell count and the memory it would take. ``progress``: called with the
+        share done (0 to 1) while building (not when the cached decomposition is returned).
         """
         merge = bool(merge)
         if merge not in self._decompositions:
@@ -183,6 +190,7 @@ class Map:
                 merge,
                 0.0 if timeout_s is None else float(timeout_s),
                 _core.DEFAULT_MAX_CELLS if max_cells is None else int(max_cells),
+                progress,
             )
         return self._decompositions[merge]
 

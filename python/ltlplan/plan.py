@@ -7,6 +7,7 @@ import json
 import os
 import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from enum import Enum
 from typing import TYPE_CHECKING, Any
@@ -248,6 +249,7 @@ def plan(
     seed: int = 0,
     merge: bool = True,
     max_cells: int | None = None,
+    progress: Callable[[str, float], object] | None = None,
     verify: bool = False,
     tracking: dict[str, Any] | None = None,
     **options: Any,
@@ -274,6 +276,11 @@ def plan(
     max_cells
         Size guard of the decomposition (default 4,000,000 cells; 0 = none): a larger one is
         refused with a ``ValueError`` giving its size, before the unmerged grid is built.
+    progress
+        Called as ``progress(phase, share)``: ``"decomposition"`` with the share of the cell
+        decomposition built (0 to 1, now and then, from the core), then ``"dfa"``,
+        ``"planning"`` and ``"tracking"`` (with ``verify``) with 0 when the phase begins and 1
+        when it ends.
     verify
         Drive a differential-drive robot along the path with the PID tracker and verify the
         trajectory; the report is ``result.tracking``.
@@ -308,14 +315,24 @@ def plan(
         raise ValueError("timeout_s: must be a finite number > 0 (seconds)")
     t_dec = time.perf_counter()
     left = float(timeout_s) - (t_dec - t0)
-    decomposition = m.decompose(merge=merge, timeout_s=max(left, 1e-6), max_cells=max_cells)
+    report = progress if progress is not None else (lambda phase, share: None)
+    decomposition = m.decompose(
+        merge=merge,
+        timeout_s=max(left, 1e-6),
+        max_cells=max_cells,
+        progress=None if progress is None else (lambda share: report("decomposition", share)),
+    )
     dec_s = time.perf_counter() - t_dec
     t_dfa = time.perf_counter()
+    report("dfa", 0.0)
     dfa, formula = resolve_task(task, m, decomposition)
+    report("dfa", 1.0)
     dfa_s = time.perf_counter() - t_dfa
     opts = {"planner": planner, "high_level": high_level, "seed": seed, **options}
     in_main = threading.current_thread() is threading.main_thread()
+    report("planning", 0.0)
     core_result = _core.plan(decomposition, dfa, opts, in_main, time.perf_counter() - t0)
+    report("planning", 1.0)
     if core_result.status == "cancelled" and in_main:
         raise KeyboardInterrupt("planning was interrupted")
     timings = core_result.timings
@@ -335,7 +352,9 @@ def plan(
         from .control import track_and_verify
 
         t_track = time.perf_counter()
+        report("tracking", 0.0)
         result.tracking = track_and_verify(result, **(tracking or {}))
+        report("tracking", 1.0)
         timings["tracking_s"] = time.perf_counter() - t_track
     timings["total_s"] = time.perf_counter() - t0
     return result

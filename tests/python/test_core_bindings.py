@@ -181,7 +181,9 @@ def test_budget_failure_is_a_status(paper_map):
     assert "channel" in [s.source for s in res.stages]
     assert all(len(s.channel_path) >= 2 for s in res.stages)
     path = res.path
-    assert all(res.decomposition.segment_valid(tuple(path[i - 1]), tuple(path[i])) for i in range(1, len(path)))
+    assert all(
+        res.decomposition.segment_valid(tuple(path[i - 1]), tuple(path[i])) for i in range(1, len(path))
+    )
     assert res.options["low_level"] == "channel"
 
 

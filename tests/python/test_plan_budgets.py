@@ -18,7 +18,8 @@ def _random_map(n: int, seed: int = 3) -> dict:
     obstacles = []
     while len(obstacles) < n:
         x, y = rnd.uniform(2, 98), rnd.uniform(2, 98)
-        obstacles.append({"name": f"o{len(obstacles)}", "rect": [x, y, x + rnd.uniform(0.1, 1), y + rnd.uniform(0.1, 1)]})
+        w, h = rnd.uniform(0.1, 1), rnd.uniform(0.1, 1)
+        obstacles.append({"name": f"o{len(obstacles)}", "rect": [x, y, x + w, y + h]})
     return {
         "schema_version": 1,
         "workspace": {"rect": [0, 0, 100, 100]},
@@ -30,7 +31,7 @@ def _random_map(n: int, seed: int = 3) -> dict:
 
 def test_size_guard_refuses_the_unmerged_grid_with_numbers():
     m = ltlplan.Map.coerce(_random_map(400))
-    with pytest.raises(ValueError, match=r"max_cells=100000\b.*unmerged grid|unmerged grid.*max_cells=100000\b") as e:
+    with pytest.raises(ValueError, match=r"unmerged grid.*max_cells=100000\b") as e:
         ltlplan.plan(m, "F goal", merge=False, max_cells=100000)
     assert "GB" in str(e.value) and "merge=true" in str(e.value)
     assert ltlplan.plan(m, "F goal").solved  # the merged decomposition is small
@@ -54,3 +55,25 @@ def test_timeout_counts_what_was_spent_before_the_core():
     late = _core.plan(d, dfa, {"timeout_s": 1.0}, False, 2.0)
     assert late.status == "timeout" and "before planning began" in late.message
     assert _core.plan(d, dfa, {"timeout_s": 1.0}, False, 0.0).status == "solved"
+
+
+def test_progress_reports_each_phase_in_order():
+    m = ltlplan.Map.coerce(_random_map(300))
+    seen: list[tuple[str, float]] = []
+    res = ltlplan.plan(
+        m, "F goal", merge=False, max_cells=0, progress=lambda phase, share: seen.append((phase, share))
+    )
+    assert res.solved, res.message
+    phases = [p for p, _ in seen]
+    assert phases.index("decomposition") < phases.index("dfa") < phases.index("planning")
+    dec = [s for p, s in seen if p == "decomposition"]
+    assert len(dec) > 3 and dec == sorted(dec) and dec[0] < 0.5 < dec[-1] and dec[-1] == 1.0
+    assert [s for p, s in seen if p == "planning"] == [0.0, 1.0]
+
+    # An error raised by the callback stops the decomposition and reaches the caller.
+    def stop(share: float) -> None:
+        if share > 0.2:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        ltlplan.Map.coerce(_random_map(300)).decompose(merge=False, max_cells=0, progress=stop)

@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -63,6 +64,9 @@ struct DecompositionOptions {
   /// max_cells, with the cell count and the memory it would take); for the unmerged grid the
   /// count is known before anything is built. 0 = no limit.
   std::size_t max_cells = kDefaultMaxCells;
+  /// Called now and then while building with the share done so far (0 to 1; the sweep is the
+  /// first half, joining the cells the second), and with 1 at the end. May be empty.
+  std::function<void(double)> progress;
   static constexpr std::size_t kDefaultMaxCells = 4000000;
   /// Memory (bytes) a cell takes with its slab entry, adjacency and labels, for the guard's message.
   static constexpr std::size_t kBytesPerCell = 360;
