@@ -7,6 +7,7 @@ import json
 import os
 import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from enum import Enum
 from typing import TYPE_CHECKING, Any
@@ -54,6 +55,11 @@ def check_planner(name: str) -> None:
 def default_options() -> dict[str, Any]:
     """The planner options and their defaults (the keys of the JSON config)."""
     return json.loads(_core.default_plan_options_json())
+
+
+@functools.lru_cache(maxsize=1)
+def _default_timeout() -> float:
+    return float(default_options()["timeout_s"])
 
 
 @dataclass
@@ -242,6 +248,8 @@ def plan(
     high_level: str = "dijkstra",
     seed: int = 0,
     merge: bool = True,
+    max_cells: int | None = None,
+    progress: Callable[[str, float], object] | None = None,
     verify: bool = False,
     tracking: dict[str, Any] | None = None,
     **options: Any,
@@ -265,6 +273,14 @@ def plan(
         Seed of every random choice; the same seed and input give the same path.
     merge
         Merge cells with equal labels (``False``: the paper's grid).
+    max_cells
+        Size guard of the decomposition (default 4,000,000 cells; 0 = none): a larger one is
+        refused with a ``ValueError`` giving its size, before the unmerged grid is built.
+    progress
+        Called as ``progress(phase, share)``: ``"decomposition"`` with the share of the cell
+        decomposition built (0 to 1, now and then, from the core), then ``"dfa"``,
+        ``"planning"`` and ``"tracking"`` (with ``verify``) with 0 when the phase begins and 1
+        when it ends.
     verify
         Drive a differential-drive robot along the path with the PID tracker and verify the
         trajectory; the report is ``result.tracking``.
@@ -272,7 +288,7 @@ def plan(
         Options of the tracker (see :class:`ltlplan.control.TrackingOptions`).
     **options
         Planner options (``step_size``, ``goal_bias``, ``max_iterations``, ``num_samples``,
-        ``k_neighbors``, ``clearance``, ``corridor``, ``timeout_s``, ``record_graph``,
+        ``k_neighbors``, ``clearance``, ``low_level``, ``corridor``, ``timeout_s``, ``record_graph``,
         ``nearest_neighbors``, ``max_expansions``); see :func:`default_options`.
 
     Returns
@@ -284,19 +300,39 @@ def plan(
     Raises
     ------
     ValueError
-        Invalid map, formula, options, or propositions that are not regions of the map.
+        Invalid map, formula, options, or propositions that are not regions of the map; a
+        decomposition larger than ``max_cells``.
+    TimeoutError
+        The decomposition alone took longer than ``timeout_s`` (``_core.DeadlineExceeded``; a
+        budget that runs out later gives the status ``timeout``).
     """
     t0 = time.perf_counter()
     m = Map.coerce(map)
+    # timeout_s covers every phase: the decomposition gets what is left of it, the core is told
+    # how much was spent before it (decomposition, DFA).
+    timeout_s = options.get("timeout_s", _default_timeout())
+    if not isinstance(timeout_s, (int, float)) or isinstance(timeout_s, bool) or not timeout_s > 0:
+        raise ValueError("timeout_s: must be a finite number > 0 (seconds)")
     t_dec = time.perf_counter()
-    decomposition = m.decompose(merge=merge)
+    left = float(timeout_s) - (t_dec - t0)
+    report = progress if progress is not None else (lambda phase, share: None)
+    decomposition = m.decompose(
+        merge=merge,
+        timeout_s=max(left, 1e-6),
+        max_cells=max_cells,
+        progress=None if progress is None else (lambda share: report("decomposition", share)),
+    )
     dec_s = time.perf_counter() - t_dec
     t_dfa = time.perf_counter()
+    report("dfa", 0.0)
     dfa, formula = resolve_task(task, m, decomposition)
+    report("dfa", 1.0)
     dfa_s = time.perf_counter() - t_dfa
     opts = {"planner": planner, "high_level": high_level, "seed": seed, **options}
     in_main = threading.current_thread() is threading.main_thread()
-    core_result = _core.plan(decomposition, dfa, opts, in_main)
+    report("planning", 0.0)
+    core_result = _core.plan(decomposition, dfa, opts, in_main, time.perf_counter() - t0)
+    report("planning", 1.0)
     if core_result.status == "cancelled" and in_main:
         raise KeyboardInterrupt("planning was interrupted")
     timings = core_result.timings
@@ -316,7 +352,9 @@ def plan(
         from .control import track_and_verify
 
         t_track = time.perf_counter()
+        report("tracking", 0.0)
         result.tracking = track_and_verify(result, **(tracking or {}))
+        report("tracking", 1.0)
         timings["tracking_s"] = time.perf_counter() - t_track
     timings["total_s"] = time.perf_counter() - t0
     return result
