@@ -134,10 +134,9 @@ def test_tiny_model_constrained_outputs_parse_and_use_only_map_names() -> None:
         assert len(outs) == 4
         a = LtlPrefixAutomaton(["g1", "home"])
         for o in outs:
-            assert a.viable(o), o  # 24 tokens may end before the formula does
-            if a.complete(a.feed(o)):
-                f = parse(o)
-                assert f.propositions <= {"g1", "home"}
+            # the budget (24 one-character tokens) closes every formula in time
+            assert a.complete(a.feed(o)), o
+            assert parse(o).propositions <= {"g1", "home"}
         assert _tiny_outputs(True, seed) == outs  # seeded and deterministic
         for o in _tiny_outputs(False, seed):
             if not _parses_over(o, {"g1", "home"}):
@@ -150,3 +149,36 @@ def _parses_over(s: str, names: set[str]) -> bool:
         return parse(s).propositions <= names
     except LtlSyntaxError:
         return False
+
+
+def test_budget_estimate_is_the_shortest_completion() -> None:
+    names = {"ab", "b"}
+    alphabet = "ab ()!&|-<>Ftruels"  # enough for shortest completions
+
+    def parses(s: str) -> bool:
+        try:
+            f = parse(s)
+            toks = _tokenize(s, weak_x=False)
+        except LtlSyntaxError:
+            return False
+        return f.propositions <= names and all(t.kind == "end" or t.text in CANONICAL | names for t in toks)
+
+    def viable(s: str) -> bool:  # brute force, with completions up to 4 characters
+        return shortest(s, 4) is not None
+
+    def shortest(prefix: str, limit: int) -> int | None:
+        level = [prefix]
+        for n in range(limit + 1):
+            if any(parses(s) for s in level):
+                return n
+            level = [s + c for s in level for c in alphabet]
+        return None
+
+    a = LtlPrefixAutomaton(names)
+    prefixes = ["", "b", "(", "((", "F", "FG", "G F", "a", "F(a", "b -", "b <", "b <-", "!", "(b", "t", "fa"]
+    prefixes += ["b U", "b W", "b R(", "X(", "b&", "(b | (", "F b"]
+    for p in prefixes:
+        st = a.feed(p)
+        assert st is not None and viable(p), p
+        assert a.min_rest(st) == shortest(p, 4), p
+    assert a.feed("bW") is None and not viable("bW")  # one word, the name bW

@@ -176,8 +176,8 @@ class LtlPrefixAutomaton:
             best = 10**9
             if end is False:
                 best = 0
-            elif end is True:
-                best = min(1 + atom, self._shortest_name)
+            elif end is True:  # a unary chain takes a glued name (Fg1); a binary word needs a space
+                best = min(1 + atom, self._shortest_name) if operand else 1 + atom
             if operand:
                 for w in self._atoms:
                     if len(w) > len(p) and w.startswith(p):
