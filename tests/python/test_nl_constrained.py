@@ -182,3 +182,30 @@ def test_budget_estimate_is_the_shortest_completion() -> None:
         assert st is not None and viable(p), p
         assert a.min_rest(st) == shortest(p, 4), p
     assert a.feed("bW") is None and not viable("bW")  # one word, the name bW
+
+
+def test_tiny_seq2seq_model_constrained_outputs_parse() -> None:
+    from transformers import T5Config, T5ForConditionalGeneration
+
+    from ltlplan.nl.llm import LocalModel
+
+    tok = tiny_lm.tokenizer()
+    torch_mod.manual_seed(0)
+    cfg = T5Config(
+        vocab_size=len(tok),
+        d_model=32,
+        d_kv=8,
+        d_ff=64,
+        num_layers=1,
+        num_heads=4,
+        decoder_start_token_id=0,
+        pad_token_id=0,
+        eos_token_id=2,
+    )
+    lm = LocalModel(T5ForConditionalGeneration(cfg), tokenizer=tok)
+    assert lm.is_seq2seq
+    msgs = [{"role": "user", "content": "Regions: g1, home\nCommand: go home"}]
+    outs = lm.generate(msgs, 4, max_new_tokens=20, temperature=1.0, seed=0, constraint_names=["g1", "home"])
+    assert len(outs) == 4
+    for o in outs:
+        assert parse(o).propositions <= {"g1", "home"}, o
