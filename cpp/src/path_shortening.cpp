@@ -131,10 +131,8 @@ struct Sleeve {
 
 bool makeSleeveFromCells(const Decomposition& d, const std::vector<int>& cells, double shrink, Sleeve* out);
 
-bool makeSleeve(const Decomposition& d, const std::vector<Vec2>& piece, double shrink, Sleeve* out) {
-  std::vector<int> cells = d.tracePolyline(piece);
-  if (cells.size() < 2 || std::find(cells.begin(), cells.end(), -1) != cells.end()) return false;
-  // Cut loops: keep the first visit of a cell and jump to its last visit.
+/// A cell sequence with its loops cut: the first visit of each cell, then a jump to its last visit.
+std::vector<int> withoutLoops(const std::vector<int>& cells) {
   std::vector<int> simple;
   for (std::size_t i = 0; i < cells.size(); ++i) {
     std::size_t last = i;
@@ -144,7 +142,13 @@ bool makeSleeve(const Decomposition& d, const std::vector<Vec2>& piece, double s
     simple.push_back(cells[i]);
     i = last;
   }
-  return makeSleeveFromCells(d, simple, shrink, out);
+  return simple;
+}
+
+bool makeSleeve(const Decomposition& d, const std::vector<Vec2>& piece, double shrink, Sleeve* out) {
+  std::vector<int> cells = d.tracePolyline(piece);
+  if (cells.size() < 2 || std::find(cells.begin(), cells.end(), -1) != cells.end()) return false;
+  return makeSleeveFromCells(d, withoutLoops(cells), shrink, out);
 }
 
 bool makeSleeveFromCells(const Decomposition& d, const std::vector<int>& simple, double shrink, Sleeve* out) {
@@ -566,17 +570,8 @@ void shortcutStage(const PlanningProblem& problem, std::vector<Vec2>* path_io, R
 
 std::vector<Vec2> channelPath(const Decomposition& d, const ProblemFactory& stage, const std::vector<int>& cells,
                               const Vec2& start, double clearance, std::size_t* motion_checks) {
-  // Loops cannot occur in a shortest route's stage, but a re-routed one may repeat a cell:
-  // keep the first visit of each cell and jump to its last.
-  std::vector<int> simple;
-  for (std::size_t i = 0; i < cells.size(); ++i) {
-    std::size_t last = i;
-    for (std::size_t j = i + 1; j < cells.size(); ++j) {
-      if (cells[j] == cells[i]) last = j;
-    }
-    simple.push_back(cells[i]);
-    i = last;
-  }
+  // Loops cannot occur in a shortest route's stage, but a re-routed one may repeat a cell.
+  const std::vector<int> simple = withoutLoops(cells);
   std::vector<Sleeve> sleeves(1);
   if (!makeSleeveFromCells(d, simple, clearance + 1e-6, &sleeves[0])) return {};
   std::size_t checks = 0;
