@@ -241,6 +241,20 @@ void bindPlanning(py::module_& m) {
      "thread only), Ctrl-C stops planning and the result has status \"cancelled\". elapsed_s: time the caller "
      "already spent (decomposition, DFA); timeout_s counts it.");
 
+  m.def("timeout_result", [](const py::object& options, const std::string& message, double decomposition_s, double total_s) {
+    // The result of a call whose budget ran out before planning could begin (in the
+    // decomposition or the DFA construction): no route, no path, the options validated.
+    PlanResult r;
+    r.status = PlanStatus::Timeout;
+    r.message = message;
+    r.options = PlanOptions::fromJson(py::isinstance<py::str>(options) ? parseJson(options.cast<std::string>(), "options")
+                                                                       : toJson(options, "options"));
+    r.timings.decomposition_s = decomposition_s;
+    r.timings.total_s = total_s;
+    return r;
+  }, py::arg("options"), py::arg("message"), py::arg("decomposition_s") = 0.0, py::arg("total_s") = 0.0,
+     "A result with status \"timeout\", no route and no path (options given as for plan, validated).");
+
   m.def("planner_names", &samplingPlannerNames, "Low-level planners this build offers.");
   m.def("has_ompl", &hasOmpl, "Whether the OMPL backend (planner=\"ompl:<Name>\") was built in.");
 

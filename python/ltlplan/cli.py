@@ -325,7 +325,7 @@ def _plan_document(res: Any, m: Any, merge: bool) -> dict[str, Any]:
     doc = res.to_dict()
     doc["merge"] = bool(merge)
     doc["map"] = {"name": m.name, "source": m.source, "fingerprint": map_fingerprint(m)}
-    doc["dfa"] = json.loads(res.dfa.to_json_text())
+    doc["dfa"] = None if res.dfa is None else json.loads(res.dfa.to_json_text())
     return doc
 
 

@@ -85,6 +85,9 @@ class PlanResult:
         Iterations, samples, motion checks, graph nodes, product states expanded/generated.
     tracking
         The :class:`~ltlplan.control.TrackingReport` when ``verify=True``.
+    decomposition, dfa
+        The cell decomposition and the task's DFA; both ``None`` when ``timeout_s`` ran out in
+        the decomposition (status ``timeout``, no route, no path).
 
     The core's result is converted to Python objects on first access of each attribute.
     """
@@ -93,8 +96,8 @@ class PlanResult:
     message: str
     timings: dict[str, float]
     map: Map
-    decomposition: _core.Decomposition
-    dfa: _core.Dfa
+    decomposition: _core.Decomposition | None
+    dfa: _core.Dfa | None
     core: _core.PlanResult = field(repr=False)
     formula: str | None = None
     tracking: TrackingReport | None = None
@@ -144,6 +147,8 @@ class PlanResult:
 
     def label_trace(self) -> list[frozenset[str]]:
         """Labels of the cells the planned path passes through, in order."""
+        if self.decomposition is None:
+            return []  # timed out in the decomposition: there is no path
         return label_trace(self.decomposition, self.path)
 
     def to_dict(self) -> dict[str, Any]:
@@ -240,6 +245,40 @@ def _formula_dfa(formula: str, letters: tuple[tuple[str, ...], ...]) -> _core.Df
     return _core.Dfa.from_json_text(dfa.to_json())
 
 
+def _timeout_result(
+    m: Map,
+    decomposition: _core.Decomposition | None,
+    dfa: _core.Dfa | None,
+    formula: str | None,
+    opts: dict[str, Any],
+    phase: str,
+    detail: str,
+    dec_s: float,
+    dfa_s: float,
+    t0: float,
+) -> PlanResult:
+    """The result of a call whose ``timeout_s`` ran out in ``phase``, before planning began."""
+    total = time.perf_counter() - t0
+    detail = detail.removeprefix("decomposition: ")
+    budget = opts.get("timeout_s", _default_timeout())
+    message = f"timeout_s={budget:g} ran out during the {phase} ({total:.2f} s)"
+    if detail:
+        message += f": {detail}"
+    core_result = _core.timeout_result(opts, message, dec_s, total)  # validates the options
+    timings = core_result.timings
+    timings["dfa_s"] = dfa_s
+    return PlanResult(
+        status=PlanStatus.TIMEOUT,
+        message=message,
+        timings=timings,
+        map=m,
+        decomposition=decomposition,
+        dfa=dfa,
+        core=core_result,
+        formula=formula,
+    )
+
+
 def plan(
     map: Map | dict[str, Any] | str | os.PathLike[str],
     task: Any,
@@ -297,14 +336,16 @@ def plan(
         Check ``result.status``; unsatisfiable tasks and planner failures are statuses, not
         exceptions.
 
+        A budget that runs out gives the status ``timeout`` in every phase; when it runs out
+        in the decomposition or the DFA construction, the message names the phase
+        (``"timeout_s=0.5 ran out during the decomposition (0.52 s)"``) and the result has no
+        route and no path (``decomposition`` and ``dfa`` are ``None`` where they were not built).
+
     Raises
     ------
     ValueError
         Invalid map, formula, options, or propositions that are not regions of the map; a
         decomposition larger than ``max_cells``.
-    TimeoutError
-        The decomposition alone took longer than ``timeout_s`` (``_core.DeadlineExceeded``; a
-        budget that runs out later gives the status ``timeout``).
     """
     t0 = time.perf_counter()
     m = Map.coerce(map)
@@ -316,19 +357,26 @@ def plan(
     t_dec = time.perf_counter()
     left = float(timeout_s) - (t_dec - t0)
     report = progress if progress is not None else (lambda phase, share: None)
-    decomposition = m.decompose(
-        merge=merge,
-        timeout_s=max(left, 1e-6),
-        max_cells=max_cells,
-        progress=None if progress is None else (lambda share: report("decomposition", share)),
-    )
+    opts = {"planner": planner, "high_level": high_level, "seed": seed, **options}
+    try:
+        decomposition = m.decompose(
+            merge=merge,
+            timeout_s=max(left, 1e-6),
+            max_cells=max_cells,
+            progress=None if progress is None else (lambda share: report("decomposition", share)),
+        )
+    except _core.DeadlineExceeded as e:
+        dec_s = time.perf_counter() - t_dec
+        return _timeout_result(m, None, None, None, opts, "decomposition", str(e), dec_s, 0.0, t0)
     dec_s = time.perf_counter() - t_dec
     t_dfa = time.perf_counter()
     report("dfa", 0.0)
     dfa, formula = resolve_task(task, m, decomposition)
     report("dfa", 1.0)
     dfa_s = time.perf_counter() - t_dfa
-    opts = {"planner": planner, "high_level": high_level, "seed": seed, **options}
+    if time.perf_counter() - t0 >= float(timeout_s):
+        # The DFA construction is not interruptible: its overrun is found when it ends.
+        return _timeout_result(m, decomposition, dfa, formula, opts, "DFA construction", "", dec_s, dfa_s, t0)
     in_main = threading.current_thread() is threading.main_thread()
     report("planning", 0.0)
     core_result = _core.plan(decomposition, dfa, opts, in_main, time.perf_counter() - t0)

@@ -855,7 +855,7 @@ def plot_plan(
     Axes
     """
     plot_map(ax, result.map)
-    if cells:
+    if cells and result.decomposition is not None:
         plot_decomposition(ax, result.decomposition, ids=False)
     if route and result.route_stages:
         plot_route(ax, result, legend=not stage_paths)

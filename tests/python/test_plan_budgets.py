@@ -3,7 +3,10 @@ decomposition that would not fit in memory, with the numbers."""
 
 from __future__ import annotations
 
+import importlib
+import json
 import random
+import re
 import time
 from pathlib import Path
 
@@ -11,6 +14,8 @@ import pytest
 
 import ltlplan
 from ltlplan import _core
+
+plan_module = importlib.import_module("ltlplan.plan")  # the module (ltlplan.plan is also the function)
 
 
 def _random_map(n: int, seed: int = 3) -> dict:
@@ -40,12 +45,44 @@ def test_size_guard_refuses_the_unmerged_grid_with_numbers():
 def test_timeout_covers_the_decomposition():
     m = ltlplan.Map.coerce(_random_map(1500))
     t0 = time.perf_counter()
-    with pytest.raises(TimeoutError, match="timeout_s"):
-        ltlplan.plan(m, "F goal", merge=False, max_cells=0, timeout_s=0.3)
+    res = ltlplan.plan(m, "F goal", merge=False, max_cells=0, timeout_s=0.3)
     # The unmerged grid of 1500 rectangles takes tens of seconds; the budget stops it early.
     assert time.perf_counter() - t0 < 5.0
+    assert res.status == "timeout" and not res.solved
+    assert re.match(r"timeout_s=0\.3 ran out during the decomposition \(\d+\.\d\d s\): .*slabs", res.message)
+    # A result with no route: every field holds, empty.
+    assert res.decomposition is None and res.dfa is None
+    assert res.path.shape == (0, 2) and res.path_length == 0.0
+    assert res.route == [] and res.route_stages == [] and res.stages == [] and res.label_trace() == []
+    assert res.counts["iterations"] == 0 and res.counts["product_expanded"] == 0
+    assert res.options["timeout_s"] == 0.3 and res.options["planner"] == "rrt"
+    assert 0.3 <= res.timings["decomposition_s"] <= res.timings["total_s"] and res.timings["dfa_s"] == 0.0
+    d = json.loads(res.to_json())
+    assert d["status"] == "timeout" and d["message"] == res.message and d["path"] == [] and d["route"] == []
+    # Invalid options are still errors, not a timeout.
+    with pytest.raises(ValueError, match="max_iterations"):
+        ltlplan.plan(m, "F goal", merge=False, max_cells=0, timeout_s=0.3, max_iterations=-1)
     with pytest.raises(_core.DeadlineExceeded):
         ltlplan.Map.coerce(_random_map(1500)).decompose(merge=False, timeout_s=0.1, max_cells=0)
+
+
+def test_timeout_in_the_dfa_construction_is_a_status(monkeypatch):
+    m = ltlplan.Map.from_json(Path(__file__).resolve().parents[2] / "examples" / "paper.json")
+    original = plan_module.resolve_task
+
+    def slow(*args, **kwargs):  # a DFA construction that overruns the budget
+        time.sleep(0.6)
+        return original(*args, **kwargs)
+
+    monkeypatch.setattr(plan_module, "resolve_task", slow)
+    res = ltlplan.plan(m, "F g1", timeout_s=0.5)
+    assert res.status == "timeout"
+    assert re.match(r"timeout_s=0\.5 ran out during the DFA construction \(\d+\.\d\d s\)$", res.message)
+    assert res.decomposition is not None and res.dfa is not None  # both were built, late
+    assert res.path.shape == (0, 2) and res.route == [] and res.stages == []
+    assert res.timings["dfa_s"] >= 0.6 and res.timings["total_s"] >= 0.6
+    monkeypatch.setattr(plan_module, "resolve_task", original)
+    assert ltlplan.plan(m, "F g1", timeout_s=0.5).solved
 
 
 def test_timeout_counts_what_was_spent_before_the_core():
@@ -77,3 +114,20 @@ def test_progress_reports_each_phase_in_order():
 
     with pytest.raises(KeyboardInterrupt):
         ltlplan.Map.coerce(_random_map(300)).decompose(merge=False, max_cells=0, progress=stop)
+
+
+def test_cli_plan_reports_a_decomposition_timeout(tmp_path, capsys):
+    from ltlplan.cli import EXIT_NOT_SOLVED, main
+
+    path = tmp_path / "big.json"
+    path.write_text(json.dumps(_random_map(900)))  # unmerged: about 3.2 million cells, seconds to build
+    out, fig = tmp_path / "res.json", tmp_path / "res.png"
+    argv = [str(path), "--ltl", "F goal", "--no-merge", "--timeout_s", "0.2", "--json", str(out)]
+    code = main(["plan", *argv, "--plot", str(fig)])
+    text = capsys.readouterr().out
+    assert code == EXIT_NOT_SOLVED
+    assert "status: timeout (timeout_s=0.2 ran out during the decomposition" in text
+    doc = json.loads(out.read_text())
+    assert doc["status"] == "timeout" and doc["path"] == [] and doc["route"] == [] and doc["dfa"] is None
+    assert doc["options"]["timeout_s"] == 0.2
+    assert fig.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
