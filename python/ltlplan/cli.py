@@ -144,6 +144,12 @@ def _add_planner_flags(p: argparse.ArgumentParser) -> None:
     )
     _flag(p, "seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument("--no-merge", dest="merge", action="store_false", help="use the paper's unmerged grid")
+    _flag(
+        p,
+        "max_cells",
+        type=int,
+        help="size guard of the decomposition: refuse a larger one, with its size (default 4000000; 0: none)",
+    )
     defaults = default_options()
     for key in _planner_keys():
         kind, text = _PLANNER_FLAGS.get(key, (type(defaults.get(key, "")), "planner option"))
@@ -350,6 +356,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
         high_level=args.high_level,
         seed=args.seed,
         merge=args.merge,
+        max_cells=args.max_cells,
         verify=args.verify,
         tracking=tracking or None,
         **_planner_options(args),

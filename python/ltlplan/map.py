@@ -184,6 +184,10 @@ class Map:
         share done (0 to 1) while building (not when the cached decomposition is returned).
         """
         merge = bool(merge)
+        if max_cells is not None and (
+            isinstance(max_cells, bool) or not isinstance(max_cells, int) or max_cells < 0
+        ):
+            raise ValueError(f"max_cells: must be an integer >= 0 (0 = no limit), got {max_cells!r}")
         if merge not in self._decompositions:
             self._decompositions[merge] = _core.decompose(
                 self._core,

@@ -110,3 +110,17 @@ def test_readme_gallery_images_exist() -> None:
         assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     total = sum(p.stat().st_size for p in (ROOT / "docs" / "gallery").glob("*.png"))
     assert total < 600_000  # commit-sized
+
+
+def test_cli_doc_lists_every_plan_option() -> None:
+    text = (ROOT / "docs" / "cli.md").read_text()
+    section = text[text.index("## plan") : text.index("## verify")]
+    table = "\n".join(line for line in section.splitlines() if line.startswith("|"))
+    from ltlplan.cli import build_parser
+
+    sub = next(a for a in build_parser()._actions if a.dest == "command")
+    plan_parser = sub.choices["plan"]
+    for action in plan_parser._actions:
+        flags = [o for o in action.option_strings if o.startswith("--") and o != "--help"]
+        if flags:
+            assert any(re.search(re.escape(f) + r"[` ]", table) for f in flags), flags

@@ -131,3 +131,27 @@ def test_cli_plan_reports_a_decomposition_timeout(tmp_path, capsys):
     assert doc["status"] == "timeout" and doc["path"] == [] and doc["route"] == [] and doc["dfa"] is None
     assert doc["options"]["timeout_s"] == 0.2
     assert fig.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_cli_plan_max_cells_flag(tmp_path, capsys):
+    from ltlplan.cli import EXIT_BAD_INPUT, EXIT_NOT_SOLVED, main
+
+    paper = str(Path(__file__).resolve().parents[2] / "examples" / "paper.json")
+    # The paper's unmerged grid has 19 x 14 cells: a guard of 10 refuses it, with the numbers.
+    assert main(["plan", paper, "--ltl", "F g1", "--no-merge", "--max_cells", "10"]) == EXIT_BAD_INPUT
+    err = capsys.readouterr().err
+    assert "19 x 14 = 266 cells" in err and "max_cells=10" in err and "Traceback" not in err
+    assert main(["plan", paper, "--ltl", "F g1", "--no-merge", "--max-cells", "266"]) == 0
+    assert main(["plan", paper, "--ltl", "F g1", "--max_cells", "-3"]) == EXIT_BAD_INPUT
+    assert "max_cells: must be an integer >= 0" in capsys.readouterr().err
+    # 1500 rectangles unmerged: about 9 million cells, over the default guard; 0 lifts it and
+    # the decomposition then runs until the budget stops it.
+    path = tmp_path / "big.json"
+    path.write_text(json.dumps(_random_map(1500)))
+    assert main(["plan", str(path), "--ltl", "F goal", "--no-merge"]) == EXIT_BAD_INPUT
+    assert "max_cells=4000000" in capsys.readouterr().err
+    code = main(
+        ["plan", str(path), "--ltl", "F goal", "--no-merge", "--max_cells", "0", "--timeout_s", "0.2"]
+    )
+    assert code == EXIT_NOT_SOLVED
+    assert "status: timeout (timeout_s=0.2 ran out during the decomposition" in capsys.readouterr().out
