@@ -71,6 +71,50 @@ def _progress(total: int, desc: str) -> Any:
 # plan
 
 
+class PlanProgress:
+    """The ``progress(phase, share)`` callback of :func:`ltlplan.plan` as a tqdm display: one
+    bar per phase (decomposition, dfa, planning, tracking), in percent, cleared when the next
+    phase begins. ``phases`` lists the phases seen, in order."""
+
+    def __init__(self, stream: Any) -> None:
+        from tqdm import tqdm  # imported here, not in the first phase's timing
+
+        self._tqdm = tqdm
+        self.stream = stream
+        self.phases: list[str] = []
+        self._bar: Any = None
+
+    def __call__(self, phase: str, share: float) -> None:
+        if not self.phases or self.phases[-1] != phase:
+            self.close()
+            self.phases.append(phase)
+            self._bar = self._tqdm(
+                total=100,
+                desc=phase,
+                file=self.stream,
+                leave=False,
+                bar_format="{desc}: {percentage:3.0f}%|{bar}| {elapsed}",
+            )
+        done = round(100 * min(max(float(share), 0.0), 1.0))
+        if done > self._bar.n:
+            self._bar.update(done - self._bar.n)
+
+    def close(self) -> None:
+        if self._bar is not None:
+            self._bar.close()
+            self._bar = None
+
+
+def plan_progress(stream: Any = None) -> PlanProgress | None:
+    """A :class:`PlanProgress` on ``stream`` (default ``sys.stderr``) when it is a terminal,
+    else ``None`` (no progress output in pipes, files and logs)."""
+    stream = sys.stderr if stream is None else stream
+    isatty = getattr(stream, "isatty", None)
+    if not callable(isatty) or not isatty():
+        return None
+    return PlanProgress(stream)
+
+
 # planner options: (type, help); any other key of default_options() is added generically
 _PLANNER_FLAGS: dict[str, tuple[Any, str]] = {
     "step_size": (float, "RRT step (m)"),
@@ -349,18 +393,24 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
         TrackingOptions.from_kwargs(tracking)  # invalid options fail before planning
     task, _ = _resolve_task(args, m)
-    res = plan(
-        m,
-        task,
-        planner=args.planner,
-        high_level=args.high_level,
-        seed=args.seed,
-        merge=args.merge,
-        max_cells=args.max_cells,
-        verify=args.verify,
-        tracking=tracking or None,
-        **_planner_options(args),
-    )
+    progress = plan_progress()
+    try:
+        res = plan(
+            m,
+            task,
+            planner=args.planner,
+            high_level=args.high_level,
+            seed=args.seed,
+            merge=args.merge,
+            max_cells=args.max_cells,
+            progress=progress,
+            verify=args.verify,
+            tracking=tracking or None,
+            **_planner_options(args),
+        )
+    finally:
+        if progress is not None:
+            progress.close()
     _print_result(res)
     if args.plot:
         from .plotting import plot_plan

@@ -4,9 +4,11 @@ decomposition that would not fit in memory, with the numbers."""
 from __future__ import annotations
 
 import importlib
+import io
 import json
 import random
 import re
+import sys
 import time
 from pathlib import Path
 
@@ -155,3 +157,58 @@ def test_cli_plan_max_cells_flag(tmp_path, capsys):
     )
     assert code == EXIT_NOT_SOLVED
     assert "status: timeout (timeout_s=0.2 ran out during the decomposition" in capsys.readouterr().out
+
+
+class _Terminal(io.StringIO):
+    """A stream that says it is a terminal."""
+
+    def isatty(self) -> bool:
+        return True
+
+
+def test_cli_progress_is_shown_on_a_terminal_only(monkeypatch):
+    from ltlplan import cli
+
+    assert cli.plan_progress(io.StringIO()) is None  # a pipe or a file: no progress output
+    assert isinstance(cli.plan_progress(_Terminal()), cli.PlanProgress)
+    monkeypatch.setattr(sys, "stderr", io.StringIO())
+    assert cli.plan_progress() is None
+    monkeypatch.setattr(sys, "stderr", _Terminal())
+    assert isinstance(cli.plan_progress(), cli.PlanProgress)
+
+
+@pytest.mark.parametrize("verify", [False, True])
+def test_cli_plan_reports_each_phase_on_a_terminal(monkeypatch, capsys, verify):
+    from ltlplan import cli
+
+    made: list[cli.PlanProgress] = []
+    build = cli.plan_progress
+
+    def spy(stream=None):
+        progress = build(stream)
+        made.append(progress)
+        return progress
+
+    terminal = _Terminal()
+    monkeypatch.setattr(cli, "plan_progress", spy)
+    monkeypatch.setattr(sys, "stderr", terminal)
+    paper = str(Path(__file__).resolve().parents[2] / "examples" / "paper.json")
+    assert cli.main(["plan", paper, "--ltl", "F(g1 & F g2)", *(["--verify"] if verify else [])]) == 0
+    phases = ["decomposition", "dfa", "planning"] + (["tracking"] if verify else [])
+    assert len(made) == 1 and made[0] is not None and made[0].phases == phases
+    shown = terminal.getvalue()
+    at = [shown.find(f"{p}: ") for p in phases]
+    assert -1 not in at and at == sorted(at), shown
+    assert made[0]._bar is None  # the last bar was closed before the result was printed
+    out = capsys.readouterr().out
+    assert "status: solved" in out and "decomposition: " not in out
+
+
+def test_cli_plan_shows_no_progress_in_a_pipe(capsys):
+    from ltlplan.cli import main
+
+    paper = str(Path(__file__).resolve().parents[2] / "examples" / "paper.json")
+    assert main(["plan", paper, "--ltl", "F g1", "--verify"]) == 0
+    captured = capsys.readouterr()
+    assert "status: solved" in captured.out
+    assert "decomposition" not in captured.err and "planning" not in captured.err
