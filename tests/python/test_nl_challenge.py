@@ -62,7 +62,14 @@ HELDOUT = [
 ]
 
 
-@pytest.mark.parametrize("row", ROWS + HELDOUT, ids=[r["id"] for r in ROWS + HELDOUT])
+HELDOUT2 = [
+    json.loads(line)
+    for line in (DIR.parent / "nl_heldout" / "heldout2.jsonl").read_text(encoding="utf-8").splitlines()
+    if line
+]
+
+
+@pytest.mark.parametrize("row", ROWS + HELDOUT + HELDOUT2, ids=[r["id"] for r in ROWS + HELDOUT + HELDOUT2])
 def test_line(row: dict) -> None:
     assert set(row) <= {"id", "construction", "text", "ltl", "regions", "map", "expect"}
     assert ("map" in row) != ("regions" in row)
@@ -83,6 +90,24 @@ def test_heldout_set_is_separate_from_the_challenge_set() -> None:
     assert {r["construction"] for r in HELDOUT} <= CONSTRUCTIONS
     assert not {r["text"] for r in HELDOUT} & {r["text"] for r in ROWS}
     assert len({r["id"] for r in HELDOUT}) == len(HELDOUT)
+
+
+def test_second_heldout_set_is_separate_and_is_what_its_generator_writes(tmp_path) -> None:
+    import importlib.util
+
+    assert len(HELDOUT2) >= 150
+    texts = {r["text"] for r in HELDOUT2}
+    assert len(texts) == len(HELDOUT2)
+    assert not texts & {r["text"] for r in ROWS + HELDOUT}
+    assert len({r["id"] for r in HELDOUT2}) == len(HELDOUT2)
+    path = DIR.parent / "nl_heldout" / "make_heldout2.py"
+    spec = importlib.util.spec_from_file_location("make_heldout2", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    rows = [json.loads(x) for x in (DIR.parent / "nl_heldout" / "heldout2.jsonl").read_text(encoding="utf-8").splitlines()]
+    assert len(rows) == len(mod.LINES)
+    for row, (construction, text, ltl, _regions) in zip(rows, mod.LINES):
+        assert (row["construction"], row["text"], row["ltl"]) == (construction, text, ltl)
 
 
 def test_maps_are_valid_ltlplan_maps() -> None:
