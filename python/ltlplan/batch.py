@@ -11,7 +11,14 @@ to one); every other key is a :func:`ltlplan.plan` keyword (``planner``, ``high_
 
 Results are appended to the output file, one JSON line per problem, as each finishes. A rerun
 skips the ids already there (a line cut short by a crash is dropped and redone), so an
-interrupted batch loses nothing and never duplicates a line.
+interrupted batch loses nothing and never duplicates a line. A problem whose result is
+``"status": "error"`` (a bad problem, a missing map) is not done: a rerun drops its line and
+solves it again, so a fixed problems file needs no hand editing of the results.
+
+With ``"verify": true`` a problem's solved path is driven by the PID tracker and verified; its
+line then has ``"verified": true | false`` and ``"verification"`` (``passed``, ``reason``, the
+failures, the cross-track errors and the minimum obstacle distance). Without it, ``"verified"``
+is ``null``.
 
 Executors: ``process`` (a local process pool), ``ray`` (``ray.init()``: a local Ray instance,
 or the cluster in ``RAY_ADDRESS``) and ``dask`` (a ``dask.distributed`` local cluster, or the
@@ -43,6 +50,9 @@ class BatchSummary:
     solved: int = 0
     failed: int = 0
     errors: int = 0
+    verified: int = 0
+    verification_failed: int = 0
+    retried: int = 0
     seconds: float = 0.0
     statuses: dict[str, int] = field(default_factory=dict)
 
@@ -52,9 +62,14 @@ class BatchSummary:
 
     def __str__(self) -> str:
         parts = ", ".join(f"{k} {v}" for k, v in sorted(self.statuses.items()))
+        checked = self.verified + self.verification_failed
+        verification = (
+            f"; verification passed {self.verified}, failed {self.verification_failed}" if checked else ""
+        )
+        retried = f", {self.retried} errored before and retried" if self.retried else ""
         return (
-            f"{self.done} problems in {self.seconds:.1f} s ({parts or 'none'}); "
-            f"{self.skipped} already done, {self.total} in the file"
+            f"{self.done} problems in {self.seconds:.1f} s ({parts or 'none'}){verification}; "
+            f"{self.skipped} already done{retried}, {self.total} in the file"
         )
 
 
@@ -92,23 +107,45 @@ def read_problems(path: str | os.PathLike[str]) -> list[dict[str, Any]]:
 
 
 def finished_ids(out: str | os.PathLike[str]) -> set[str]:
-    """Ids already in a results file. A trailing partial line (a crash mid-write) is cut off."""
+    """Ids already done in a results file: every id with a result other than ``"error"``. A
+    trailing partial line (a crash mid-write) is cut off."""
+    return _scan_results(out, drop_errors=False)[0]
+
+
+def _scan_results(out: str | os.PathLike[str], drop_errors: bool) -> tuple[set[str], set[str]]:
+    """(ids done, ids whose line said ``error``). Cuts a trailing partial line; with
+    ``drop_errors`` rewrites the file without the error lines (atomically), so a retried
+    problem ends with one line."""
+    from ._io import write_bytes_atomic
+
     p = Path(out)
     if not p.exists():
-        return set()
+        return set(), set()
     data = p.read_bytes()
     if data and not data.endswith(b"\n"):
         keep = data.rfind(b"\n") + 1
         with open(p, "r+b") as f:
             f.truncate(keep)
         data = data[:keep]
-    ids: set[str] = set()
-    for line in data.decode("utf-8").splitlines():
+    done: set[str] = set()
+    errored: set[str] = set()
+    kept: list[bytes] = []
+    for raw in data.splitlines(keepends=True):
         try:
-            ids.add(str(json.loads(line)["id"]))
-        except (json.JSONDecodeError, KeyError, TypeError):
+            rec = json.loads(raw)
+            pid = str(rec["id"])
+        except (json.JSONDecodeError, KeyError, TypeError, UnicodeDecodeError):
+            kept.append(raw)
             continue
-    return ids
+        if isinstance(rec, dict) and rec.get("status") == "error":
+            errored.add(pid)
+            continue
+        done.add(pid)
+        kept.append(raw)
+    errored -= done
+    if drop_errors and len(kept) != len(data.splitlines()):
+        write_bytes_atomic(p, b"".join(kept))
+    return done, errored
 
 
 @functools.lru_cache(maxsize=64)
@@ -153,7 +190,20 @@ def solve_problem(problem: dict[str, Any], base_dir: str = ".", include_path: bo
             timings=res.timings,
             counts=res.counts,
             options=res.options,
+            verified=None,
         )
+        if res.tracking is not None:
+            tr = res.tracking
+            out["verified"] = bool(tr.passed)
+            out["verification"] = {
+                "passed": bool(tr.passed),
+                "reason": tr.reason,
+                "failures": list(tr.failures),
+                "max_cross_track_error": tr.max_cross_track_error,
+                "rms_cross_track_error": tr.rms_cross_track_error,
+                "min_obstacle_distance": tr.min_obstacle_distance,
+                "duration_s": tr.duration_s,
+            }
         if include_path:
             out["path"] = res.path.tolist()
     except (ValueError, TypeError, KeyError, OSError) as e:
@@ -246,9 +296,13 @@ def run_batch(
     if workers < 1:
         raise ValueError("workers: must be >= 1")
     problems = read_problems(problems_path)
-    done = finished_ids(out_path)
+    done, errored = _scan_results(out_path, drop_errors=True)
     todo = [p for p in problems if p["id"] not in done]
-    summary = BatchSummary(total=len(problems), skipped=len(problems) - len(todo))
+    summary = BatchSummary(
+        total=len(problems),
+        skipped=len(problems) - len(todo),
+        retried=sum(1 for p in todo if p["id"] in errored),
+    )
     base_dir = str(Path(problems_path).resolve().parent)
     it = {"process": _iter_process, "ray": _iter_ray, "dask": _iter_dask}[executor]
     t0 = time.perf_counter()
@@ -266,6 +320,10 @@ def run_batch(
                 summary.errors += 1
             else:
                 summary.failed += 1
+            if result.get("verified") is True:
+                summary.verified += 1
+            elif result.get("verified") is False:
+                summary.verification_failed += 1
             if progress is not None:
                 progress(k, len(todo))
     summary.seconds = time.perf_counter() - t0

@@ -61,10 +61,73 @@ def _new_figure(ncols: int = 1, size: float = 6.0) -> tuple[Any, Any]:
     return fig, axes
 
 
-def _progress(total: int, desc: str) -> Any:
+class _Messages:
+    """Where the command line's messages go: stdout, or stderr when an output is ``-`` (stdout
+    then carries the data alone); nowhere with ``--quiet``."""
+
+    to_stderr = False
+    quiet = False
+
+
+def say(*parts: Any) -> None:
+    """Print a message (not data): to stdout, to stderr when stdout carries an output written
+    to ``-``, nowhere with ``--quiet``."""
+    if _Messages.quiet:
+        return
+    print(*parts, file=sys.stderr if _Messages.to_stderr else sys.stdout)
+
+
+def _write_output(target: str, text: str, what: str = "") -> None:
+    """Write ``text`` to the file ``target``, or to stdout (nothing else on it) for ``-``."""
+    if not text.endswith("\n"):
+        text += "\n"
+    if target == "-":
+        sys.stdout.write(text)
+        sys.stdout.flush()
+        return
+    write_text_atomic(target, text)
+    say(f"wrote {target}" + (f" ({what})" if what else ""))
+
+
+def _is_terminal(stream: Any) -> bool:
+    isatty = getattr(stream, "isatty", None)
+    try:
+        return bool(callable(isatty) and isatty())
+    except ValueError:  # a closed stream
+        return False
+
+
+def _progress(total: int, desc: str, stream: Any = None) -> Any:
+    """A tqdm bar on ``stream`` (default stderr) when it is a terminal and ``--quiet`` is off;
+    else ``None``."""
+    stream = sys.stderr if stream is None else stream
+    if _Messages.quiet or not _is_terminal(stream):
+        return None
     from tqdm import tqdm
 
-    return tqdm(total=total, desc=desc, unit="it", file=sys.stderr, disable=None)
+    return tqdm(total=total, desc=desc, unit="it", file=stream, leave=False)
+
+
+class _CountBar:
+    """``progress(done, total)`` callbacks drawn as one :func:`_progress` bar (created on the
+    first call, if stderr is a terminal)."""
+
+    def __init__(self, desc: str, stream: Any = None) -> None:
+        self.desc, self.stream = desc, stream
+        self.bar: Any = None
+        self._started = False
+
+    def __call__(self, done: int, total: int) -> None:
+        if not self._started:
+            self._started = True
+            self.bar = _progress(total, self.desc, self.stream)
+        if self.bar is not None:
+            self.bar.update(done - self.bar.n)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+            self.bar = None
 
 
 # ---------------------------------------------------------------------------------------------
@@ -109,8 +172,7 @@ def plan_progress(stream: Any = None) -> PlanProgress | None:
     """A :class:`PlanProgress` on ``stream`` (default ``sys.stderr``) when it is a terminal,
     else ``None`` (no progress output in pipes, files and logs)."""
     stream = sys.stderr if stream is None else stream
-    isatty = getattr(stream, "isatty", None)
-    if not callable(isatty) or not isatty():
+    if _Messages.quiet or not _is_terminal(stream):
         return None
     return PlanProgress(stream)
 
@@ -269,10 +331,10 @@ def _translate(
 
 
 def _print_translation(formula: str, reading: str, notes: list[str]) -> None:
-    print(f"formula: {formula}")
-    print(f"reading: {reading}")
+    say(f"formula: {formula}")
+    say(f"reading: {reading}")
     for note in notes:
-        print(f"note: {note}")
+        say(f"note: {note}")
 
 
 def _nl_kwargs(args: argparse.Namespace) -> dict[str, Any]:
@@ -299,6 +361,30 @@ def _nl_kwargs(args: argparse.Namespace) -> dict[str, Any]:
 
 def _resolve_task(args: argparse.Namespace, m: Any) -> tuple[Any, str | None]:
     """The task and, for English input, the translation (printed before planning)."""
+    task_name = getattr(args, "task_name", None)
+    if task_name is not None:
+        stored = m.tasks or {}
+        if task_name not in stored:
+            names = ", ".join(sorted(stored)) or "none"
+            raise CliError(f"--task_name: the map has no task '{task_name}' (its tasks: {names})")
+        entry = stored[task_name]
+        text = entry.get("ltl") if isinstance(entry, dict) else entry
+        if isinstance(entry, dict) and not text:
+            if not entry.get("text"):
+                raise CliError(f"--task_name: task '{task_name}' has neither 'ltl' nor 'text'")
+            say(f"task {task_name}: {entry['text']}")
+            formula, reading, notes, _ = _translate(args, entry["text"], m)
+            _print_translation(formula, reading, notes)
+            return formula, formula
+        from . import ltl
+
+        formula = ltl.parse(str(text))
+        ltl.check_propositions(formula, m.region_names)
+        if isinstance(entry, dict) and entry.get("text"):
+            say(f"task {task_name}: {entry['text']}")
+        say(f"formula: {formula}")
+        say(f"reading: {ltl.to_english(formula)}")
+        return formula, str(formula)
     if args.task is not None:
         formula, reading, notes, _ = _translate(args, args.task, m)
         _print_translation(formula, reading, notes)
@@ -308,8 +394,8 @@ def _resolve_task(args: argparse.Namespace, m: Any) -> tuple[Any, str | None]:
 
         formula = ltl.parse(args.ltl)
         ltl.check_propositions(formula, m.region_names)
-        print(f"formula: {formula}")
-        print(f"reading: {ltl.to_english(formula)}")
+        say(f"formula: {formula}")
+        say(f"reading: {ltl.to_english(formula)}")
         return formula, str(formula)
     try:
         data = json.loads(Path(args.dfa).read_text())
@@ -321,18 +407,18 @@ def _resolve_task(args: argparse.Namespace, m: Any) -> tuple[Any, str | None]:
 
 
 def _print_result(res: Any) -> None:
-    print(f"status: {res.status.value}" + (f" ({res.message})" if res.message else ""))
+    say(f"status: {res.status.value}" + (f" ({res.message})" if res.message else ""))
     d = res.decomposition
     if res.route_stages:
-        print(f"route: {len(res.route)} cells in {len(res.route_stages)} stages (cost {res.route_cost:.2f})")
+        say(f"route: {len(res.route)} cells in {len(res.route_stages)} stages (cost {res.route_cost:.2f})")
         for k, st in enumerate(res.route_stages):
             cells = ", ".join(
                 f"{c}{{{','.join(d.label_names(c))}}}" if d.label_names(c) else str(c) for c in st.cells
             )
             tail = f" -> cell {st.target_cell}" if st.target_cell >= 0 else " (accepting)"
-            print(f"  stage {k} (DFA state {st.dfa_state}): {cells}{tail}")
+            say(f"  stage {k} (DFA state {st.dfa_state}): {cells}{tail}")
     elif res.stages:
-        print(
+        say(
             "goal schedule: "
             + "; ".join(
                 f"{s.goal_region}"
@@ -341,12 +427,12 @@ def _print_result(res: Any) -> None:
             )
         )
     if res.solved:
-        print(f"path: {len(res.path)} points, {res.path_length:.2f} m")
+        say(f"path: {len(res.path)} points, {res.path_length:.2f} m")
     t = res.timings
-    print("timings: " + ", ".join(f"{k} {v * 1e3:.2f} ms" for k, v in t.items()))
+    say("timings: " + ", ".join(f"{k} {v * 1e3:.2f} ms" for k, v in t.items()))
     if res.tracking is not None:
         tr = res.tracking
-        print(
+        say(
             f"tracking: {'passed' if tr.passed else 'FAILED'} ({tr.reason}); "
             f"max cross-track {tr.max_cross_track_error:.3f} m, rms {tr.rms_cross_track_error:.3f} m, "
             f"{tr.duration_s:.1f} s"
@@ -371,12 +457,11 @@ def map_fingerprint(m: Any) -> str:
 
 def _plan_document(res: Any, m: Any, merge: bool) -> dict[str, Any]:
     """The result JSON of ``plan --json``: :meth:`PlanResult.to_dict` plus what ``verify``
-    needs to check the plan again (the map's identity, the decomposition, the DFA table)."""
-    doc = res.to_dict()
-    doc["merge"] = bool(merge)
-    doc["map"] = {"name": m.name, "source": m.source, "fingerprint": map_fingerprint(m)}
-    doc["dfa"] = None if res.dfa is None else json.loads(res.dfa.to_json_text())
-    return doc
+    needs to check the plan again (the map's identity, the decomposition, the DFA table) and, with
+    ``record_graph``, the trees/roadmaps the viewer draws."""
+    from .viewer import plan_document
+
+    return plan_document(res, m, merge)
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
@@ -418,10 +503,15 @@ def cmd_plan(args: argparse.Namespace) -> int:
         fig, ax = _new_figure(size=7.0)
         plot_plan(ax, res, trees=bool(args.record_graph))
         _save_figure(fig, args.plot)
-        print(f"wrote {args.plot}")
+        say(f"wrote {args.plot}")
+    doc = _plan_document(res, m, args.merge) if (args.json or args.html) else None
     if args.json:
-        write_text_atomic(args.json, json.dumps(_plan_document(res, m, args.merge), indent=1) + "\n")
-        print(f"wrote {args.json}")
+        _write_output(args.json, json.dumps(doc, indent=1))
+    if args.html:
+        from .viewer import render_html, view_data
+
+        data = view_data(doc, m)
+        _write_output(args.html, render_html(data), "viewer")
     if not res.solved:
         return EXIT_NOT_SOLVED
     if res.tracking is not None and not res.tracking.passed:
@@ -437,11 +527,29 @@ def cmd_decompose(args: argparse.Namespace) -> int:
     from .map import Map
 
     m = Map.from_json(args.map)
-    d = m.decompose(merge=args.merge)
-    print(f"{d.num_cells} cells, {len(d.edges)} directed edges, free area {d.free_area:.3f} m^2")
-    for c in d.cells:
-        labels = ",".join(d.label_names(c.id))
-        print(f"  cell {c.id}: [{', '.join(f'{v:g}' for v in c.rect)}] {{{labels}}} -> {d.neighbors(c.id)}")
+    progress = plan_progress()
+    try:
+        d = m.decompose(
+            merge=args.merge,
+            max_cells=args.max_cells,
+            progress=None if progress is None else (lambda share: progress("decomposition", share)),
+        )
+    finally:
+        if progress is not None:
+            progress.close()
+    say(f"{d.num_cells} cells, {len(d.edges)} directed edges, free area {d.free_area:.3f} m^2")
+    say(f"start cell {d.start_cell}")
+    counts: dict[str, int] = {}
+    for c in range(d.num_cells):
+        for name in d.label_names(c):
+            counts[name] = counts.get(name, 0) + 1
+    if counts:
+        say("labelled cells: " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())))
+    missing = list(d.regions_without_cells()) if hasattr(d, "regions_without_cells") else []
+    if missing:
+        say("regions without a free cell: " + ", ".join(str(r) for r in missing))
+    if not args.json:
+        say("(--json FILE writes every cell and edge; '-' for stdout)")
     if args.plot:
         from .plotting import plot_decomposition, plot_graph, plot_map
 
@@ -453,15 +561,19 @@ def cmd_decompose(args: argparse.Namespace) -> int:
         plot_graph(axes[1], d, ids=d.num_cells <= 60)
         axes[1].set_title(f"directed graph: {d.num_cells} nodes, {len(d.edges)} edges")
         _save_figure(fig, args.plot)
-        print(f"wrote {args.plot}")
+        say(f"wrote {args.plot}")
     if args.json:
-        out = {
-            "cells": [{"id": c.id, "rect": list(c.rect), "labels": d.label_names(c.id)} for c in d.cells],
-            "edges": [{"source": e.source, "target": e.target, "portal": e.portal.tolist()} for e in d.edges],
-            "start_cell": d.start_cell,
-        }
-        write_text_atomic(args.json, json.dumps(out, indent=1) + "\n")
-        print(f"wrote {args.json}")
+        bar = _progress(d.num_cells + len(d.edges), "listing")
+        cells = []
+        for c in d.cells:
+            cells.append({"id": c.id, "rect": list(c.rect), "labels": d.label_names(c.id)})
+            if bar is not None and len(cells) % 4096 == 0:
+                bar.update(4096)
+        edges = [{"source": e.source, "target": e.target, "portal": e.portal.tolist()} for e in d.edges]
+        if bar is not None:
+            bar.close()
+        out = {"cells": cells, "edges": edges, "start_cell": d.start_cell, "merged": bool(args.merge)}
+        _write_output(args.json, json.dumps(out, indent=1))
     return EXIT_OK
 
 
@@ -477,9 +589,9 @@ def cmd_ltl2dfa(args: argparse.Namespace) -> int:
         ltl.check_propositions(formula, m.region_names)
         letters = [set(x) for x in m.decompose().letters()]
     dfa = ltl.to_dfa(formula, letters=letters)
-    print(f"formula: {formula}")
-    print(f"reading: {ltl.to_english(formula)}")
-    print(
+    say(f"formula: {formula}")
+    say(f"reading: {ltl.to_english(formula)}")
+    say(
         f"DFA: {dfa.num_states} states, initial {dfa.initial}, accepting {sorted(dfa.accepting)}, "
         f"trap {dfa.trap}, {len(dfa.letters)} letters"
     )
@@ -487,12 +599,7 @@ def cmd_ltl2dfa(args: argparse.Namespace) -> int:
     for flag, text in (("json", dfa.to_json), ("hoa", dfa.to_hoa), ("dot", dfa.to_dot)):
         target = getattr(args, flag)
         if target:
-            content = text()
-            if target == "-":
-                print(content)
-            else:
-                write_text_atomic(target, content if content.endswith("\n") else content + "\n")
-                print(f"wrote {target}")
+            _write_output(target, text())
             wrote = True
     if args.plot:
         from .plotting import plot_dfa
@@ -500,10 +607,10 @@ def cmd_ltl2dfa(args: argparse.Namespace) -> int:
         fig, ax = _new_figure()
         plot_dfa(ax, dfa)
         _save_figure(fig, args.plot)
-        print(f"wrote {args.plot}")
+        say(f"wrote {args.plot}")
         wrote = True
     if not wrote:
-        print(dfa.to_json())
+        say(dfa.to_json())
     return EXIT_OK
 
 
@@ -514,7 +621,7 @@ def cmd_translate(args: argparse.Namespace) -> int:
     formula, reading, notes, groundings = _translate(args, args.text, regions)
     _print_translation(formula, reading, notes)
     if groundings:
-        print(
+        say(
             "groundings: "
             + ", ".join(f"'{k}' -> {g.region} ({g.method}, {g.score:.2f})" for k, g in groundings.items())
         )
@@ -528,37 +635,24 @@ def cmd_translate(args: argparse.Namespace) -> int:
 def cmd_nl_eval(args: argparse.Namespace) -> int:
     from .nl import evaluate
 
-    bar = None
-
-    def progress(done: int, total: int) -> None:
-        nonlocal bar
-        if bar is None:
-            bar = _progress(total, "nl-eval")
-        bar.update(done - bar.n)
-
-    report = evaluate.evaluate_file(
-        args.file, method=args.method, limit=args.limit, progress=progress, **_nl_kwargs(args)
-    )
-    if bar is not None:
+    bar = _CountBar("nl-eval")
+    try:
+        report = evaluate.evaluate_file(
+            args.file, method=args.method, limit=args.limit, progress=bar, **_nl_kwargs(args)
+        )
+    finally:
         bar.close()
-    print(report.summary(max_failures=args.failures))
+    say(report.summary(max_failures=args.failures))
     if args.json:
-        write_text_atomic(args.json, json.dumps(report.to_dict(), indent=1) + "\n")
-        print(f"wrote {args.json}")
+        _write_output(args.json, json.dumps(report.to_dict(), indent=1))
     return EXIT_OK
 
 
 def cmd_finetune(args: argparse.Namespace) -> int:
     from .nl import finetune
 
-    bar = None
-
-    def progress(done: int, total: int) -> None:
-        nonlocal bar
-        if bar is None:
-            bar = _progress(total, "finetune")
-        bar.update(done - bar.n)
-
+    bar = _CountBar("finetune")
+    progress = bar
     result = finetune.finetune(
         args.data,
         args.model,
@@ -570,15 +664,14 @@ def cmd_finetune(args: argparse.Namespace) -> int:
         seed=args.seed,
         progress=progress,
     )
-    if bar is not None:
-        bar.close()
+    bar.close()
     eval_loss = f", eval loss {result.eval_loss:.4f}" if result.eval_loss is not None else ""
-    print(
+    say(
         f"fine-tuned on {result.num_examples} examples for {result.steps} steps "
         f"in {result.train_runtime_s:.1f} s; "
         f"loss {result.first_loss:.4f} -> {result.final_loss:.4f}{eval_loss}"
     )
-    print(f"model saved to {result.out_dir}")
+    say(f"model saved to {result.out_dir}")
     return EXIT_OK
 
 
@@ -733,18 +826,18 @@ def cmd_verify(args: argparse.Namespace) -> int:
         options.update(recorded["options"])  # verify as the plan was verified
     options.update(_parse_assignments(args.tracking, "--tracking"))
     length = float(np.sum(np.linalg.norm(np.diff(stored.path, axis=0), axis=1)))
-    print(f"plan: {len(stored.path)} points, {length:.2f} m" + (f"; task {formula}" if formula else ""))
+    say(f"plan: {len(stored.path)} points, {length:.2f} m" + (f"; task {formula}" if formula else ""))
     path_failures, trace = check_planned_path(stored)
     if path_failures:
         for f in path_failures:
-            print(f)
+            say(f)
     else:
-        print(f"planned path: collision-free, label trace {_compress_trace(trace)} accepted")
+        say(f"planned path: collision-free, label trace {_compress_trace(trace)} accepted")
     report = track_and_verify(stored, **options)
-    print(report.summary())
+    say(report.summary())
     for f in report.failures:
-        print(f"  - {f}")
-    print(f"driven trajectory: label trace {_compress_trace(report.label_trace)}")
+        say(f"  - {f}")
+    say(f"driven trajectory: label trace {_compress_trace(report.label_trace)}")
     passed = report.passed and not path_failures
     if args.json:
         out = {
@@ -753,8 +846,7 @@ def cmd_verify(args: argparse.Namespace) -> int:
             "planned_path": {"passed": not path_failures, "failures": path_failures, "label_trace": trace},
             "tracking": report.to_dict(arrays=args.arrays),
         }
-        write_text_atomic(args.json, json.dumps(out, indent=1) + "\n")
-        print(f"wrote {args.json}")
+        _write_output(args.json, json.dumps(out, indent=1))
     if args.plot:
         from matplotlib.figure import Figure
 
@@ -766,8 +858,8 @@ def cmd_verify(args: argparse.Namespace) -> int:
         plot_cross_track_error(axes[1], report)
         axes[1].set_title("cross-track error", fontsize=9)
         _save_figure(fig, args.plot)
-        print(f"wrote {args.plot}")
-    print("verification " + ("PASSED" if passed else "FAILED"))
+        say(f"wrote {args.plot}")
+    say("verification " + ("PASSED" if passed else "FAILED"))
     return EXIT_OK if passed else EXIT_NOT_SOLVED
 
 
@@ -778,14 +870,7 @@ def cmd_verify(args: argparse.Namespace) -> int:
 def cmd_batch(args: argparse.Namespace) -> int:
     from .batch import run_batch
 
-    bar = None
-
-    def progress(done: int, total: int) -> None:
-        nonlocal bar
-        if bar is None:
-            bar = _progress(total, "batch")
-        bar.update(done - bar.n)
-
+    bar = _CountBar("batch")
     try:
         summary = run_batch(
             args.problems,
@@ -793,14 +878,49 @@ def cmd_batch(args: argparse.Namespace) -> int:
             workers=args.workers,
             executor=args.executor,
             include_path=args.path,
-            progress=progress,
+            progress=bar,
         )
     finally:
-        if bar is not None:
-            bar.close()
-    print(summary)
-    print(f"results in {args.out}")
-    return EXIT_OK if summary.errors == 0 else EXIT_NOT_SOLVED
+        bar.close()
+    say(summary)
+    say(f"results in {args.out}")
+    return EXIT_OK if summary.errors == 0 and summary.verification_failed == 0 else EXIT_NOT_SOLVED
+
+
+# ---------------------------------------------------------------------------------------------
+# view
+
+
+def cmd_view(args: argparse.Namespace) -> int:
+    from .map import Map
+    from .viewer import render_html, view_data
+
+    doc = _read_json(args.result, "result file")
+    if not isinstance(doc, dict) or "status" not in doc:
+        raise CliError(f"{args.result}: not a result written by 'ltlplan plan --json' (no 'status')")
+    info = doc.get("map") if isinstance(doc.get("map"), dict) else {}
+    map_path = args.map
+    if map_path is None:
+        source = info.get("source")
+        if not source:
+            raise CliError(f"{args.result}: the result does not name its map; pass --map MAP")
+        candidates = [Path(source), Path(args.result).resolve().parent / source]
+        found = next((c for c in candidates if c.is_file()), None)
+        if found is None:
+            raise CliError(f"the result's map '{source}' was not found; pass --map MAP")
+        map_path = str(found)
+    m = Map.from_json(map_path)
+    recorded = info.get("fingerprint")
+    if recorded and recorded != map_fingerprint(m) and not args.any_map:
+        raise CliError(
+            f"map mismatch: the result was made on map '{info.get('name')}' ({info.get('source')}), whose "
+            f"geometry differs from '{m.name}' ({map_path}); pass --any-map to draw it on this map anyway"
+        )
+    data = view_data(doc, m, max_tree_edges=args.max_tree_edges, max_frames=args.max_frames, title=args.title)
+    _write_output(args.out, render_html(data), "viewer")
+    for note in data["notes"]:
+        say(f"note: {note}")
+    return EXIT_OK
 
 
 # ---------------------------------------------------------------------------------------------
@@ -810,14 +930,8 @@ def cmd_batch(args: argparse.Namespace) -> int:
 def cmd_demo(args: argparse.Namespace) -> int:
     from .demo import DEFAULT_MAP, run_demo
 
-    bar = None
-
-    def progress(done: int, total: int) -> None:
-        nonlocal bar
-        if bar is None:
-            bar = _progress(total, "demo")
-        bar.update(done - bar.n)
-
+    bar = _CountBar("demo")
+    progress = bar
     try:
         report = run_demo(
             args.map or DEFAULT_MAP,
@@ -832,11 +946,10 @@ def cmd_demo(args: argparse.Namespace) -> int:
             progress=progress,
         )
     finally:
-        if bar is not None:
-            bar.close()
-    print(report.summary())
+        bar.close()
+    say(report.summary())
     for p in report.files:
-        print(f"wrote {p}")
+        say(f"wrote {p}")
     return EXIT_OK if report.reproduced else EXIT_NOT_SOLVED
 
 
@@ -851,7 +964,13 @@ def build_parser() -> argparse.ArgumentParser:
         epilog="Exit status: 0 success, 1 not solved / verification failed, 2 invalid input. "
         "See docs/cli.md.",
     )
+    from . import __version__
+
     ap.add_argument("--debug", action="store_true", help="show tracebacks")
+    ap.add_argument("--version", action="version", version=f"ltlplan {__version__}")
+    ap.add_argument(
+        "-q", "--quiet", action="store_true", help="no messages and no progress bars (errors and data only)"
+    )
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=_Parser)
 
     p = sub.add_parser(
@@ -867,19 +986,51 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--task", help="the task in English (translated first; the formula is printed)")
     g.add_argument("--ltl", help="the task as an LTLf formula")
     g.add_argument("--dfa", help="the task as a DFA table file (ltlplan.dfa JSON)")
+    _flag(
+        g, "task_name", metavar="NAME", help='a task stored in the map\'s "tasks" (its LTL, else its English)'
+    )
     _add_planner_flags(p)
     _add_nl_flags(p, pick=True)
     p.add_argument("--verify", action="store_true", help="drive the path with the PID tracker and verify it")
     p.add_argument("--plot", metavar="FILE", help="write a figure (PNG/SVG/PDF)")
-    p.add_argument("--json", metavar="FILE", help="write the result JSON (read by 'ltlplan verify')")
+    p.add_argument(
+        "--json",
+        metavar="FILE",
+        help="write the result JSON (read by 'ltlplan verify' and 'ltlplan view'; '-' for stdout)",
+    )
+    p.add_argument("--html", metavar="FILE", help="write the interactive viewer page ('-' for stdout)")
     p.set_defaults(func=cmd_plan)
 
-    p = sub.add_parser("decompose", help="decompose a map into labelled cells")
+    p = sub.add_parser(
+        "decompose",
+        help="decompose a map into labelled cells",
+        description="Print a summary of the cell decomposition; --json writes every cell and edge.",
+    )
     p.add_argument("map")
     p.add_argument("--no-merge", dest="merge", action="store_false", help="the paper's unmerged grid")
+    _flag(p, "max_cells", type=int, help="refuse a decomposition with more cells (default 4000000; 0: none)")
     p.add_argument("--plot", metavar="FILE", help="write a figure of the cells and the directed graph")
-    p.add_argument("--json", metavar="FILE", help="write cells and edges as JSON")
+    p.add_argument("--json", metavar="FILE", help="write every cell and edge as JSON ('-' for stdout)")
     p.set_defaults(func=cmd_decompose)
+
+    p = sub.add_parser(
+        "view",
+        help="write an interactive HTML viewer of a plan",
+        description="Write one self-contained HTML page (inline SVG and script, nothing from the network) "
+        "showing a result written by 'ltlplan plan --json': map, cells, route by stage, trees, paths, the "
+        "driven trajectory with a time slider, and the DFA.",
+        epilog="example: ltlplan view result.json -o plan.html",
+    )
+    p.add_argument("result", help="result JSON written by 'ltlplan plan --json'")
+    p.add_argument("--map", help="map JSON file (default: the map the result names)")
+    p.add_argument("-o", "--out", required=True, metavar="FILE", help="HTML file to write ('-' for stdout)")
+    p.add_argument("--title", help="page title (default: map name and formula)")
+    _flag(
+        p, "max_tree_edges", type=int, default=20000, help="tree/roadmap edges drawn at most (default 20000)"
+    )
+    _flag(p, "max_frames", type=int, default=1500, help="animation frames at most (default 1500)")
+    _flag(p, "any_map", action="store_true", help="draw the result even if the map's geometry changed")
+    p.set_defaults(func=cmd_view)
 
     p = sub.add_parser("ltl2dfa", help="translate an LTLf formula to a DFA")
     p.add_argument("formula")
@@ -913,7 +1064,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--tracking", action="append", metavar="KEY=VALUE", help="tracker option (repeatable), e.g. kp=4"
     )
     _flag(p, "any_map", action="store_true", help="verify even if the map's geometry changed since planning")
-    p.add_argument("--json", metavar="FILE", help="write the verification report")
+    p.add_argument("--json", metavar="FILE", help="write the verification report ('-' for stdout)")
     p.add_argument("--arrays", action="store_true", help="include the per-pose arrays in --json")
     p.add_argument("--plot", metavar="FILE", help="draw the driven trajectory and the cross-track error")
     p.set_defaults(func=cmd_verify)
@@ -980,7 +1131,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--failures", type=int, default=15, metavar="N", help="failures of each kind to print (default 15)"
     )
-    p.add_argument("--json", metavar="FILE", help="write the full report")
+    p.add_argument("--json", metavar="FILE", help="write the full report ('-' for stdout)")
     p.set_defaults(func=cmd_nl_eval)
 
     p = sub.add_parser("finetune", help="fine-tune a causal LM on English->LTL pairs")
@@ -993,6 +1144,10 @@ def build_parser() -> argparse.ArgumentParser:
     _flag(p, "max_steps", type=int, default=-1)
     p.add_argument("--seed", type=int, default=0)
     p.set_defaults(func=cmd_finetune)
+    for sp in sub.choices.values():  # --quiet after the command name too
+        sp.add_argument(
+            "-q", "--quiet", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS
+        )
     return ap
 
 
@@ -1002,13 +1157,25 @@ _FIGURE_FORMATS = ("png", "pdf", "svg", "svgz", "eps", "ps", "jpg", "jpeg", "tif
 def _check_outputs(args: argparse.Namespace) -> None:
     """Output files must go to existing folders, figures to a format matplotlib writes;
     checked before any work is done."""
-    for flag in ("plot", "json", "hoa", "dot"):
+    flags = (
+        ("plot", "json", "hoa", "dot", "html", "out")
+        if args.command == "view"
+        else ("plot", "json", "hoa", "dot", "html")
+    )
+    to_stdout = [f for f in flags if getattr(args, f, None) == "-"]
+    if "plot" in to_stdout:
+        raise CliError("--plot -: a figure cannot go to stdout; give a file name (.png, .svg, .pdf)")
+    if len(to_stdout) > 1:
+        raise CliError("only one output can be '-' (stdout): " + ", ".join(f"--{f} -" for f in to_stdout))
+    for flag in flags:
         target = getattr(args, flag, None)
         if not target or target == "-" or not isinstance(target, str):
             continue
         folder = Path(target).parent
         if str(folder) and not folder.is_dir():
             raise CliError(f"--{flag} {target}: the folder '{folder}' does not exist")
+        if Path(target).is_dir():
+            raise CliError(f"--{flag} {target}: is a folder; give a file name")
         if flag == "plot":
             fmt = Path(target).suffix.lstrip(".").lower()
             if fmt and fmt not in _FIGURE_FORMATS:
@@ -1029,8 +1196,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SystemExit as e:  # --help, or a usage error (already printed in one line)
         return int(e.code) if isinstance(e.code, int) else EXIT_BAD_INPUT
     func: Callable[[argparse.Namespace], int] = args.func
+    _Messages.quiet = bool(getattr(args, "quiet", False))
+    _Messages.to_stderr = False
     try:
         _check_outputs(args)
+        _Messages.to_stderr = any(getattr(args, f, None) == "-" for f in ("json", "hoa", "dot", "html")) or (
+            args.command == "view" and args.out == "-"
+        )
         with warnings.catch_warnings():
             warnings.showwarning = _show_warning
             return func(args)

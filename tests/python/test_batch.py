@@ -91,6 +91,56 @@ def test_problem_errors_are_results_not_crashes(tmp_path):
     assert rs["english"]["status"] == "solved" and rs["english"]["ltl"] == "F g2 & G !us"
 
 
+def test_resume_retries_an_errored_problem(tmp_path):
+    p, out = tmp_path / "p.jsonl", tmp_path / "r.jsonl"
+    good = {"id": "ok", "map": str(EXAMPLES / "paper.json"), "ltl": "F g2"}
+    broken = {"id": "fixme", "map": str(EXAMPLES / "paper.json"), "ltl": "F g9"}
+    p.write_text(json.dumps(good) + "\n" + json.dumps(broken) + "\n")
+    first = run_batch(p, out)
+    assert first.errors == 1 and first.solved == 1
+    assert finished_ids(out) == {"ok"}  # an error is not done
+    # the problems file is fixed; the rerun solves the errored problem and keeps one line per id
+    broken["ltl"] = "F g3"
+    p.write_text(json.dumps(good) + "\n" + json.dumps(broken) + "\n")
+    second = run_batch(p, out)
+    assert second.skipped == 1 and second.retried == 1 and second.solved == 1 and second.errors == 0
+    assert "1 errored before and retried" in str(second)
+    rs = results(out)
+    assert sorted(r["id"] for r in rs) == ["fixme", "ok"]
+    assert {r["id"]: r["status"] for r in rs} == {"ok": "solved", "fixme": "solved"}
+    # a third run has nothing left to do
+    third = run_batch(p, out)
+    assert third.done == 0 and third.skipped == 2
+
+
+def test_verify_writes_the_outcome_per_line(tmp_path):
+    p, out = tmp_path / "p.jsonl", tmp_path / "r.jsonl"
+    paper = str(EXAMPLES / "paper.json")
+    probs = [
+        {"id": "verified", "map": paper, "ltl": "F(g1 & F g2) & G(g1 -> G !us)", "verify": True},
+        # a cross-track limit no tracker meets: verification fails, the plan is still solved
+        {
+            "id": "too-strict",
+            "map": paper,
+            "ltl": "F g3",
+            "verify": True,
+            "tracking": {"cross_track_limit": 1e-9},
+        },
+        {"id": "plain", "map": paper, "ltl": "F g2"},
+    ]
+    p.write_text("".join(json.dumps(x) + "\n" for x in probs))
+    s = run_batch(p, out)
+    rs = {r["id"]: r for r in results(out)}
+    assert rs["verified"]["verified"] is True and rs["verified"]["verification"]["passed"] is True
+    assert rs["verified"]["verification"]["reason"] == "ok"
+    assert rs["too-strict"]["status"] == "solved"
+    assert rs["too-strict"]["verified"] is False
+    assert rs["too-strict"]["verification"]["failures"]
+    assert rs["plain"]["verified"] is None and "verification" not in rs["plain"]
+    assert s.verified == 1 and s.verification_failed == 1
+    assert "verification passed 1, failed 1" in str(s)
+
+
 @pytest.mark.parametrize(
     ("text", "message"),
     [

@@ -176,7 +176,7 @@ def test_plan_unsatisfiable_exits_1(capsys) -> None:
         (["plan", PAPER, "--ltl", "F g1", "--tracking", "kp=4"], "add --verify"),
         (["plan", PAPER, "--ltl", "F g1", "--verify", "--tracking", "nope=1"], "unknown option"),
         (["plan", PAPER, "--ltl", "F g1", "--tracking", "kp"], "KEY=VALUE"),
-        (["plan", PAPER], "one of the arguments --task --ltl --dfa is required"),
+        (["plan", PAPER], "one of the arguments --task --ltl --dfa --task_name/--task-name is required"),
         (["plan", PAPER, "--ltl", "F g1", "--high-level", "warp"], "invalid choice"),
         (["plan", PAPER, "--task", "go to the bakery", "--no-embeddings"], "bakery"),
         (["frobnicate"], "invalid choice"),
