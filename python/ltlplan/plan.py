@@ -19,6 +19,7 @@ from .map import Map
 
 if TYPE_CHECKING:
     from .control.tracking import TrackingReport
+    from .explain import Explanation
 
 PLANNERS = ("rrt", "prm", "rrtstar", "prmstar", "rrtconnect")
 HIGH_LEVEL = ("dijkstra", "bfs", "none")
@@ -85,6 +86,10 @@ class PlanResult:
         Iterations, samples, motion checks, graph nodes, product states expanded/generated.
     tracking
         The :class:`~ltlplan.control.TrackingReport` when ``verify=True``.
+    explanation
+        For the status ``unsatisfiable``: why (an :class:`~ltlplan.explain.Explanation`: the
+        cause, the first required region no route reaches, the reached DFA states, the
+        numbers); its message is appended to ``message``. ``None`` otherwise.
     decomposition, dfa
         The cell decomposition and the task's DFA; both ``None`` when ``timeout_s`` ran out in
         the decomposition (status ``timeout``, no route, no path).
@@ -101,6 +106,7 @@ class PlanResult:
     core: _core.PlanResult = field(repr=False)
     formula: str | None = None
     tracking: TrackingReport | None = None
+    explanation: Explanation | None = None
 
     @functools.cached_property
     def path(self) -> np.ndarray:
@@ -161,6 +167,8 @@ class PlanResult:
         d["stage_cells"] = [list(s.cells) for s in self.route_stages]
         if self.tracking is not None:
             d["tracking"] = self.tracking.to_dict()
+        if self.explanation is not None:
+            d["explanation"] = self.explanation.to_dict()
         return d
 
     def to_json(self, indent: int | None = 1) -> str:
@@ -396,6 +404,15 @@ def plan(
         core=core_result,
         formula=formula,
     )
+    if result.status == PlanStatus.UNSATISFIABLE:
+        from .explain import explain_result
+
+        t_why = time.perf_counter()
+        left = float(timeout_s) - (t_why - t0)
+        result.explanation = explain_result(result, timeout_s=min(10.0, max(1.0, left)))
+        if result.explanation is not None:
+            result.message += "; why: " + result.explanation.message
+        timings["explain_s"] = time.perf_counter() - t_why
     if verify and result.solved:
         from .control import track_and_verify
 
