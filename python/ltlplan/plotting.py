@@ -791,12 +791,21 @@ def plot_message(ax: Axes, text: str, *, width: int = 44) -> Axes:
 
 
 def plan_title(result: PlanResult) -> str:
-    """``"rrt, dijkstra: solved, 26.49 m, 45 ms"`` (``"none (goal scheduling)"`` for the
-    baseline)."""
+    """``"rrt, dijkstra route: solved, 26.49 m, 45 ms"`` (``"no high-level planner"`` for the
+    baseline). A verified result (``verify=True``) says so: ``"solved, verification passed"`` or
+    ``"solved but verification FAILED (reason)"``."""
     opts = result.options
     hl = opts.get("high_level", "")
     hl_text = "no high-level planner" if hl == "none" else f"{hl} route"
     head = f"{opts.get('planner', '')}, {hl_text}: {result.status.value}"
+    tracking = getattr(result, "tracking", None)
+    if tracking is not None:
+        if tracking.passed:
+            head += ", verification passed"
+        else:
+            reason = str(tracking.reason or "")
+            reason = reason if len(reason) <= 60 else reason[:57] + "..."
+            head += " but verification FAILED" + (f" ({reason})" if reason else "")
     if result.solved:
         head += f", {result.path_length:.2f} m"
     total = result.timings.get("total_s")

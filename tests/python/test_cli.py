@@ -4,6 +4,7 @@ plus the module entry point in a subprocess. Exit statuses: 0 ok, 1 not solved /
 
 from __future__ import annotations
 
+import io
 import json
 import os
 import subprocess
@@ -550,3 +551,179 @@ def test_module_entry_point(tmp_path) -> None:
     proc = _run("plan")
     assert proc.returncode == 2
     assert "the following arguments are required: map" in _one_line_error(proc.stderr)
+
+
+# ---------------------------------------------------------------------------------------------
+# '-' for stdout, --version, --quiet, stored tasks, progress, the viewer page
+
+
+def test_dash_outputs_carry_only_the_data(tmp_path, monkeypatch, capsys, seq_plan_json) -> None:
+    monkeypatch.chdir(tmp_path)
+    # plan --json -: stdout is the result document and nothing else; the messages go to stderr
+    assert main(["plan", PAPER, "--ltl", SEQUENTIAL_LTL, "--json", "-"]) == 0
+    cap = capsys.readouterr()
+    doc = json.load(io.StringIO(cap.out))
+    assert doc["status"] == "solved" and doc["formula"] == SEQUENTIAL_LTL
+    assert "status: solved" in cap.err and "formula:" in cap.err
+    # decompose --json -
+    assert main(["decompose", PAPER, "--no-merge", "--json", "-"]) == 0
+    cap = capsys.readouterr()
+    listing = json.load(io.StringIO(cap.out))
+    assert len(listing["cells"]) == ltlplan.Map.from_json(PAPER).decompose(merge=False).num_cells
+    assert "directed edges" in cap.err
+    # ltl2dfa --json - and --hoa -
+    assert main(["ltl2dfa", "F g1", "--json", "-"]) == 0
+    cap = capsys.readouterr()
+    assert json.load(io.StringIO(cap.out))["num_states"] == 2 and "DFA: 2 states" in cap.err
+    assert main(["ltl2dfa", SEQUENTIAL_LTL, "--map", PAPER, "--hoa", "-"]) == 0
+    cap = capsys.readouterr()
+    assert cap.out.startswith("HOA: v1") and ltl.from_hoa(cap.out).num_states == 6
+    # verify --json -
+    assert main(["verify", PAPER, str(seq_plan_json), "--json", "-"]) == 0
+    cap = capsys.readouterr()
+    assert json.load(io.StringIO(cap.out))["passed"] is True and "verification PASSED" in cap.err
+    # plan --html -: the page alone
+    assert main(["plan", PAPER, "--ltl", "F g2", "--html", "-"]) == 0
+    cap = capsys.readouterr()
+    assert cap.out.startswith("<!DOCTYPE html>") and cap.out.rstrip().endswith("</html>")
+    assert not (tmp_path / "-").exists()  # no file named '-'
+    # two outputs cannot share stdout; a figure cannot go there
+    assert main(["ltl2dfa", "F g1", "--json", "-", "--hoa", "-"]) == 2
+    assert "only one output can be '-'" in _one_line_error(capsys.readouterr().err)
+    assert main(["plan", PAPER, "--ltl", "F g2", "--plot", "-"]) == 2
+    assert "cannot go to stdout" in _one_line_error(capsys.readouterr().err)
+
+
+def test_dash_output_in_a_real_pipe(tmp_path) -> None:
+    proc = _run("plan", "examples/paper.json", "--ltl", "F g2 & G !us", "--json", "-")
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads(proc.stdout)["status"] == "solved"
+    assert "status: solved" in proc.stderr
+
+
+def test_version_and_quiet(capsys) -> None:
+    assert main(["--version"]) == 0
+    assert capsys.readouterr().out.strip() == f"ltlplan {ltlplan.__version__}"
+    for argv in (["--quiet", "plan", PAPER, "--ltl", "F g2"], ["plan", PAPER, "--ltl", "F g2", "-q"]):
+        assert main(argv) == 0
+        cap = capsys.readouterr()
+        assert cap.out == "" and cap.err == ""
+    # quiet keeps the data and the errors
+    assert main(["-q", "ltl2dfa", "F g1", "--json", "-"]) == 0
+    assert json.loads(capsys.readouterr().out)["num_states"] == 2
+    assert main(["-q", "plan", PAPER, "--ltl", "F nowhere"]) == 2
+    assert "unknown proposition" in _one_line_error(capsys.readouterr().err)
+    # a failed plan is still exit status 1 when quiet
+    assert main(["-q", "plan", PAPER, "--ltl", "F g1 & G !g1"]) == 1
+    assert capsys.readouterr().out == ""
+
+
+def test_task_name_plans_a_stored_task(capsys) -> None:
+    m = ltlplan.Map.from_json(PAPER)
+    assert main(["plan", PAPER, "--task-name", "sequential_with_safety"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[0] == f"task sequential_with_safety: {m.tasks['sequential_with_safety']['text']}"
+    assert out[1] == f"formula: {ltl.parse(m.tasks['sequential_with_safety']['ltl'])}"
+    assert out[2].startswith("reading: ")
+    assert any(line.startswith("status: solved") for line in out)
+    assert main(["plan", PAPER, "--task_name", "nope"]) == 2
+    err = _one_line_error(capsys.readouterr().err)
+    assert "no task 'nope'" in err and "conjunctive_disjunctive" in err and "sequential_with_safety" in err
+    assert main(["plan", PAPER, "--task-name", "nope", "--ltl", "F g1"]) == 2  # one task only
+    capsys.readouterr()
+
+
+def test_task_name_with_english_only(tmp_path, capsys) -> None:
+    doc = json.loads(Path(PAPER).read_text())
+    doc["tasks"] = {"spoken": {"text": "Go to g3, then g4, and never enter us."}}
+    mp = tmp_path / "m.json"
+    mp.write_text(json.dumps(doc))
+    assert main(["plan", str(mp), "--task-name", "spoken", "--no-embeddings"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[0] == "task spoken: Go to g3, then g4, and never enter us."
+    assert out[1].startswith("formula: ") and "g3" in out[1] and "us" in out[1]
+    assert out[2].startswith("reading: ")
+
+
+def test_plan_prints_translator_notes_under_the_reading(capsys) -> None:
+    assert main(["plan", PAPER, "--task", "Vist g1, then g2.", "--no-embeddings"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[0] == "formula: F(g1 & F g2)" and out[1].startswith("reading: ")
+    notes = [k for k, line in enumerate(out) if line.startswith("note: ")]
+    assert notes and notes[0] == 2 and any("vist" in out[k].lower() for k in notes)
+
+
+def test_decompose_prints_a_summary_not_the_listing(tmp_path, capsys, paper_map) -> None:
+    assert main(["decompose", PAPER, "--no-merge"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    d = paper_map.decompose(merge=False)
+    assert d.num_cells > 50
+    assert len(out) < 10  # a summary, whatever the size
+    assert out[0].startswith(f"{d.num_cells} cells")
+    assert any(line.startswith("labelled cells: ") and "g1 " in line for line in out)
+    assert not any(line.lstrip().startswith("cell ") for line in out)
+
+
+class _Terminal(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+def test_progress_only_on_a_terminal(tmp_path, monkeypatch, capsys) -> None:
+    from ltlplan.cli import plan_progress
+
+    assert plan_progress(io.StringIO()) is None
+    assert plan_progress(_Terminal()) is not None
+    problems = tmp_path / "p.jsonl"
+    problems.write_text(json.dumps({"id": "a", "map": PAPER, "ltl": "F g2"}) + "\n")
+    for stream, shown in ((_Terminal(), True), (io.StringIO(), False)):
+        monkeypatch.setattr(sys, "stderr", stream)
+        assert main(["plan", PAPER, "--ltl", SEQUENTIAL_LTL]) == 0
+        out = tmp_path / f"r{shown}.jsonl"
+        assert main(["batch", str(problems), "--out", str(out), "--workers", "1"]) == 0
+        text = stream.getvalue()
+        for bar in ("decomposition", "dfa", "planning", "batch"):
+            assert (bar in text) is shown, (bar, shown, text)
+    # --quiet: no bars even on a terminal
+    stream = _Terminal()
+    monkeypatch.setattr(sys, "stderr", stream)
+    assert main(["-q", "plan", PAPER, "--ltl", "F g2"]) == 0
+    assert stream.getvalue() == ""
+    capsys.readouterr()
+
+
+def test_plot_title_reports_verification(tmp_path) -> None:
+    from ltlplan.plotting import plan_title
+
+    ok = ltlplan.plan(ltlplan.Map.from_json(PAPER), "F g3", verify=True)
+    assert ok.tracking.passed and "verification passed" in plan_title(ok)
+    strict = ltlplan.plan(
+        ltlplan.Map.from_json(PAPER), "F g3", verify=True, tracking={"cross_track_limit": 1e-9}
+    )
+    assert strict.solved and not strict.tracking.passed
+    title = plan_title(strict)
+    assert "solved but verification FAILED" in title
+    assert "verification" not in plan_title(ltlplan.plan(ltlplan.Map.from_json(PAPER), "F g3"))
+
+
+def test_view_writes_the_page(seq_plan_json, tmp_path, monkeypatch, capsys) -> None:
+    page = tmp_path / "p.html"
+    assert main(["view", str(seq_plan_json), "--map", PAPER, "-o", str(page)]) == 0
+    text = page.read_text(encoding="utf-8")
+    assert text.startswith("<!DOCTYPE html>") and "window.ltlplanViewer" in text
+    assert "<script src" not in text and "https://" not in text
+    assert f"wrote {page}" in capsys.readouterr().out
+    # the result names its map: --map may be left out (resolved from the working folder)
+    monkeypatch.chdir(ROOT)
+    assert main(["view", str(seq_plan_json), "-o", str(page)]) == 0
+    # another map is refused, a non-result is bad input
+    other = tmp_path / "other.json"
+    doc = json.loads(Path(PAPER).read_text())
+    doc["obstacles"] = doc["obstacles"][:-1]
+    other.write_text(json.dumps(doc))
+    assert main(["view", str(seq_plan_json), "--map", str(other), "-o", str(page)]) == 2
+    assert "map mismatch" in _one_line_error(capsys.readouterr().err)
+    bad = tmp_path / "bad.json"
+    bad.write_text("[1, 2]")
+    assert main(["view", str(bad), "--map", PAPER, "-o", str(page)]) == 2
+    assert "not a result" in _one_line_error(capsys.readouterr().err)
