@@ -942,6 +942,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
             seed=args.seed,
             dpi=args.dpi,
             figures=args.figures,
+            viewer=args.viewer,
             palette=args.palette,
             progress=progress,
         )
@@ -1075,8 +1076,8 @@ def build_parser() -> argparse.ArgumentParser:
         "demo",
         help="reproduce the paper's two simulations (figures and a table)",
         description="Plan the paper's tasks (the map's 'tasks') with each planner, with and without "
-        "the high-level planner, verify every path with the PID tracker, and write figures and a "
-        "table (Markdown, CSV, JSON) to --out.",
+        "the high-level planner, verify every path with the PID tracker, and write figures, a "
+        "table (Markdown, CSV, JSON), one viewer page per configuration and index.html to --out.",
     )
     p.add_argument("--map", help="map with 'tasks' (default examples/paper.json)")
     p.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
@@ -1099,7 +1100,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--trials", type=int, default=10, help="seeds per configuration (default 10)")
     p.add_argument("--seed", type=int, default=0, help="first seed (default 0)")
     p.add_argument("--dpi", type=int, default=100, help="figure resolution (default 100)")
-    p.add_argument("--no-figures", dest="figures", action="store_false", help="write only the tables")
+    p.add_argument("--no-figures", dest="figures", action="store_false", help="write no PNG figures")
+    p.add_argument(
+        "--no-viewer",
+        dest="viewer",
+        action="store_false",
+        help="write no viewer pages (default: one per configuration, linked from index.html)",
+    )
     p.add_argument(
         "--truecolor",
         dest="palette",

@@ -14,7 +14,10 @@ by the offline translator and shown next to the map's formula.
   (status ``unsupported_task``).
 
 :func:`run_demo` writes the figures and the table (``results.md``, ``results.csv``,
-``results.json``) to the output folder and returns a :class:`DemoReport`.
+``results.json``) to the output folder, one interactive viewer page per simulation run (the
+first seed of each task, planner and route search: ``viewer/<task>_<planner>_<high_level>.html``)
+and ``index.html``, which links the pages, the figures and the tables; it returns a
+:class:`DemoReport`.
 """
 
 from __future__ import annotations
@@ -363,6 +366,7 @@ def run_demo(
     dpi: int = 100,
     figures: bool = True,
     palette: bool = True,
+    viewer: bool = True,
     progress: Callable[[int, int], None] | None = None,
 ) -> DemoReport:
     """Reproduce the paper's simulations and write figures and tables to ``out_dir``.
@@ -384,6 +388,9 @@ def run_demo(
         Write the figures (``False``: only the tables).
     palette
         Store the PNGs with a 256-colour palette (about a third of the size).
+    viewer
+        Write the viewer pages (:mod:`ltlplan.viewer`) of the first seed of each configuration
+        and ``index.html`` linking them.
     progress
         ``progress(done, total)`` after each planning run and each figure.
 
@@ -506,6 +513,8 @@ def run_demo(
     if figures:
         save = functools.partial(_save, dpi=dpi, palette=palette)
         report.files.extend(_figures(m, report, firsts, planners, high_levels, out, save, tick))
+    if viewer:
+        report.files.extend(_viewer_pages(m, report, firsts, out))
     report.files.append(out / "results.md")
     write_text_atomic(out / "results.md", report.markdown())
     report.files.append(out / "results.csv")
@@ -513,6 +522,76 @@ def run_demo(
     report.files.append(out / "results.json")
     write_text_atomic(out / "results.json", json.dumps(report.to_dict(), indent=1) + "\n")
     return report
+
+
+def _esc(text: Any) -> str:
+    import html
+
+    return html.escape(str(text), quote=True)
+
+
+def _viewer_pages(
+    m: Any, report: DemoReport, firsts: dict[tuple[str, str, str], Any], out: Path
+) -> list[Path]:
+    """One viewer page per (task, planner, high level), first seed, and ``index.html``."""
+    from .viewer import plan_document, render_html, view_data
+
+    folder = out / "viewer"
+    folder.mkdir(parents=True, exist_ok=True)
+    files: list[Path] = []
+    rows: dict[str, list[str]] = {}
+    by_key = {(r.task, r.planner, r.high_level): r for r in report.runs}
+    for (task, pl, hl), res in firsts.items():
+        name = f"{task}_{pl}_{hl}.html"
+        title = f"{m.name}: {task}, {pl}, {'goal scheduling' if hl == 'none' else hl + ' route'}"
+        data = view_data(plan_document(res, m, True), m, title=title)
+        write_text_atomic(folder / name, render_html(data))
+        files.append(folder / name)
+        run = by_key[(task, pl, hl)]
+        tr = res.tracking
+        verified = "not driven" if tr is None else ("passed" if tr.passed else "FAILED")
+        length = f"{res.path_length:.2f} m" if res.solved else "-"
+        rows.setdefault(task, []).append(
+            f'<tr><td><a href="viewer/{_esc(name)}">{_esc(pl)} / {_esc(hl)}</a></td>'
+            f"<td>{_esc(res.status.value)}</td><td>{verified}</td><td>{length}</td>"
+            f"<td>{run.solved}/{run.trials} solved, {run.verified}/{run.trials} verified</td>"
+            f"<td>{_esc(res.message)}</td></tr>"
+        )
+    parts = [
+        "<!DOCTYPE html>",
+        '<html lang="en"><head><meta charset="utf-8"><link rel="icon" href="data:,">',
+        f"<title>ltlplan demo: {_esc(m.name)}</title>",
+        "<style>body{font:14px/1.45 system-ui,sans-serif;margin:24px;color:#1d2330}"
+        "table{border-collapse:collapse;margin:6px 0 18px}td,th{border:1px solid #d5d9e0;padding:3px 8px;"
+        "text-align:left}th{background:#f0f2f5}code{background:#f0f2f5;padding:1px 4px}</style>",
+        "</head><body>",
+        f"<h1>ltlplan demo: {_esc(m.name)}</h1>",
+        f"<p>{report.trials} seed(s) per configuration, first seed {report.seed}; each link opens the "
+        "interactive viewer of the first seed's plan (map, cells, route by stage, trees, paths, the "
+        "driven trajectory and the DFA).</p>",
+    ]
+    for k, t in enumerate(report.tasks, start=1):
+        parts.append(f"<h2>Simulation {k}: {_esc(t.name)}</h2>")
+        parts.append(f"<p>{_esc(t.text)}<br><code>{_esc(t.ltl)}</code><br>{_esc(t.reading)}</p>")
+        parts.append(
+            "<table><tr><th>planner / route search</th><th>status</th><th>verification</th>"
+            "<th>path</th><th>all seeds</th><th>message</th></tr>"
+        )
+        parts.extend(rows.get(t.name, []))
+        parts.append("</table>")
+    figures = [p for p in report.files if p.suffix == ".png"]
+    if figures:
+        parts.append("<h2>Figures</h2><ul>")
+        parts.extend(f'<li><a href="{_esc(p.name)}">{_esc(p.name)}</a></li>' for p in figures)
+        parts.append("</ul>")
+    parts.append(
+        '<h2>Tables</h2><ul><li><a href="results.md">results.md</a></li>'
+        '<li><a href="results.csv">results.csv</a></li><li><a href="results.json">results.json</a></li></ul>'
+    )
+    parts.append("</body></html>")
+    write_text_atomic(out / "index.html", "\n".join(parts) + "\n")
+    files.append(out / "index.html")
+    return files
 
 
 def _figures(

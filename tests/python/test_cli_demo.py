@@ -107,6 +107,35 @@ def test_demo_markdown_and_stdout(demo_out) -> None:
     assert all(line.count("|") == 16 for line in table)
 
 
+def test_demo_index_links_one_viewer_page_per_run(demo_out) -> None:
+    import re
+
+    _, out = demo_out
+    index = (out / "index.html").read_text(encoding="utf-8")
+    links = re.findall(r'href="(viewer/[^"]+\.html)"', index)
+    expected = {
+        f"viewer/{task}_{pl}_{hl}.html"
+        for task in ("sequential_with_safety", "conjunctive_disjunctive")
+        for pl in ("rrt", "prm")
+        for hl in ("dijkstra", "bfs", "none")
+    }
+    assert set(links) == expected and len(links) == 12
+    assert sorted(p.name for p in (out / "viewer").glob("*.html")) == sorted(
+        x.split("/")[1] for x in expected
+    )
+    for link in links:
+        page = (out / link).read_text(encoding="utf-8")
+        assert page.startswith("<!DOCTYPE html>") and "window.ltlplanViewer" in page
+        assert "https://" not in page
+    # a refused baseline run still gets its page, with its status
+    refused = (out / "viewer/conjunctive_disjunctive_rrt_none.html").read_text(encoding="utf-8")
+    assert '"status":"unsupported_task"' in refused
+    solved = (out / "viewer/sequential_with_safety_rrt_dijkstra.html").read_text(encoding="utf-8")
+    assert '"status":"solved"' in solved and '"source":"trajectory"' in solved and '"segments":[' in solved
+    assert "Simulation 1: sequential_with_safety" in index and "results.md" in index
+    assert 'href="map.png"' in index
+
+
 def test_demo_progress_and_report(tmp_path) -> None:
     seen: list[tuple[int, int]] = []
     rep = run_demo(
@@ -117,11 +146,12 @@ def test_demo_progress_and_report(tmp_path) -> None:
         trials=2,
         seed=5,
         figures=False,
+        viewer=False,
         progress=lambda d, t: seen.append((d, t)),
     )
     assert isinstance(rep, DemoReport) and rep.reproduced
     assert seen[-1] == (8, 8) and [d for d, _ in seen] == list(range(1, 9))
-    assert not list(tmp_path.glob("*.png"))
+    assert not list(tmp_path.glob("*.png")) and not (tmp_path / "index.html").exists()
     runs = {(r.task, r.high_level): r for r in rep.runs}
     seq = runs[("sequential_with_safety", "bfs")]
     assert seq.trials == 2 and seq.solved == 2 and seq.verified == 2 and len(seq.path_lengths) == 2

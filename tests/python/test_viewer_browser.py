@@ -317,3 +317,39 @@ def test_ten_thousand_cells(browser, tmp_path) -> None:
     )
     assert q and q[0] in doc["dfa"]["accepting"]
     _shot(browser, "lattice_10k.png")
+
+
+def test_demo_index_and_pages_open(browser, tmp_path) -> None:
+    from ltlplan.demo import default_map_path, run_demo
+
+    run_demo(
+        default_map_path(),
+        tmp_path,
+        planners=["rrt"],
+        high_levels=["dijkstra", "none"],
+        trials=1,
+        figures=False,
+    )
+    errors = []
+    browser.get((tmp_path / "index.html").resolve().as_uri())
+    links = browser.find_elements(By.CSS_SELECTOR, 'a[href^="viewer/"]')
+    assert len(links) == 4
+    hrefs = [a.get_attribute("href") for a in links]
+    for href in hrefs:
+        browser.get(href)
+        browser.find_element(By.ID, "map")
+        errors += [e for e in browser.get_log("browser") if e.get("level") in ("SEVERE", "WARNING")]
+        status = browser.find_element(By.ID, "status").text
+        if "unsupported_task" in status:
+            # nothing to animate: the controls say so, and the page still draws the map and cells
+            assert browser.find_element(By.ID, "readout").text == "nothing to animate"
+            assert not browser.find_element(By.ID, "play").is_enabled()
+            assert "no path" in browser.find_element(By.ID, "notes").text
+        else:
+            assert status.startswith("status: solved")
+            assert browser.find_element(By.ID, "verification").text.startswith("verification passed")
+        assert (
+            _js(browser, "return document.getElementById('cells').getAttribute('d').split('M').length - 1")
+            == 34
+        )
+    assert errors == [], errors
