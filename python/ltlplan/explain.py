@@ -63,8 +63,8 @@ CAUSES = (
 
 _OPPOSITE = {"+x": "-x", "-x": "+x", "+y": "-y", "-y": "+y"}
 # Bisection steps for the narrowest passage: the radius is found to robot_radius / 2**steps.
-_BISECTION_STEPS = 14
-# Above this many obstacles the passage is not matched to a pair of obstacles (n**2 pairs).
+_BISECTION_STEPS = 10
+# Above this many obstacles next to the route the passage is not matched to a pair (n**2 pairs).
 _MAX_PAIR_OBSTACLES = 3000
 
 
@@ -378,11 +378,9 @@ class _Budget:
             raise TimeoutError("explanation: the time budget ran out")
 
 
-def _with_radius(m: Map, radius: float, *, keep_one_way: bool = True) -> Map:
+def _with_radius(m: Map, radius: float) -> Map:
     data = m.to_dict()
     data["robot_radius"] = float(radius)
-    if not keep_one_way:
-        data.pop("one_way", None)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", MapWarning)
         return Map.from_dict(data)
@@ -402,10 +400,10 @@ class _Task:
 
             self.parsed = ltl.parse(formula)
 
-    def automaton(self, d: _core.Decomposition, formula: Any = None) -> _Automaton:
-        """The task's (or ``formula``'s) DFA over ``d``'s letters."""
+    def core_dfa(self, d: _core.Decomposition, formula: Any = None) -> _core.Dfa:
+        """The task's (or ``formula``'s) core DFA over ``d``'s letters."""
         if formula is None and self.formula is None:
-            return _core_automaton(self.dfa, d)  # raises for letters the DFA does not know
+            return self.dfa
         from . import ltl
 
         text = self.formula if formula is None else str(formula)
@@ -414,7 +412,12 @@ class _Task:
             # No warnings: an unsatisfiable relaxed task is an answer here, not the user's mistake.
             table = ltl.to_dfa(ltl.parse(text), letters=[set(x) for x in key[1]], warn=False)
             self._dfas[key] = _core.Dfa.from_json_text(table.to_json())
-        return _core_automaton(self._dfas[key], d)
+        return self._dfas[key]
+
+    def automaton(self, d: _core.Decomposition, formula: Any = None) -> _Automaton:
+        """The task's (or ``formula``'s) DFA over ``d``'s letters, as arrays (raises for a DFA
+        table that lacks a letter of ``d``)."""
+        return _core_automaton(self.core_dfa(d, formula), d)
 
     def safety_conjuncts(self, d: _core.Decomposition) -> list[Any]:
         """The task's rules: top-level conjuncts that are safety formulas (every live state of
@@ -492,29 +495,49 @@ def _gap_box(a: Sequence[float], b: Sequence[float]) -> tuple[float, float, floa
     return x0, y0, x1, y1
 
 
-def _passage_candidates(m: Map, lo: float, hi: float) -> list[tuple[float, str, str, tuple[float, ...]]]:
+def _passage_candidates(
+    m: Map, lo: float, hi: float, near: np.ndarray
+) -> list[tuple[float, str, str, tuple[float, ...]]]:
     """Pairs (obstacle, obstacle or the workspace boundary) that close a passage at a robot radius
     in ``[lo, hi]``: ``(radius, name, name, gap box)``. With rectangles grown by the radius, two
-    close at half their L-infinity distance; an obstacle and the boundary at half their distance."""
+    close at half their L-infinity distance; an obstacle and the boundary at half their distance.
+    Only obstacles within ``2 hi`` of the rectangles ``near`` (the route's cells) are paired."""
     obs = _obstacle_rects(m)
     names = [o.name for o in m.obstacles]
     wx0, wy0, wx1, wy1 = m.workspace
     out: list[tuple[float, str, str, tuple[float, ...]]] = []
     eps = 1e-9 * max(1.0, wx1 - wx0, wy1 - wy0)
-    n = len(obs)
-    if n <= _MAX_PAIR_OBSTACLES:
-        for i in range(n):
-            rest = obs[i + 1 :]
+    if len(obs) and len(near):
+        g = 2.0 * hi + eps
+        close = np.zeros(len(obs), dtype=bool)
+        for k in range(0, len(near), 256):
+            r = near[k : k + 256]
+            close |= (
+                (obs[:, None, 0] - g <= r[None, :, 2])
+                & (r[None, :, 0] <= obs[:, None, 2] + g)
+                & (obs[:, None, 1] - g <= r[None, :, 3])
+                & (r[None, :, 1] <= obs[:, None, 3] + g)
+            ).any(axis=1)
+        idx = np.flatnonzero(close)
+    else:
+        idx = np.zeros(0, dtype=np.int64)
+    if len(idx) <= _MAX_PAIR_OBSTACLES:
+        sub = obs[idx]
+        for i in range(len(idx)):
+            rest = sub[i + 1 :]
             if rest.size == 0:
                 break
-            a = obs[i]
+            a = sub[i]
             sx = np.maximum(0.0, np.maximum(rest[:, 0] - a[2], a[0] - rest[:, 2]))
             sy = np.maximum(0.0, np.maximum(rest[:, 1] - a[3], a[1] - rest[:, 3]))
             v = np.maximum(sx, sy) / 2.0
             for j in np.flatnonzero((v >= lo - eps) & (v <= hi + eps) & (v > 0)):
-                out.append((float(v[j]), f"'{names[i]}'", f"'{names[i + 1 + j]}'", _gap_box(a, rest[j])))
+                out.append(
+                    (float(v[j]), f"'{names[idx[i]]}'", f"'{names[idx[i + 1 + j]]}'", _gap_box(a, rest[j]))
+                )
     boundary = "the workspace boundary"
-    for i, a in enumerate(obs):
+    for i in idx:
+        a = obs[i]
         sides = (
             (a[0] - wx0, (wx0, a[1], a[0], a[3])),
             (wx1 - a[2], (a[2], a[1], wx1, a[3])),
@@ -529,54 +552,75 @@ def _passage_candidates(m: Map, lo: float, hi: float) -> list[tuple[float, str, 
 
 
 def _narrowest_passage(m: Map, merge: bool, task: _Task, budget: _Budget) -> dict[str, Any] | None:
-    """The largest robot radius with a route (bisection) and the passage that closes above it."""
+    """The largest robot radius with a route (bisection) and the passage that closes above it.
+
+    Each step decomposes the map for a radius and asks the core's product search for a route.
+    The pair of obstacles whose gap closes inside the final bracket, next to the route, names
+    the passage; the width is reported exactly when the task is checked to have a route just
+    below that pair's radius and none just above it, else as the bracket's middle.
+    """
     radius = m.robot_radius
+    base = m.to_dict()
+
+    def route_at(r: float) -> tuple[_core.Decomposition, Any] | None:
+        data = dict(base, robot_radius=float(r))
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", MapWarning)
+            dr = Map.from_dict(data).decompose(merge, timeout_s=max(budget.left(), 1e-3))
+        route = _core.search_product(dr, task.core_dfa(dr), "bfs", 0, max(budget.left(), 1e-3))
+        if route.status == "solved":
+            return dr, route
+        if route.status != "unsatisfiable":
+            raise TimeoutError("explanation: the time budget ran out")
+        return None
+
     lo, hi = 0.0, radius
-    best: tuple[_core.Decomposition, _Reach] | None = None
+    best = None
     for _ in range(_BISECTION_STEPS):
         if budget.left() <= 0:
             break
         r = 0.5 * (lo + hi)
         try:
-            dr = _with_radius(m, r).decompose(merge, timeout_s=max(budget.left(), 1e-3))
-            found = _sat(dr, task.automaton(dr), False, budget)
-        except (ValueError, TimeoutError):
-            found = None
+            found = route_at(r)
+        except (ValueError, RuntimeError, TimeoutError):
             if budget.left() <= 0:
                 break
+            found = None
         if found is not None:
-            lo, best = r, (dr, found)
+            lo, best = r, found
         else:
             hi = r
     if best is None:
-        d0 = _with_radius(m, 0.0).decompose(merge, timeout_s=max(budget.left(), 1e-3))
-        reach0 = _sat(d0, task.automaton(d0), False, budget)
-        if reach0 is None:
+        best = route_at(0.0)
+        if best is None:
             return None
-        best = (d0, reach0)
-    d_lo, reach = best
-    route_rects = [d_lo.cell(c).rect for c in reach.cells_to(reach.goal)]
+    d_lo, route = best
+    route_rects = np.array([d_lo.cell(c).rect for c in route.cells], dtype=float).reshape(-1, 4)
     out: dict[str, Any] = {"radius_lo": lo, "radius_hi": hi}
-    candidates = _passage_candidates(m, lo, hi)
+    mid = 0.5 * (lo + hi)
+    candidates = _passage_candidates(m, lo, hi, route_rects)
 
     def touches(box: Sequence[float]) -> bool:
-        return any(
-            r[0] <= box[2] and box[0] <= r[2] and r[1] <= box[3] and box[1] <= r[3] for r in route_rects
+        return bool(
+            (
+                (route_rects[:, 0] <= box[2])
+                & (box[0] <= route_rects[:, 2])
+                & (route_rects[:, 1] <= box[3])
+                & (box[1] <= route_rects[:, 3])
+            ).any()
         )
 
-    on_route = [c for c in candidates if touches(c[3])]
-    mid = 0.5 * (lo + hi)
-    pool = on_route or candidates
+    pool = [c for c in candidates if touches(c[3])]
+    out["width"] = 2.0 * mid
     if pool:
         v, a, b, box = min(pool, key=lambda c: (abs(c[0] - mid), c[1], c[2]))
-        out.update(
-            width=2.0 * v,
-            between=(a, b),
-            x=0.5 * (box[0] + box[2]),
-            y=0.5 * (box[1] + box[3]),
-        )
-    else:
-        out["width"] = 2.0 * mid
+        tiny = 1e-6 * max(radius, 1e-9)
+        try:
+            exact = v - tiny > 0 and route_at(v - tiny) is not None and route_at(v + tiny) is None
+        except (ValueError, RuntimeError, TimeoutError):
+            exact = False
+        if exact:
+            out.update(width=2.0 * v, between=(a, b), x=0.5 * (box[0] + box[2]), y=0.5 * (box[1] + box[3]))
     return out
 
 
