@@ -215,6 +215,42 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("go to the office and then come back", "F(office & F dock)"),
         ("Visit g1, then return.", "F(g1 & F dock)"),
     ],
+    "adverb placement and punctuation": [
+        ("Always, you must stay out of the hall.", "G !hall"),
+        ("Eventually you should get to the lobby.", "F lobby"),
+        ("Go first to the garden, then to g2.", "F(garden & F g2)"),
+        ("Head to the office, please.", "F office"),
+        ("The lobby, please.", "F lobby"),
+        ("Keep out of g3 at all costs.", "G !g3"),
+        ("Get to g1 without passing through g2 at any point.", "F g1 & G !g2"),
+    ],
+    "subjects, pronouns and discourse": [
+        ("It must go to the garden.", "F garden"),
+        ("Wait in the hall until it gets to the office.", "hall U office"),
+        ("Go to the garden. Once you arrive, head to g3.", "F(garden & F g3)"),
+        ("Visit g1. Also, visit the kitchen.", "F g1 & F kitchen"),
+        ("Go to the lobby. In addition, never enter g2.", "F lobby & G !g2"),
+        ("Reach the kitchen and after you are done go to g2.", "F(kitchen & F g2)"),
+        ("I do not want you to go into the garden.", "G !garden"),
+        ("Make sure that the hall is never entered.", "G !hall"),
+        ("Ensure the lobby and g3 both get visited.", "F lobby & F g3"),
+    ],
+    "sequences and strict order": [
+        ("Go to g2 followed by the hall.", "F(g2 & F hall)"),
+        ("Go to the office, g1, then the lobby.", "F(office & F(g1 & F lobby))"),
+        ("g1, the kitchen, then the garden.", "F(g1 & F(kitchen & F garden))"),
+        ("Go to g3 only once you have been to the hall.", "(!g3 U hall) & F g3"),
+        (
+            "Go to the hall and then the lobby, entering each only once.",
+            "(!lobby U hall) & F lobby & (!hall U (hall U (!hall U lobby)))",
+        ),
+        (
+            "Visit g1, then g2, visiting each of them only once.",
+            "(!g2 U g1) & F g2 & (!g1 U (g1 U (!g1 U g2)))",
+        ),
+        ("Visit the garden three times at most.", "!F(garden & F(!garden & F(garden & F(!garden & F(garden & F(!garden & F garden))))))"),
+        ("Head to the office but not through the hall.", "F office & G !hall"),
+    ],
 }
 
 ALL = [(c, t, f) for c, lst in CASES.items() for t, f in lst]
@@ -262,6 +298,16 @@ def test_leftover_words_are_reported(text: str) -> None:
         translate(text, REGIONS, embeddings=False)
     assert ei.value.unused
     assert any(w in str(ei.value) for w in ei.value.unused)
+
+
+@pytest.mark.parametrize("text", ["visit the hall; it is off limits", "Go to g1 and never enter g1."])
+def test_a_command_no_run_satisfies_is_refused(text: str) -> None:
+    from ltlplan.ltl.checks import is_satisfiable
+
+    with pytest.raises(AmbiguousTaskError, match="contradicts itself") as ei:
+        translate(text, REGIONS, embeddings=False)
+    (f, _e), = ei.value.candidates
+    assert not is_satisfiable(parse(f))
 
 
 def test_zero_counts_and_missing_start_are_refused() -> None:

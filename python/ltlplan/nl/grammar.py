@@ -145,6 +145,8 @@ def terminals(
                 break
         if hit is not None:
             key, terms = hit
+            if key in (("also",), ("in", "addition"), ("additionally",)) and (not out or out[-1].kind == "PERIOD"):
+                terms = ("ALSO",)  # "Also, go to B.": in any order with what came before
             for t in terms:
                 if t == "THERE":
                     ref = last_region or fallback_region
@@ -164,15 +166,75 @@ def terminals(
         else:
             out.append(Terminal("UNK", (tokens[i],)))
         i += 1
-    # "until you arrive": the arrival is at the latest destination
+    # "it" as the subject ("until it reaches A", "it must go to A"): the robot, not a place
+    _subject_pronoun(out)
+    # "until you arrive", "once you arrive": the arrival is at the latest destination
+    # named before it ("until": or the latest of the command)
     for k in range(len(out) - 1, 0, -1):
         if (
             out[k].kind == "VISIT"
-            and out[k - 1].kind == "UNTIL"
+            and out[k - 1].kind in ("UNTIL", "AFTER", "ONCE", "WHEN")
             and (k + 1 == len(out) or out[k + 1].kind in ("COMMA", "PERIOD"))
-            and last_region is not None
         ):
-            out.insert(k + 1, Terminal("REG", (), region=last_region))
+            before = _latest_destination(out[:k])
+            ref = before if before is not None else (last_region if out[k - 1].kind == "UNTIL" else None)
+            if ref is not None:
+                out.insert(k + 1, Terminal("REG", (), region=ref))
+    return out
+
+
+def _latest_destination(out: list[Terminal]) -> str | None:
+    for k in range(len(out) - 1, -1, -1):
+        if out[k].kind == "REG" and out[k].mention is not None and _goal_like(out[: k + 1]):
+            return out[k].region
+    return None
+
+
+_SUBJECT_AFTER = frozenset({"MUST", "MAY", "NOT", "NEVER", "ALWAYS", "EVENTUALLY"})
+_VERBS = frozenset({"GO", "VISIT", "AVOID", "STAY", "LEAVE", "KEEP", "STOP", "PATROL", "BE", "FORBID"})
+_CLAUSE_START = frozenset({"PERIOD", "COMMA", "AND", "THEN", "BUT", "UNTIL", "BEFORE", "AFTER", "ONCE",
+                           "WHEN", "WHENEVER", "IF", "UNLESS", "ASLONGAS", "WHILE", "FINALLY", "FIRST"})
+
+
+def _subject_pronoun(out: list[Terminal]) -> None:
+    """Drop "it" where it is a clause's subject (the robot) rather than a place: at the
+    start of a clause and followed by a verb or a modal and then a verb ("it must visit
+    A", "until it reaches A").  "It must be avoided" keeps "it" (a passive's subject)."""
+    k = 0
+    while k < len(out):
+        t = out[k]
+        if t.kind in ("REG", "UNK") and t.mention is None and t.words == ("it",) and (
+            k == 0 or out[k - 1].kind in _CLAUSE_START
+        ):
+            j = k + 1
+            while j < len(out) and out[j].kind in _SUBJECT_AFTER:
+                j += 1
+            if j < len(out) and out[j].kind in _VERBS and out[j].kind != "BE":
+                del out[k]
+                continue
+        k += 1
+
+
+def _comma_sequence(terms: list[Terminal]) -> list[Terminal]:
+    """"Go to A, B, then C": places listed with commas only and closed by "then" are a
+    sequence (the commas read as "then"), when they are the destinations of a motion verb
+    or the sentence's start ("A, B, then C")."""
+    out = list(terms)
+    k = 0
+    while k < len(out):
+        if out[k].kind != "REG" or (k and out[k - 1].kind not in ("GO", "TO", "VISIT", "PERIOD")):
+            k += 1
+            continue
+        j = k
+        while j + 2 < len(out) and out[j + 1].kind == "COMMA" and out[j + 2].kind == "REG":
+            j += 2
+        nxt = j + 1
+        if nxt < len(out) and out[nxt].kind == "COMMA":
+            nxt += 1
+        if j > k and nxt < len(out) and out[nxt].kind in ("THEN", "FINALLY"):
+            for i in range(k + 1, j, 2):
+                out[i] = Terminal("THEN", out[i].words)
+        k = j + 1
     return out
 
 
@@ -205,13 +267,13 @@ GRAMMAR = r"""
 start: sent (PERIOD+ sent)* PERIOD*
 sent: lead? clause link*
     | lead? bare bare_link*
-lead: (THEN | FINALLY | AND | BUT | FIRST) COMMA?
+lead: (THEN | FINALLY | AND | BUT | FIRST | ALSO) COMMA?
 bare: np mods
 bare_link: conn_then clause      -> l_then
     | conn_then TO? np mods      -> l_ellip
     | conn_and clause            -> l_and
 link: conn_and clause            -> l_and
-    | COMMA? BUT? (NOT | NEVER) TO? np -> l_not
+    | COMMA? BUT? (NOT | NEVER) (TO | THRU)? np -> l_not
     | conn_and np (THEN | FINALLY) -> l_ellip_after
     | conn_then clause           -> l_then
     | conn_then TO? np mods      -> l_ellip
@@ -221,16 +283,17 @@ link: conn_and clause            -> l_and
     | conn_and ALWAYS? IMMEDIATELY AFTER ev -> l_imm_always
     | conn_and ONLY IMMEDIATELY AFTER ev -> l_imm_only
     | conn_and (NEVER | NOT)? vverb np OTHERWISE -> l_otherwise
+    | COMMA? AND? vverb? EVERY ONLY? num       -> l_each
 ell_mod: count | LAST -> m_last | FIRST -> m_first
 conn_and: COMMA | AND | BUT | COMMA AND | COMMA BUT | AND BUT | COMMA? AND ALSO
-conn_then: COMMA? AND? (THEN | FINALLY) COMMA? | COMMA? BUT THEN COMMA?
+conn_then: COMMA? AND? (THEN | FINALLY) COMMA? | COMMA? BUT THEN COMMA? | COMMA? AND? FOLLOWED
 
 clause: core
       | sub COMMA? THEN? core                   -> fronted
       | core COMMA? sub                         -> trailing
       | core COMMA? sub COMMA? AND? ONLYTHEN    -> only_then
 
-core: MUST? premod* act                         -> c_act
+core: (premod COMMA?)* MUST? premod* act      -> c_act
     | MAY act                                   -> c_may
     | np pmod* BOTH? BE BOTH? pmod* pred mods   -> c_pass
     | vverb np ONTHEWAY? pmod* BE pmod* pred mods -> c_gerund
@@ -258,6 +321,7 @@ act: posact
 
 posact: vverb np mods                           -> a_visit
       | vverb np TO np mods                     -> a_route
+      | GO mod TO np mods                       -> a_visit_adv
       | vverb np TO vverb np mods               -> a_route
       | vverb np ONTHEWAY TO np mods            -> a_route
       | GO FROM np TO np mods                   -> a_route
@@ -295,7 +359,7 @@ mod: count
    | THEN                                       -> m_later
    | ONTHEWAY                                   -> m_ontheway
    | EITHER                                     -> m_either
-   | COMMA? EVERY ONLY? num                     -> m_each
+   | COMMA? vverb? EVERY ONLY? num              -> m_each
 
 count: ATMOST num                               -> c_atmost
      | ATLEAST num                              -> c_atleast
@@ -304,6 +368,8 @@ count: ATMOST num                               -> c_atmost
      | num ORMORE                               -> c_atleast
      | num ORFEWER                              -> c_atmost
      | num_times                                -> c_plain
+     | num_times ATMOST                         -> c_atmost
+     | num_times ATLEAST                        -> c_atleast
      | MORETHAN num                             -> c_more
      | FEWERTHAN num                            -> c_fewer
 num: NUM TIMES? | ONCE
@@ -319,6 +385,7 @@ sub: UNTIL ev                                   -> s_until
    | AFTER ev (conn_then np)+                   -> s_after_seq
    | ONLY AFTER ev                              -> s_only_after
    | BUT ONLY AFTER ev                          -> s_only_after
+   | BUT? ONLY (ONCE | WHEN) ev                 -> s_only_after
    | ASLONGAS ev_core FIRST                     -> s_only_after
    | ONCE ev                                    -> s_after
    | IMMEDIATELY AFTER ev                       -> s_imm_after
@@ -637,12 +704,16 @@ def attach(sub: Sub, act: Act, ctx: _Ctx) -> Task:
     if k in ("without", "while"):
         assert sub.act is not None
         leaving = sub.act.kind == "leave" and not sub.act.neg and k == "without"
+        if k == "without" and ("always",) in sub.act.mods:  # "without entering A at any point"
+            sub.act.mods = tuple(m for m in sub.act.mods if m != ("always",))
         side = Task() if leaving else act_task(sub.act, ctx)
         if k == "without":
             if sub.act.kind == "leave" and not sub.act.neg and sub.act.np is not None:
                 side = Task(stay=sub.act.np.any())  # "without leaving A": stay in A
             elif sub.act.kind != "visit" or sub.act.neg or side.cons:
                 raise Reject("without + non-visit")
+            elif not side.stages:
+                raise Reject("without + no place")
             else:
                 side = Task(avoid=[g for s in side.stages for g in s])
         main = act_task(act, ctx)
@@ -1030,6 +1101,9 @@ def _posact(tree, ctx: _Ctx, neg: bool = False) -> Act:
         act = Act("visit", nps[0], neg, mods, through=any(t.type == "THRU" for t in vv.children))
         act.again = back
         return act
+    if d == "a_visit_adv":  # "go first to A", "go then to B"
+        adv = _mods_of(Tree("mods", [c for c in sub if c.data != "mods" and not c.data.startswith("np_")]), ctx)
+        return Act("visit", nps[0], neg, adv + mods)
     if d == "a_route_after":  # go to B through A
         return Act("visit", nps[0], neg, mods, via=nps[1], via_first=True)
     if d == "a_route":  # go through A to B, go via A to B, go from A to B
@@ -1164,6 +1238,11 @@ def _core(tree, ctx: _Ctx) -> tuple[str, object]:
         if act.np is None:
             raise Reject("permission without a place")
         return "task", Task(permits=[(g, None) for g in act.np.items])
+    if d == "c_gerund":  # "going through A is forbidden": the verb is a gerund
+        vv = next(c for c in sub if c.data == "vverb")
+        first = next((t for t in vv.children if hasattr(t, "type")), None)
+        if first is None or not _tok(ctx, first).words or not _tok(ctx, first).words[0].endswith("ing"):
+            raise Reject("a finite verb is not a gerund subject")
     if d in ("c_pass", "c_gerund"):
         np = _np(next(c for c in sub if c.data.startswith("np_")), ctx)
         pmods = [c.children[0].type for c in sub if c.data == "pmod"]
@@ -1286,8 +1365,8 @@ def _clause(tree, ctx: _Ctx) -> Task:
     return attach(s, val, ctx)  # type: ignore[arg-type]
 
 
-def _sent(tree, ctx: _Ctx) -> tuple[Task, bool]:
-    """The sentence's task, and whether it opens with "then"."""
+def _sent(tree, ctx: _Ctx) -> tuple[Task, bool | None]:
+    """The sentence's task, and whether it opens with "then" (``None``: with "also")."""
     from lark import Tree
 
     lead_then = False
@@ -1300,6 +1379,8 @@ def _sent(tree, ctx: _Ctx) -> tuple[Task, bool]:
             continue
         if c.data == "lead":
             lead_then = any(t.type in ("THEN", "FINALLY") for t in c.children)
+            if any(t.type == "ALSO" for t in c.children):
+                lead_then = None  # "Also, go to B.": in any order with what came before
         elif c.data == "clause" or c.data in ("fronted", "trailing", "only_then"):
             task = _clause(c, ctx)
         elif c.data in ("l_and", "l_then"):
@@ -1336,6 +1417,26 @@ def _sent(tree, ctx: _Ctx) -> tuple[Task, bool]:
             else:
                 p, _state = _ev(next(x for x in kids if x.data == "ev"), ctx)
                 task = _immediate_links(task, "always" if c.data == "l_imm_always" else "only", p, None)
+        elif c.data == "l_each":  # "A, then B, visiting each only once": strictly ordered
+            assert task is not None
+            n = _num(next(x for x in c.children if getattr(x, "data", None) == "num"), ctx)
+            if (
+                n != 1
+                or len(task.stages) < 2
+                or any(len(st) != 1 for st in task.stages)
+                or any(task.immediate)
+                or task.cons
+                or task.avoid
+                or task.stay is not None
+                or task.stay_here
+                or task.permits
+                or task.back
+            ):
+                raise Reject("'each only once' without a sequence of single places")
+            goals = [st[0] for st in task.stages]
+            if len(set(goals)) != len(goals):
+                raise Reject("a place twice in a strict order")
+            task = Task(cons=[_strictly_ordered(goals)])
         elif c.data == "l_ellip_after":  # "A has to be visited first and B afterwards"
             assert task is not None
             np = _np(next(x for x in c.children if hasattr(x, "data") and x.data.startswith("np_")), ctx)
@@ -1396,7 +1497,12 @@ def meaning(tree, ctx: _Ctx) -> Formula:
         if not hasattr(c, "data"):
             continue
         t, lead_then = _sent(c, ctx)
-        task = t if task is None else _combine(task, t, then=lead_then, ctx=ctx)
+        if task is None:
+            task = t
+        elif lead_then is None:
+            task = _parallel(task, t)
+        else:
+            task = _combine(task, t, then=lead_then, ctx=ctx)
     assert task is not None
     for g, when in task.permits:  # a permission ends a prohibition: "... from B on you may enter A"
         if when is not None and g in task.avoid:
@@ -1509,6 +1615,9 @@ def parse_task(
     ]
     while terms and terms[-1].kind == "COMMA":
         terms = terms[:-1]
+    terms = _comma_sequence(terms)
+    # a comma before a full stop adds nothing ("Go to A, please.")
+    terms = [t for k, t in enumerate(terms) if not (t.kind == "COMMA" and k + 1 < len(terms) and terms[k + 1].kind == "PERIOD")]
     # a comma after a comma or a full stop adds nothing ("go to A; on the way, avoid B")
     terms = [
         t

@@ -7,6 +7,7 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
+from ..ltl.checks import is_satisfiable
 from ..ltl.formula import Formula
 from .grammar import GrammarResult, parse_task
 from .grammar import lexicon as grammar_lexicon
@@ -325,6 +326,13 @@ def translate_with_rules(
                 candidates=cands,
             )
         f = classes[0][0]
+        if not is_satisfiable(f):
+            # "visit A; it is off limits": no run can do what the command asks
+            raise AmbiguousTaskError(
+                f"the command contradicts itself (read as {f}, which no run satisfies); "
+                "rephrase it, or give the formula with --ltl",
+                candidates=[(str(f), english(f))],
+            )
         used = [m for m in g.mentions]
         method_note = "read by the grammar"
     else:
