@@ -68,17 +68,28 @@ def _expected_status(line: str) -> int:
     return 1 if "--high-level none" in line and "g1 | g2" in line else 0
 
 
-@pytest.mark.parametrize("doc", ["README.md", "docs/cli.md"])
-def test_shell_examples_run(doc, workdir, capsys) -> None:
+@pytest.mark.parametrize(("doc", "at_least"), [("README.md", 5), ("docs/cli.md", 5), ("docs/viewer.md", 2)])
+def test_shell_examples_run(doc, at_least, workdir, capsys) -> None:
     commands = _commands(doc)
-    assert len(commands) >= 5
+    assert len(commands) >= at_least
     for line in commands:
         rc = _run_command(line, workdir)
         err = capsys.readouterr().err
         assert rc == _expected_status(line), f"{doc}: {line}\n{err}"
     # the files the examples say they write
-    for name in ("out.png",):
-        assert (workdir / name).stat().st_size > 10_000
+    if doc != "docs/viewer.md":
+        assert (workdir / "out.png").stat().st_size > 10_000
+    pages = [
+        argv[k + 1]
+        for argv in map(shlex.split, commands)
+        for k, a in enumerate(argv[:-1])
+        if a in ("--html", "-o", "--out") and argv[k + 1].endswith(".html")
+    ]
+    for name in pages:
+        text = (workdir / name).read_text(encoding="utf-8")
+        assert text.startswith("<!DOCTYPE html>") and "window.ltlplanViewer" in text, name
+    if doc != "README.md":
+        assert pages, "the viewer examples write pages"
 
 
 def test_cli_doc_mentions_every_subcommand() -> None:
@@ -90,7 +101,7 @@ def test_cli_doc_mentions_every_subcommand() -> None:
         assert f"## {name}" in text, name
 
 
-@pytest.mark.parametrize("doc", ["README.md", "docs/python_api.md"])
+@pytest.mark.parametrize("doc", ["README.md", "docs/python_api.md", "docs/viewer.md"])
 def test_python_examples_run(doc, workdir, capsys) -> None:
     blocks = _blocks(doc, "python")
     assert blocks
