@@ -64,6 +64,8 @@ CAUSES = (
 _OPPOSITE = {"+x": "-x", "-x": "+x", "+y": "-y", "-y": "+y"}
 # Bisection steps for the narrowest passage: the radius is found to robot_radius / 2**steps.
 _BISECTION_STEPS = 10
+# Larger decompositions are not explained (their edges would take long to read).
+_MAX_CELLS = 300_000
 # Above this many obstacles next to the route the passage is not matched to a pair (n**2 pairs).
 _MAX_PAIR_OBSTACLES = 3000
 
@@ -190,22 +192,56 @@ def _cell_labels(d: _core.Decomposition) -> list[tuple[str, ...]]:
     return [tuple(sorted(d.label_names(c))) for c in range(d.num_cells)]
 
 
-def _edge_arrays(d: _core.Decomposition) -> tuple[np.ndarray, np.ndarray]:
-    edges = d.edges
-    src = np.fromiter((e.source for e in edges), dtype=np.int64, count=len(edges))
-    dst = np.fromiter((e.target for e in edges), dtype=np.int64, count=len(edges))
-    return src, dst
+@dataclass
+class _Graph:
+    """A decomposition's directed cell graph as arrays: out-edges (CSR) and, for the one-way
+    relaxation, the reverses of the edges a one-way zone removed (CSR)."""
+
+    indptr: np.ndarray
+    ind: np.ndarray
+    rev_indptr: np.ndarray
+    rev_ind: np.ndarray
+
+    @staticmethod
+    def of(d: _core.Decomposition) -> _Graph:
+        edges = d.edges
+        src = np.fromiter((e.source for e in edges), dtype=np.int64, count=len(edges))
+        dst = np.fromiter((e.target for e in edges), dtype=np.int64, count=len(edges))
+        n = d.num_cells
+        # A portal is shared by both cells, so without one-way zones every edge has its reverse:
+        # the edges whose reverse is missing are the ones a zone removed.
+        key = src * n + dst
+        missing = ~np.isin(dst * n + src, key)
+        indptr, ind = _csr(n, src, dst)
+        rev_indptr, rev_ind = _csr(n, dst[missing], src[missing])
+        return _Graph(indptr, ind, rev_indptr, rev_ind)
+
+
+class _Graphs:
+    """The graphs of the decompositions one explanation looks at (each built once)."""
+
+    def __init__(self) -> None:
+        self._items: list[tuple[_core.Decomposition, _Graph]] = []
+
+    def __call__(self, d: _core.Decomposition) -> _Graph:
+        for k, g in self._items:
+            if k is d:
+                return g
+        g = _Graph.of(d)
+        self._items.append((d, g))
+        return g
 
 
 @dataclass
 class _Reach:
-    """Product reachability from the start: ``cost[node]`` (-1 unreached), ``parent[node]``."""
+    """Product reachability from the start: ``cost[node]`` (-1 unreached), ``parent[node]``;
+    a product node is ``cell * num_states + dfa_state``."""
 
     num_states: int
-    start: int  # product node of the start (cell * Q + q), -1 when the start letter is the trap's
+    start: int  # the start node: the start cell, the DFA state after its letter
     cost: np.ndarray
     parent: np.ndarray
-    goal: int  # a reached accepting product node of least cost, or -1
+    goal: int  # a reached accepting node of least cost, or -1
 
     def reached_states(self) -> list[int]:
         nodes = np.flatnonzero(self.cost >= 0)
@@ -221,62 +257,51 @@ class _Reach:
 
 def _csr(n: int, src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     order = np.argsort(src, kind="stable")
+    counts = np.bincount(src, minlength=n)
     indptr = np.zeros(n + 1, dtype=np.int64)
-    np.add.at(indptr, src + 1, 1)
-    return np.cumsum(indptr), dst[order]
-
-
-def _product_edges(
-    a: _Automaton, src: np.ndarray, dst: np.ndarray, skip: set[int]
-) -> tuple[np.ndarray, np.ndarray]:
-    """Product edges (cell * Q + q) -> (cell' * Q + delta(q, letter(cell'))), none out of ``skip``."""
-    q = a.num_states
-    states = np.array([s for s in range(q) if s not in skip], dtype=np.int64)
-    if states.size == 0 or src.size == 0:
-        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
-    ps = (src[:, None] * q + states[None, :]).ravel()
-    nxt = a.table[states[None, :], a.cell_letter[dst][:, None]]
-    pd = (dst[:, None] * q + nxt).ravel()
-    return ps, pd
+    np.cumsum(counts, out=indptr[1:])
+    return indptr, dst[order]
 
 
 def _reach(
-    d: _core.Decomposition, a: _Automaton, *, symmetric: bool = False, deadline: float | None = None
+    d: _core.Decomposition,
+    a: _Automaton,
+    *,
+    symmetric: bool = False,
+    deadline: float | None = None,
+    graph: _Graph | None = None,
 ) -> _Reach:
     """Breadth-first reachability in the product of ``d`` and ``a`` from the start.
 
-    ``symmetric``: the edges one-way zones removed are added back at cost 1 (the original edges
-    cost 0), so ``cost`` counts the crossings against a zone's direction (a 0-1 search).
+    The product's successors are computed a layer at a time from the cell graph (memory: the
+    cell graph and two numbers per product node). ``symmetric``: the edges one-way zones removed
+    are added back at cost 1 (the original edges cost 0), so ``cost`` counts the crossings
+    against a zone's direction (a 0-1 breadth-first search).
     """
+    g = graph if graph is not None else _Graph.of(d)
     q = a.num_states
     n = d.num_cells * q
     cost = np.full(n, -1, dtype=np.int64)
     parent = np.full(n, -1, dtype=np.int64)
-    src, dst = _edge_arrays(d)
-    skip = set() if a.trap is None else {a.trap}
-    indptr0, ind0 = _csr(n, *_product_edges(a, src, dst, skip))
-    if symmetric:
-        have = set(zip(src.tolist(), dst.tolist(), strict=True))
-        rev = [(t, s) for s, t in zip(src.tolist(), dst.tolist(), strict=True) if (t, s) not in have]
-        rs = np.array([r[0] for r in rev], dtype=np.int64)
-        rd = np.array([r[1] for r in rev], dtype=np.int64)
-        indptr1, ind1 = _csr(n, *_product_edges(a, rs, rd, skip))
+    trap = -1 if a.trap is None else a.trap
     sc = d.start_cell
-    q0 = int(a.table[a.initial, a.cell_letter[sc]])
-    start = sc * q + q0
+    start = sc * q + int(a.table[a.initial, a.cell_letter[sc]])
     cost[start] = 0
     acc = np.zeros(q, dtype=bool)
     acc[list(a.accepting)] = True
 
     def expand(frontier: np.ndarray, indptr: np.ndarray, ind: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        starts = indptr[frontier]
-        counts = indptr[frontier + 1] - starts
+        frontier = frontier[frontier % q != trap]  # nothing leaves the trap
+        cells = frontier // q
+        starts = indptr[cells]
+        counts = indptr[cells + 1] - starts
         total = int(counts.sum())
         if total == 0:
             return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
         offs = np.repeat(starts - (np.cumsum(counts) - counts), counts) + np.arange(total)
-        nbrs = ind[offs]
+        to_cells = ind[offs]
         par = np.repeat(frontier, counts)
+        nbrs = to_cells * q + a.table[par % q, a.cell_letter[to_cells]]
         fresh = cost[nbrs] < 0
         nbrs, par = nbrs[fresh], par[fresh]
         nbrs, first = np.unique(nbrs, return_index=True)
@@ -291,7 +316,7 @@ def _reach(
         while frontier.size:
             if deadline is not None and time.perf_counter() > deadline:
                 raise TimeoutError("explanation: the time budget ran out")
-            nbrs, par = expand(frontier, indptr0, ind0)
+            nbrs, par = expand(frontier, g.indptr, g.ind)
             cost[nbrs] = level
             parent[nbrs] = par
             reached.append(nbrs)
@@ -301,13 +326,13 @@ def _reach(
         layer_all = np.concatenate(reached)
         if acc[layer_all % q].any():
             break
-        nbrs, par = expand(layer_all, indptr1, ind1)
+        nbrs, par = expand(layer_all, g.rev_indptr, g.rev_ind)
         level += 1
         cost[nbrs] = level
         parent[nbrs] = par
         layer = nbrs
     goal = -1
-    hits = np.flatnonzero((cost >= 0) & acc[np.arange(n) % q])
+    hits = np.flatnonzero((cost >= 0) & np.tile(acc, d.num_cells))
     if hits.size:
         goal = int(hits[np.argmin(cost[hits])])
     return _Reach(q, start, cost, parent, goal)
@@ -369,6 +394,7 @@ def _required(letters: Sequence[frozenset[str]]) -> tuple[str, tuple[str, ...]]:
 class _Budget:
     def __init__(self, timeout_s: float) -> None:
         self.deadline = time.perf_counter() + timeout_s
+        self.graphs = _Graphs()
 
     def left(self) -> float:
         return self.deadline - time.perf_counter()
@@ -469,7 +495,7 @@ class _Task:
 
 
 def _sat(d: _core.Decomposition, a: _Automaton, symmetric: bool, budget: _Budget) -> _Reach | None:
-    r = _reach(d, a, symmetric=symmetric, deadline=budget.deadline)
+    r = _reach(d, a, symmetric=symmetric, deadline=budget.deadline, graph=budget.graphs(d))
     return r if r.goal >= 0 else None
 
 
@@ -690,6 +716,27 @@ def explain(
         ``None`` when a route does exist (the task is not unsatisfiable on this map).
     """
     budget = _Budget(timeout_s)
+    try:
+        return _explain(map, decomposition, dfa, formula, budget, timeout_s)
+    except TimeoutError:
+        return Explanation(
+            cause="unknown",
+            region=None,
+            regions=(),
+            reachable_states=(),
+            state_formulas=(),
+            message=f"no route satisfies the task; the explanation ran out of time (timeout_s {timeout_s:g})",
+        )
+
+
+def _explain(
+    map: Map,
+    decomposition: _core.Decomposition,
+    dfa: _core.Dfa,
+    formula: str | None,
+    budget: _Budget,
+    timeout_s: float,
+) -> Explanation | None:
     task = _Task(dfa, formula)
     m, d = map, decomposition
     merge = bool(d.merged)
@@ -717,8 +764,22 @@ def explain(
                 message=f"the task is unsatisfiable by itself, on any map: {what} accepts no trace",
             )
 
+    if d.num_cells > _MAX_CELLS:
+        # The cell graph reaches Python one edge object at a time (a few microseconds each).
+        return Explanation(
+            cause="unknown",
+            region=None,
+            regions=(),
+            reachable_states=(),
+            state_formulas=(),
+            numbers={"num_cells": float(d.num_cells)},
+            message=(
+                f"the decomposition has {d.num_cells} cells, more than the explanation reads "
+                f"({_MAX_CELLS}); merged cells (merge=True) give the same routes with far fewer"
+            ),
+        )
     a = _core_automaton(dfa, d)
-    reach = _reach(d, a, deadline=budget.deadline)
+    reach = _reach(d, a, deadline=budget.deadline, graph=budget.graphs(d))
     if reach.goal >= 0:
         return None  # a route exists
     reached = [q for q in reach.reached_states() if q != a.trap]
@@ -736,7 +797,7 @@ def explain(
 
         try:
             full = _py_automaton(ltl.to_dfa(task.parsed, warn=False), d)
-            full_reach = _reach(d, full, deadline=budget.deadline)
+            full_reach = _reach(d, full, deadline=budget.deadline, graph=budget.graphs(d))
             full_reached = [q for q in full_reach.reached_states() if q != full.trap]
             if full_reached:
                 start_violates = False
@@ -795,7 +856,9 @@ def explain(
         numbers = {"robot_radius": m.robot_radius}
         why = f"{lead}: {name} is covered by obstacles ({', '.join(repr(o) for o in obstacles)})"
         if m.robot_radius > 0:
-            point_area = _region_free_area(_with_radius(m, 0.0).decompose(merge), name)
+            point_area = _region_free_area(
+                _with_radius(m, 0.0).decompose(merge, timeout_s=max(budget.left(), 1e-3)), name
+            )
             numbers["free_area_point"] = point_area
             if point_area > 0:
                 why += (
@@ -890,7 +953,7 @@ def explain(
                         causes=tuple(combo),
                     )
     except TimeoutError:
-        return done("unknown", f"{lead}; the explanation ran out of time (timeout_s {_fmt(timeout_s)})")
+        return done("unknown", f"{lead}; the explanation ran out of time (timeout_s {timeout_s:g})")
     if start_violates:
         return done("start_violates", lead)
     if region and all(r not in covered for r in regions):

@@ -373,3 +373,19 @@ def test_reachability_matches_the_core_search_and_a_plain_bfs(seed):
                     below = _random_map(seed)
                     below["robot_radius"] = width / 2 - 1e-3
                     assert _plan(below, text, merge=seed % 3 != 0).solved
+
+
+def test_decomposition_too_large_to_explain_says_so(monkeypatch):
+    import ltlplan.explain as ex
+
+    monkeypatch.setattr(ex, "_MAX_CELLS", 3)
+    _, e = _unsat(_map(regions=[GOAL], obstacles=DOOR), "F g1")
+    assert e.cause == "unknown" and e.numbers["num_cells"] > 3
+    assert "more than the explanation reads (3)" in e.message
+
+
+def test_explanation_budget_runs_out_cleanly():
+    r = _plan(_map(regions=[GOAL], obstacles=DOOR), "F g1")
+    e = explain(r.map, r.decomposition, r.dfa, r.formula, timeout_s=1e-9)
+    assert e is not None and e.cause == "unknown"
+    assert "the explanation ran out of time (timeout_s 1e-09)" in e.message
