@@ -111,8 +111,11 @@ def bench_challenge(path: str, embeddings: bool) -> dict[str, dict[str, float]]:
     return out
 
 
-def run_fuzz(n: int) -> dict[str, float]:
-    """The fuzz strategies of the tests on ``n`` inputs in all (a third each); failures are listed."""
+def run_fuzz(n: int, embeddings: bool = False) -> dict[str, float]:
+    """The fuzz strategies of the tests on ``n`` inputs in all (a quarter each: phrase
+    sequences, mutated challenge sentences, town commands, arbitrary text); failures are
+    listed.  With ``embeddings`` the packaged sentence-embedding model grounds the phrases
+    lexical matching cannot."""
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
     import test_nl_challenge_fuzz as fz
     from hypothesis import HealthCheck, given, settings
@@ -120,23 +123,30 @@ def run_fuzz(n: int) -> dict[str, float]:
 
     failures: list[str] = []
     counts = {"answered": 0, "refused": 0}
+    emb: object = False
+    if embeddings:
+        from ltlplan.nl.embeddings import default_grounder
+
+        emb = default_grounder(required=True)
 
     def one(text: str, regions: object) -> None:
         try:
-            counts[fz.check(text, regions)] += 1
+            counts[fz.check(text, regions, embeddings=emb)] += 1
         except AssertionError as e:
             failures.append(str(e))
         except Exception as e:  # raised outside the translator's call (should not happen)
             failures.append(f"{type(e).__name__} on {text!r}: {str(e)[:200]}")
 
-    per = max(1, n // 3)
-    cfg = settings(max_examples=per, deadline=None, suppress_health_check=list(HealthCheck), database=None)
-    t0 = time.perf_counter()
-    for strat in (
+    strategies = (
         fz.phrase_sequences(),
         fz.mutated_sentences(),
+        fz.town_commands(),
         st.tuples(st.text(max_size=60), st.sampled_from(fz.REGIONS)),
-    ):
+    )
+    per = max(1, n // len(strategies))
+    cfg = settings(max_examples=per, deadline=None, suppress_health_check=list(HealthCheck), database=None)
+    t0 = time.perf_counter()
+    for strat in strategies:
         cfg(given(strat)(lambda case: one(*case)))()
     out = {
         "inputs": sum(counts.values()) + len(failures),
@@ -167,6 +177,12 @@ def main(argv: list[str] | None = None) -> int:
         "--embeddings", action="store_true", help="with --challenge: also with the embedding model"
     )
     ap.add_argument("--fuzz", type=int, metavar="N", help="run the fuzz strategies on N inputs in all")
+    ap.add_argument(
+        "--fuzz-embeddings",
+        type=int,
+        metavar="N",
+        help="the fuzz strategies on N inputs with the embedding model",
+    )
     ap.add_argument("--json", action="store_true", help="print JSON only")
     args = ap.parse_args(argv)
     out: dict[str, dict[str, float]] = {"fixed_map": bench_fixed_map(args.n, args.repeat, args.seed)}
@@ -180,11 +196,13 @@ def main(argv: list[str] | None = None) -> int:
                 out[f"challenge_emb_{k}"] = v
     if args.fuzz:
         out["fuzz"] = run_fuzz(args.fuzz)
+    if args.fuzz_embeddings:
+        out["fuzz_embeddings"] = run_fuzz(args.fuzz_embeddings, embeddings=True)
     if args.json:
         print(json.dumps(out, indent=1))
         return 0
     for name, s in out.items():
-        if name == "fuzz":
+        if name.startswith("fuzz"):
             print(f"{name:>24}: {s}")
             continue
         if "p95_ms" not in s:
@@ -197,7 +215,7 @@ def main(argv: list[str] | None = None) -> int:
         )
     ok = out["fixed_map"]["median_ms"] < 10.0
     print(f"median under 10 ms: {'yes' if ok else 'NO'}")
-    if "fuzz" in out and out["fuzz"]["failures"]:
+    if any(out[k]["failures"] for k in ("fuzz", "fuzz_embeddings") if k in out):
         return 1
     return 0 if ok else 1
 

@@ -3,18 +3,22 @@
 Whatever the input, ``translate`` either answers a formula over the map's regions or
 raises one of its documented errors (a ``ValueError`` subclass of ``ltlplan.nl`` that was
 not raised from another kind of exception; see ``ltlplan.nl.evaluate.classify_error``).
-The test runs a few hundred inputs; ``benchmarks/nl_bench.py --fuzz 50000`` runs the
-same strategies on 50,000.
+The maps are the challenge set's and an invented town of about a hundred places with
+proper names and kinds (``nl_town.py``), with commands over the town built from templates.
+The tests run ``LTLPLAN_NL_FUZZ_EXAMPLES`` inputs per strategy (150 by default);
+``benchmarks/nl_bench.py --fuzz 50000`` runs the same strategies on 50,000 in all.
 """
 
 from __future__ import annotations
 
 import json
+import os
 import re
 from pathlib import Path
 
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from nl_town import PLACES, town
 
 from ltlplan.ltl import parse
 from ltlplan.nl.evaluate import classify_error, line_regions, load_jsonl
@@ -67,19 +71,38 @@ EXTRA = [
     "1st",
     "g0",
 ]
-TOKENS = WORDS + EXTRA
+TOWN = town()
+TOWN_SMALL = town(40)
+#: Commands over the town: {p}/{q} a proper name, {k}/{j} a kind, {x} any place phrase.
+TOWN_TEMPLATES = [
+    "Go to the {k}.",
+    "Go to {p}, then to the {k}.",
+    "Visit {p} and {q}, but never enter the {k}.",
+    "Do not go to the {k} until you have visited {p}.",
+    "Every visit to {p} must be followed by a visit to the {j}.",
+    "Avoid the {k} until you reach {q}.",
+    "Keep visiting {p} and the {k}.",
+    "Go to the {k} at most twice, and end at {p}.",
+    "Once you reach {p}, the {k} must be avoided forever.",
+    "Take me to the {x} near {p}.",
+    "Stop by {p}, then the {j}, and finally {q}.",
+    "If you are in the {k}, do not leave.",
+    "Go to {p} or the {k}.",
+]
+TOWN_WORDS = sorted({w for _r, p, k in PLACES for w in f"{p} {k}".split()})
+TOKENS = WORDS + EXTRA + TOWN_WORDS
 
 
 def _names(regions) -> set[str]:
     return {r if isinstance(r, str) else r["name"] for r in regions}
 
 
-def check(text: str, regions) -> str:
+def check(text: str, regions, embeddings=False) -> str:
     """Translate; return the outcome ("answered" or "refused"); raise on any other outcome."""
     from ltlplan.nl import translate
 
     try:
-        tr = translate(text, regions, embeddings=False)
+        tr = translate(text, regions, embeddings=embeddings)
     except Exception as e:  # the assertion is on the kind of exception
         kind, name = classify_error(e)
         if kind != "refused":
@@ -133,8 +156,23 @@ def mutated_sentences(draw):
     return _mutate(SENTENCES[k], ops), REGIONS[k]
 
 
+@st.composite
+def town_commands(draw):
+    """A template over the town filled with proper names and kinds (some made up), then mutated."""
+    tpl = draw(st.sampled_from(TOWN_TEMPLATES))
+    place = st.sampled_from(PLACES)
+    p, q = draw(place)[1], draw(place)[1]
+    k, j = draw(place)[2], draw(place)[2]
+    x = draw(st.sampled_from([p, k, "restaurant", "store", "g7", "bread shop", "place 12", "café", "park"]))
+    text = tpl.format(p=p, q=q, k=k, j=j, x=x)
+    ops = draw(st.lists(st.tuples(st.integers(0, 5), st.integers(0, 40), st.integers(0, 10**6)), max_size=3))
+    regions = draw(st.sampled_from([TOWN, TOWN_SMALL]))
+    return _mutate(text, ops), regions
+
+
+EXAMPLES = int(os.environ.get("LTLPLAN_NL_FUZZ_EXAMPLES", "150"))
 FUZZ = settings(
-    max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=True
+    max_examples=EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=True
 )
 
 
@@ -147,6 +185,12 @@ def test_phrase_sequences_raise_only_documented_errors(case) -> None:
 @FUZZ
 @given(mutated_sentences())
 def test_mutated_sentences_raise_only_documented_errors(case) -> None:
+    check(*case)
+
+
+@FUZZ
+@given(town_commands())
+def test_town_commands_raise_only_documented_errors(case) -> None:
     check(*case)
 
 

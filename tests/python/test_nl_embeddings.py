@@ -59,3 +59,28 @@ def test_unknown_and_ambiguous(grounder) -> None:
 def test_names_still_work_without_embeddings() -> None:
     tr = translate("go to the bakery and then the park", TOWN, embeddings=False)
     assert tr.ltl == "F(bakery & F park)"
+
+
+@pytest.mark.parametrize("text", ["Visit g7.", "go to r3", "go to g12"])
+def test_an_identifier_not_on_the_map_is_refused_not_mapped_to_the_nearest(grounder, text) -> None:
+    # the model ranks "g7" closest to g3; the identifier rule refuses it instead
+    with pytest.raises(UnknownReferenceError):
+        translate(text, ["g1", "g2", "g3"], embeddings=grounder)
+    assert grounder.rank("g7", coerce_regions(["g1", "g2", "g3"])) == []
+
+
+def test_kind_paraphrases_on_a_town_of_a_hundred_places(grounder) -> None:
+    from nl_town import town
+
+    places = town()
+    for text, region in [
+        ("Go to the sushi place.", "koi_counter"),
+        ("Go to the thai place.", "baan_siam"),
+        ("Go to the urgent care.", "southside_clinic"),
+    ]:
+        tr = translate(text, places, embeddings=grounder)
+        assert tr.ltl == f"F {region}", text
+        assert any(g.method == "embedding" for g in tr.groundings.values())
+    # each phrase is encoded once, and the town's regions once, in one batch
+    info = grounder.cache_info()
+    assert info["maps"] >= 1 and info["phrases"] >= 3

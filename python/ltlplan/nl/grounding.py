@@ -195,6 +195,53 @@ _PLACE_WORDS = frozenset(
     }
 )
 _NEGATORS_AFTER = frozenset({"that", "which", "except", "other", "not", "but"})
+#: Head nouns of kinds ("chinese restaurant", "shoe store") that name the kind alone ("the
+#: restaurant"): a head several places share is ambiguous, and the user is asked which.
+_KIND_HEADS = _PLACE_WORDS | frozenset(
+    {
+        "restaurant",
+        "store",
+        "shop",
+        "office",
+        "club",
+        "studio",
+        "agency",
+        "garden",
+        "gardens",
+        "salon",
+        "clinic",
+        "mall",
+        "depot",
+        "parlor",
+        "parlour",
+        "court",
+        "pool",
+        "alley",
+        "garage",
+        "lot",
+    }
+)
+#: Number words that are rarely numbers in a place phrase ("the green one").
+_NOT_NUMBERS = frozenset({"one", "a", "an"})
+_ID_TOKEN = re.compile(r"([a-z]+)(\d+)\Z")
+
+
+def phrase_numbers(tokens: Iterable[str]) -> tuple[set[int], list[tuple[str, int]]]:
+    """The numbers a place phrase states (digits, number words other than "one") and its
+    identifier-like tokens (``g7`` -> ("g", 7))."""
+    nums: set[int] = set()
+    ids: list[tuple[str, int]] = []
+    for t in tokens:
+        if t.isdigit():
+            nums.add(int(t))
+        elif t in NUMBER_WORDS and t not in _NOT_NUMBERS:
+            nums.add(NUMBER_WORDS[t])
+        else:
+            m = _ID_TOKEN.match(t)
+            if m:
+                nums.add(int(m.group(2)))
+                ids.append((m.group(1), int(m.group(2))))
+    return nums, ids
 
 
 @dataclass(frozen=True)
@@ -383,6 +430,8 @@ class RegionIndex:
     words: set[str] = field(default_factory=set)
     speller: CombinedSpeller | None = None
     ambiguous: dict[tuple[str, ...], set[str]] = field(default_factory=dict)
+    numbers: dict[str, set[int]] = field(default_factory=dict)
+    region_words: dict[str, set[str]] = field(default_factory=dict)
 
     @property
     def names(self) -> list[str]:
@@ -406,6 +455,21 @@ class RegionIndex:
         if not toks:
             return
         self.display.setdefault(region, []).append(" ".join(toks))
+        nums = self.numbers.setdefault(region, set())
+        words = self.region_words.setdefault(region, set())
+        for t in toks:
+            words.add(t)
+            if t.isdigit():
+                nums.add(int(t))
+            elif t in NUMBER_WORDS:
+                nums.add(NUMBER_WORDS[t])
+            elif t in ORDINAL_WORDS:
+                nums.add(ORDINAL_WORDS[t])
+            else:
+                m = _ID_TOKEN.match(t)
+                if m:
+                    nums.add(int(m.group(2)))
+                    words.add(m.group(1))
         # expand digits / number words inside the phrase
         variants: list[list[str]] = [[]]
         for t in toks:
@@ -499,14 +563,39 @@ class RegionIndex:
             proper = proper[1:]
         if proper:
             self._add_phrase(r.name, proper, 0.97, "description")
+            # the name as written, abbreviation dots included ("St. Odran's Church")
+            raw = [t for t in tokenize(m.group(1)) if t.isalnum() or t == "."]
+            while raw and raw[0] in _DETERMINERS:
+                raw = raw[1:]
+            if raw != proper and raw and raw[-1] != ".":
+                self._add_phrase(r.name, raw, 0.97, "description")
             if len(proper) >= 2 and (
                 proper[-1] in kind or proper[-1] in GENERIC_NOUNS or proper[-1] in _PLACE_WORDS
             ):
                 self._add_phrase(r.name, proper[:-1], 0.9, "description")
+            # a generic first word left out: "Hotel Juniper" -> "Juniper"
+            # (only when the rest is a name: not "A" of "Dock A", not "5" of "Hotel 5")
+            rest = proper[1:]
+            if (
+                rest
+                and (proper[0] in kind or proper[0] in _PLACE_WORDS)
+                and any(len(w) > 2 and w.isalpha() and w not in _FUNCTION_WORDS for w in rest)
+            ):
+                self._add_phrase(r.name, rest, 0.9, "description")
+            # a leading part of a longer name: "Paper Moon" for "Paper Moon Books"
+            for k in range(2, len(proper)):
+                if proper[k - 1] not in _FUNCTION_WORDS and proper[k - 1] not in _DESCRIPTION_BREAKS:
+                    self._add_phrase(r.name, proper[:k], 0.88, "description")
             if len(proper) >= 2 and proper[0] not in _FUNCTION_WORDS and proper[0] not in GENERIC_NOUNS:
                 self._add(_Pattern((proper[0],), r.name, None, True, 0.85, "description"))
+            # a place word ending the name is a kind too ("Harrow Fresh Market": "the market")
+            if len(proper) >= 2 and proper[-1] in _KIND_HEADS and proper[-1] not in HEAD_SYNONYMS:
+                self._add(_Pattern((proper[-1],), r.name, None, True, 0.8, "kind"))
         if kind:
             self._add_phrase(r.name, kind, 0.9, "kind")
+            # the head of a kind names it alone: "the restaurant" for a Thai restaurant
+            if len(kind) >= 2 and kind[-1] in _KIND_HEADS and kind[-1] not in HEAD_SYNONYMS:
+                self._add(_Pattern((kind[-1],), r.name, None, True, 0.8, "kind"))
 
     def _finish(self) -> None:
         # A bare modifier ("green") shared by several regions is not a name of either.
@@ -594,6 +683,29 @@ class RegionIndex:
                 continue
             phrase = " ".join(toks[i:end])
             if len(regs) > 1:
+                # a kind next to the name of one of its places: "the Andaz hotel", "the hotel Andaz"
+                prev = mentions[-1] if mentions and mentions[-1].end == i else None
+                if prev is not None and len(prev.regions) == 1 and prev.regions[0] in regs:
+                    mentions[-1] = Mention(
+                        prev.start, end, prev.regions, f"{prev.phrase} {phrase}", prev.score, prev.method
+                    )
+                    i = end
+                    continue
+                nxt = self._match_at(toks, end)
+                if nxt:
+                    nend = max(c[0] for c in nxt)
+                    nbest = [c for c in nxt if c[0] == nend]
+                    ntop = max(c[2] for c in nbest)
+                    nregs = {c[1].region for c in nbest if c[2] >= ntop - 1e-9}
+                    if len(nregs) == 1 and next(iter(nregs)) in regs and not nbest[0][1].weak:
+                        npat = nbest[0][1]
+                        mentions.append(
+                            Mention(
+                                i, nend, tuple(nregs), " ".join(toks[i:nend]), round(ntop, 3), npat.method
+                            )
+                        )
+                        i = nend
+                        continue
                 raise ambiguous_error(phrase, [(r, top) for r in regs])
             mentions.append(Mention(i, end, (regs[0],), phrase, round(top, 3), pat.method))
             i = end
@@ -661,10 +773,43 @@ class RegionIndex:
         return sorted(mentions + extra, key=lambda m: m.start)
 
     # -- phrases the index does not know ------------------------------------------------
+    def compatible(self, phrase: str | Sequence[str]) -> set[str] | None:
+        """The regions a phrase that states a number or an identifier can mean, or ``None``
+        when the phrase states neither.
+
+        "g7", "room 12" or "the 3 tower" name a particular place: a region qualifies only
+        when it carries every number of the phrase (in its name, aliases or description)
+        and, for an identifier such as ``g7``, a word the letters abbreviate ("goal",
+        "g").  So "visit g7" on a map with g1-g3 names no region, however similar the
+        strings or their embeddings are.
+        """
+        toks = phrase.split() if isinstance(phrase, str) else list(phrase)
+        nums, ids = phrase_numbers(toks)
+        if not nums:
+            return None
+        out = set()
+        for r in self.regions:
+            have = self.numbers.get(r.name, set())
+            if not nums <= have:
+                continue
+            words = self.region_words.get(r.name, set())
+            if all(
+                p in words
+                or any(w.startswith(p) for w in words)
+                or any(a in words for a in ABBREVIATIONS.get(p, ()))
+                for p, _n in ids
+            ):
+                out.add(r.name)
+        return out
+
     def fuzzy(self, phrase: str) -> list[tuple[str, float]]:
-        """Regions ranked by string similarity of ``phrase`` to their names and aliases."""
+        """Regions ranked by string similarity of ``phrase`` to their names and aliases
+        (only the :meth:`compatible` ones when the phrase states a number)."""
+        allowed = self.compatible(phrase)
         scores: dict[str, float] = {}
         for region, forms in self.display.items():
+            if allowed is not None and region not in allowed:
+                continue
             for f in forms:
                 s = difflib.SequenceMatcher(None, phrase, f).ratio()
                 if s > scores.get(region, 0.0):
