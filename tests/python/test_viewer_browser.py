@@ -43,9 +43,8 @@ if CHROMIUM is None or DRIVER is None:
         allow_module_level=True,
     )
 
-webdriver = pytest.importorskip(
-    "selenium.webdriver", reason="selenium is a test dependency: pip install selenium"
-)
+# selenium is a test dependency (pyproject's "test" extra): missing, the tests fail rather than skip
+from selenium import webdriver  # noqa: E402
 from selenium.webdriver.chrome.options import Options  # noqa: E402
 from selenium.webdriver.chrome.service import Service  # noqa: E402
 from selenium.webdriver.common.by import By  # noqa: E402
@@ -309,6 +308,21 @@ def test_ten_thousand_cells(browser, tmp_path) -> None:
     assert sum(shown) <= 50 + len(shown) and sum(shown) < sum(total)  # thinned
     # no driven trajectory: the planned path is animated, and the page says so
     assert "no driven trajectory" in browser.find_element(By.ID, "notes").text
+    # the tooltip's cell lookup (a bucket grid) and nearest-obstacle distance against slow oracles
+    import numpy as np
+
+    m = Map.from_json(str(mp))
+    rng = np.random.default_rng(7)
+    pts = rng.uniform([0, 0], [m.workspace[2], m.workspace[3]], size=(300, 2))
+    cells = [int(c) for c in m.decompose(merge=False).locate_many(pts)]
+    got = _js(browser, f"return {pts.tolist()}.map(p => window.ltlplanViewer.cellAt(p[0], p[1]))")
+    assert got == cells
+    rects = np.array([o.rect for o in m.obstacles])
+    for x, y in pts[:40]:
+        dx = np.maximum.reduce([rects[:, 0] - x, np.zeros(len(rects)), x - rects[:, 2]])
+        dy = np.maximum.reduce([rects[:, 1] - y, np.zeros(len(rects)), y - rects[:, 3]])
+        text = _js(browser, f"return window.ltlplanViewer.describe({x}, {y}).text")
+        assert f": {np.hypot(dx, dy).min():.3f} m" in text
     _js(browser, "window.ltlplanViewer.setFrame(1e9)")
     assert "DFA state" in browser.find_element(By.ID, "readout").text
     q = _js(

@@ -276,7 +276,10 @@ def view_data(
         for k, g in enumerate(graphs):
             nodes = np.asarray(g.get("nodes") or [], dtype=float).reshape(-1, 2)
             edges = np.asarray(g.get("edges") or [], dtype=int).reshape(-1, 2)
-            share = max_tree_edges if total == 0 else max(1, int(max_tree_edges * len(edges) / total))
+            if max_tree_edges == 0:
+                share = 0
+            else:
+                share = max_tree_edges if total == 0 else max(1, int(max_tree_edges * len(edges) / total))
             seg, n_edges = _thin_edges(nodes, edges, share)
             trees.append(
                 {"stage": k, "segments": seg, "edges": n_edges, "shown": len(seg) // 4, "nodes": len(nodes)}
