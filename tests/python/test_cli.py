@@ -676,6 +676,16 @@ def test_progress_only_on_a_terminal(tmp_path, monkeypatch, capsys) -> None:
     assert plan_progress(_Terminal()) is not None
     problems = tmp_path / "p.jsonl"
     problems.write_text(json.dumps({"id": "a", "map": PAPER, "ltl": "F g2"}) + "\n")
+    # a grid of 900 obstacles: its unmerged decomposition (about 3,000 cells) reports progress
+    grid = json.loads(Path(PAPER).read_text())
+    grid["obstacles"] = [
+        {"name": f"o{i}_{j}", "rect": [0.3 * i + 0.1, 0.3 * j + 0.1, 0.3 * i + 0.2, 0.3 * j + 0.2]}
+        for i in range(30)
+        for j in range(30)
+        if not (0.3 * i + 0.2 > 0.5 and 0.3 * i + 0.1 < 1.5 and 0.3 * j + 0.2 > 0.5 and 0.3 * j + 0.1 < 1.5)
+    ]
+    grid_map = tmp_path / "grid.json"
+    grid_map.write_text(json.dumps(grid))
     for stream, shown in ((_Terminal(), True), (io.StringIO(), False)):
         monkeypatch.setattr(sys, "stderr", stream)
         assert main(["plan", PAPER, "--ltl", SEQUENTIAL_LTL]) == 0
@@ -684,6 +694,13 @@ def test_progress_only_on_a_terminal(tmp_path, monkeypatch, capsys) -> None:
         text = stream.getvalue()
         for bar in ("decomposition", "dfa", "planning", "batch"):
             assert (bar in text) is shown, (bar, shown, text)
+        before = len(stream.getvalue())
+        assert main(["decompose", str(grid_map), "--no-merge", "--json", str(tmp_path / "cells.json")]) == 0
+        text = stream.getvalue()[before:]
+        if shown:
+            assert "decomposition" in text and "listing" in text, text
+        else:
+            assert text == "", text
     # --quiet: no bars even on a terminal
     stream = _Terminal()
     monkeypatch.setattr(sys, "stderr", stream)
