@@ -235,6 +235,19 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("Make sure that the hall is never entered.", "G !hall"),
         ("Ensure the lobby and g3 both get visited.", "F lobby & F g3"),
     ],
+    "anaphora and lists": [
+        ("Go to g1 and g2 and keep visiting them.", "G F g1 & G F g2"),
+        ("Visit the hall, the lobby and g3, and then keep going back to all of them.", "G F hall & G F lobby & G F g3"),
+        ("Go to g1 or g2 or g3.", "F(g1 | g2 | g3)"),
+        ("Go to any one of g1, the hall, the lobby.", "F(g1 | hall | lobby)"),
+        ("Reach the office as long as you never enter the hall.", "F office & G !hall"),
+        ("Go to g2 as long as you avoid g3.", "F g2 & G !g3"),
+        ("You may never enter the garden.", "G !garden"),
+        ("You can visit the hall at most once.", "!F(hall & F(!hall & F hall))"),
+        ("Go to the lobby once and only once.", "F lobby & !F(lobby & F(!lobby & F lobby))"),
+        ("A visit to g1 must always be followed by a visit to the office.", "G(g1 -> F office)"),
+        ("Visiting the hall must be followed by visiting g2.", "G(hall -> F g2)"),
+    ],
     "sequences and strict order": [
         ("Go to g2 followed by the hall.", "F(g2 & F hall)"),
         ("Go to the office, g1, then the lobby.", "F(office & F(g1 & F lobby))"),
@@ -284,6 +297,20 @@ def test_ambiguous_commands_are_refused_with_readings(text: str) -> None:
         formulas = [parse(f) for f, _ in cands]
         assert not equivalent(formulas[0], formulas[1])
         assert all(isinstance(e, str) and e for _, e in cands)
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "Go to g1, but only after visiting g2, and stay there.",  # "there": g1 or g2?
+        "Visit g2 exactly once and then g1 exactly once.",  # the order of counted visits
+        "Visit the hall twice, then go to the lobby.",
+        "Keep visiting them.",  # "them" with no list before it
+    ],
+)
+def test_unresolved_reference_and_counted_order_are_refused(text: str) -> None:
+    with pytest.raises((AmbiguousTaskError, UnknownReferenceError)):
+        translate(text, REGIONS, embeddings=False)
 
 
 @pytest.mark.parametrize(
@@ -348,8 +375,8 @@ def test_every_lexicon_terminal_is_a_grammar_terminal() -> None:
         if line.startswith("%declare"):
             declared.update(line.split()[1:])
     used = {t for terms in lexicon().phrases.values() for t in terms}
-    # THERE (an anaphor) and NUMn become REG and NUM before parsing
-    assert {t for t in used if not t.startswith("NUM")} - {"THERE"} <= declared
+    # THERE and THEM (anaphors) and NUMn become REG (lists of REG) and NUM before parsing
+    assert {t for t in used if not t.startswith("NUM")} - {"THERE", "THEM"} <= declared
 
 
 # -- the derivation cache (fast) against parsing every time (slow oracle) --------------

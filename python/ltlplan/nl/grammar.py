@@ -121,6 +121,9 @@ def terminals(
     i, n = 0, len(tokens)
     last_region: str | None = None  # "there", "it": the latest destination
     fallback_region: str | None = None  # else the first place named
+    last_is_sub = False  # the latest destination is named in a subordinate clause
+    last_main: str | None = None  # the latest destination of a main clause
+    last_list: list[str] = []  # "them": the latest list of destinations joined by "and"
     while i < n:
         m = by_start.get(i)
         if m is not None:
@@ -131,6 +134,18 @@ def terminals(
                 out.append(Terminal("REG", tuple(tokens[m.start : m.end]), region=reg, mention=m))
                 if _goal_like(out):
                     last_region = reg
+                    last_is_sub = _in_subordinate(out)
+                    if not last_is_sub:
+                        last_main = reg
+                    last_list = [reg]
+                elif (
+                    len(out) >= 3
+                    and out[-2].kind in ("AND", "COMMA")
+                    and out[-3].kind == "REG"
+                    and last_list
+                    and out[-3].region == last_list[-1]
+                ):
+                    last_list.append(reg)
                 elif last_region is None:
                     fallback_region = fallback_region or reg
             i = m.end
@@ -148,8 +163,19 @@ def terminals(
             if key in (("also",), ("in", "addition"), ("additionally",)) and (not out or out[-1].kind == "PERIOD"):
                 terms = ("ALSO",)  # "Also, go to B.": in any order with what came before
             for t in terms:
-                if t == "THERE":
+                if t == "THEM":  # the latest list of destinations ("go to A and B and keep visiting them")
+                    if len(last_list) < 2:
+                        out.append(Terminal("UNK", key))
+                    else:
+                        for j, r in enumerate(last_list):
+                            if j:
+                                out.append(Terminal("AND" if j == len(last_list) - 1 else "COMMA", ()))
+                            out.append(Terminal("REG", key if j == 0 else (), region=r))
+                elif t == "THERE":
                     ref = last_region or fallback_region
+                    if last_is_sub and last_main is not None and last_main != last_region:
+                        # "go to A, but only after visiting B, and stay there": A or B?
+                        ref = None
                     if ref is None:
                         out.append(Terminal("UNK", key))
                     else:
@@ -238,6 +264,22 @@ def _comma_sequence(terms: list[Terminal]) -> list[Terminal]:
     return out
 
 
+_SUBORDINATORS = frozenset(
+    {"UNTIL", "BEFORE", "AFTER", "ONCE", "WHEN", "WHENEVER", "IF", "UNLESS", "ASLONGAS", "WHILE", "WITHOUT", "BY"}
+)
+_CLAUSE_BOUNDARY = frozenset({"COMMA", "PERIOD", "AND", "THEN", "BUT", "FINALLY"})
+
+
+def _in_subordinate(out: list[Terminal]) -> bool:
+    """Whether the region just appended is inside a subordinate clause ("after visiting A")."""
+    for t in reversed(out[:-1]):
+        if t.kind in _CLAUSE_BOUNDARY:
+            return False
+        if t.kind in _SUBORDINATORS:
+            return True
+    return False
+
+
 _GOAL_BEFORE = frozenset({"TO", "VISIT", "GO", "IN", "THRU", "BACK"})
 _NEGATORS = frozenset({"NOT", "NEVER", "AVOID", "WITHOUT", "FORBIDDEN", "FORBID"})
 
@@ -297,8 +339,8 @@ core: (premod COMMA?)* MUST? premod* act      -> c_act
     | MAY act                                   -> c_may
     | np pmod* BOTH? BE BOTH? pmod* pred mods   -> c_pass
     | vverb np ONTHEWAY? pmod* BE pmod* pred mods -> c_gerund
-    | EVERY vnoun np MUST? EVENTUALLY? BE (IMMEDIATELY | EVENTUALLY)? FOLLOWED vnoun? np -> c_every
-    | EVERY vnoun np MUST? BE FOLLOWED IMMEDIATELY BY vnoun? np -> c_every
+    | EVERY? vnoun np MUST? ALWAYS? EVENTUALLY? BE (IMMEDIATELY | EVENTUALLY)? FOLLOWED vnoun? np -> c_every
+    | EVERY? vnoun np MUST? ALWAYS? BE FOLLOWED IMMEDIATELY BY vnoun? np -> c_every
     | IMMEDIATELY AFTER np COMES np             -> c_comes
     | NOT vnoun np BE pred                      -> c_no_visit
     | np COMES ONLY IMMEDIATELY AFTER np        -> c_comes_only
@@ -402,6 +444,8 @@ sub: UNTIL ev                                   -> s_until
    | ONTHEWAY                                   -> s_ontheway
    | WHEN ev                                    -> s_after
    | WHEN posact                                -> s_while
+   | ASLONGAS AVOID np                          -> s_avoiding
+   | ASLONGAS NEVER posact                      -> s_while_never
 
 ev: ev_core (FIRST | BEFORE | ONTHEWAY)?
 ev_core: MUST? FIRST? vverb np
@@ -418,6 +462,8 @@ np: REG                                         -> np_one
   | BOTH REG (COMMA REG)* COMMA? AND REG        -> np_and
   | REG (COMMA REG)* COMMA? OR REG              -> np_or
   | EITHER REG (COMMA REG)* COMMA? OR REG       -> np_or
+  | REG (OR REG)+                               -> np_or
+  | EITHER REG (COMMA REG)+                     -> np_or
   | EITHER REG (COMMA REG)* COMMA? AND REG      -> np_or
   | NEITHER REG NOR REG                         -> np_nor
   | REG (COMMA REG)* COMMA? AND REG COMMA? OR REG -> np_mixed
@@ -518,6 +564,7 @@ class Task:
     waypoint: bool = False  # "..., travelling through A": on the way to the goal before it
     anchor: Formula | None = None  # "avoid A until you reach B": B, where a "then" goes on
     resp: tuple[Formula, Formula] | None = None  # (a, b) of "b right after a": for "only then"
+    counted: bool = False  # a count of visits ("A twice"): its place in a sequence is not kept
 
 
 def _mods(mods: tuple) -> tuple[set[str], tuple[str, int] | None, int | None]:
@@ -619,6 +666,7 @@ def act_task(act: Act, ctx: _Ctx) -> Task:
                 raise Reject("count of a choice")
             for g in np.items:
                 t.cons.append(_count_formula(g, mode, n))
+            t.counted = True
             return t
         if "last" in flags and len(np.items) > 1 and np.op == "and":
             raise Reject("'last' after a list")
@@ -849,6 +897,8 @@ def attach(sub: Sub, act: Act, ctx: _Ctx) -> Task:
 
 def _combine(t1: Task, t2: Task, then: bool, ctx: _Ctx) -> Task:
     """``t1`` and then ``t2`` (clauses joined by "and", "then", commas or sentences)."""
+    if then and (t1.counted or t2.counted) and (t1.stages or t2.stages or (t1.counted and t2.counted)):
+        raise Reject("'then' with a count of visits: the order of the counted visits is not kept")
     out = Task(
         stages=[list(s) for s in t1.stages],
         immediate=list(t1.immediate),
@@ -1180,6 +1230,8 @@ def _sub(tree, ctx: _Ctx) -> Sub:
         return Sub(kind, act=_posact(sub[0], ctx))
     if kind == "ontheway":
         return Sub("ontheway")
+    if kind == "while_never":  # "go to B as long as you never enter A"
+        return Sub("while", act=_posact(sub[0], ctx, neg=True))
     if kind == "avoiding":  # "go to B, avoiding A"
         return Sub("while", act=Act("avoid", _np(sub[0], ctx)))
     if kind == "while":
@@ -1237,6 +1289,15 @@ def _core(tree, ctx: _Ctx) -> tuple[str, object]:
         act = _act(sub[0], ctx)
         if act.np is None:
             raise Reject("permission without a place")
+        _flags, count, _each = _mods(act.mods)
+        if count is not None and not act.neg:
+            # "you may visit A at most once / only once": the permission is bounded, so
+            # the bound is the rule (nothing is required)
+            mode, n = count
+            if mode not in ("atmost", "exactly") or act.kind != "visit" or act.np.op != "and":
+                raise Reject("a permission with a lower bound")
+            rest = tuple(m for m in act.mods if m[0] != "count")
+            return "act", Act("visit", act.np, False, (*rest, ("count", "atmost", n)))
         return "task", Task(permits=[(g, None) for g in act.np.items])
     if d == "c_gerund":  # "going through A is forbidden": the verb is a gerund
         vv = next(c for c in sub if c.data == "vverb")
