@@ -1,12 +1,12 @@
 """Time the explanation of unsatisfiable plans on the robot-size benchmark maps.
 
 Each map (benchmarks/maps/) is planned with every task it stores, for a robot larger than the
-map was made for, so that slots and aisles close or passages become too narrow (the office
-floor and the maze are left out: the office's start is within 0.5 m of a wall, so no robot large
-enough to close its 1.2 m doors fits, and the maze keeps every task solvable at 0.6 m, the largest
-radius, in 0.05 m steps, that its start allows). The table gives per map the number of tasks, how many came back
-``unsatisfiable``, their causes, and the explanation's time (``result.timings["explain_s"]``:
-median and largest) against the largest whole call.
+map was made for, so that slots and aisles close or passages become too narrow. The office
+floor and the maze are left out: the office's start is within 0.5 m of a wall, so no robot
+large enough to close its 1.2 m doors fits, and the maze keeps every task solvable at 0.6 m,
+the largest radius (in 0.05 m steps) that its start allows. The table gives per map the number
+of tasks, how many came back ``unsatisfiable``, their causes, and the explanation's time
+(``result.timings["explain_s"]``: median and largest) against the largest whole call.
 
     PYTHONPATH=python .venv/bin/python benchmarks/explain_bench.py
     PYTHONPATH=python .venv/bin/python benchmarks/explain_bench.py --maps slots warehouse --json out.json
