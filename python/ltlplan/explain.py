@@ -404,6 +404,15 @@ class _Budget:
             raise TimeoutError("explanation: the time budget ran out")
 
 
+def _conjuncts(f: Any) -> list[Any]:
+    """The operands of nested ``&`` at the top of a formula, left to right."""
+    from .ltl.formula import OP_AND
+
+    if f.op == OP_AND:
+        return [x for a in f.args for x in _conjuncts(a)]
+    return [f]
+
+
 def _with_radius(m: Map, radius: float) -> Map:
     data = m.to_dict()
     data["robot_radius"] = float(radius)
@@ -453,7 +462,6 @@ class _Task:
         if self.parsed is None:
             return []
         from . import ltl
-        from .ltl.english import _conjuncts
         from .ltl.formula import OP_U, OP_W
 
         out = []
@@ -474,7 +482,6 @@ class _Task:
     def without(self, rules: Sequence[Any]) -> Any:
         """The task with ``rules`` relaxed (dropped, or ``a U b`` weakened to ``F b``)."""
         from . import ltl
-        from .ltl.english import _conjuncts
 
         rest = [self.relaxed.get(c, ltl.TRUE) if c in rules else c for c in _conjuncts(self.parsed)]
         return ltl.And(*rest) if rest else ltl.TRUE
