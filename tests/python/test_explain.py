@@ -298,6 +298,29 @@ def _slow_reached(d, dfa) -> tuple[set[int], bool]:
     return states, bool(states & dfa.accepting)
 
 
+def _slow_crossings(d, dfa) -> int | None:
+    """Fewest crossings against a one-way zone to an accepting state: a 0-1 BFS with a deque over
+    (cell, DFA state), kept edges cost 0, the reverses of the edges a zone removed cost 1."""
+    labels = [list(d.label_names(c)) for c in range(d.num_cells)]
+    out = {c: set(d.neighbors(c)) for c in range(d.num_cells)}
+    back = {c: [b for b in range(d.num_cells) if c in out[b] and b not in out[c]] for c in range(d.num_cells)}
+    start = (d.start_cell, dfa.step(dfa.initial, labels[d.start_cell]))
+    best = {start: 0}
+    queue = deque([start])
+    while queue:
+        c, q = node = queue.popleft()
+        if q in dfa.accepting:
+            return best[node]
+        if q == dfa.trap:
+            continue
+        for n, w in [(n, 0) for n in sorted(out[c])] + [(n, 1) for n in back[c]]:
+            nxt = (n, dfa.step(q, labels[n]))
+            if best.get(nxt, 1 << 30) > best[node] + w:
+                best[nxt] = best[node] + w
+                (queue.appendleft if w == 0 else queue.append)(nxt)
+    return None
+
+
 TASKS = [
     "F(g1 & F g2)",
     "F g1 & G !g2",
@@ -360,6 +383,11 @@ def test_reachability_matches_the_core_search_and_a_plain_bfs(seed):
             states, accepted = _slow_reached(d, dfa)
             assert set(fast.reached_states()) == states
             assert (fast.goal >= 0) == accepted == (_core.search_product(d, dfa).status == "solved")
+            two_way = _reach(d, _core_automaton(dfa, d), symmetric=True)
+            crossings = _slow_crossings(d, dfa)
+            assert (two_way.goal >= 0) == (crossings is not None)
+            if crossings is not None:
+                assert two_way.cost[two_way.goal] == crossings
             e = explain(lm, d, dfa, formula)
             assert (e is None) == accepted
             if e is not None:
