@@ -201,6 +201,12 @@ def test_slider_moves_robot_and_dfa_state(browser, paper_page) -> None:
         "return [...document.querySelectorAll('.route-stage.active')].map(e => Number(e.dataset.dfaState))",
     )
     assert active == [int(qm[0])]
+    # a click on a DFA state jumps to the first moment the robot is in it
+    target = states[len(states) // 2]
+    browser.find_element(By.CSS_SELECTOR, f"#dfa-state-{target} circle.outer").click()
+    frame = _js(browser, "return window.ltlplanViewer.frame()")
+    assert state()[2] == [str(target)]
+    assert _js(browser, f"return window.ltlplanViewer.data.frames.state.indexOf({target})") == frame
     # play advances the frame
     _js(browser, "window.ltlplanViewer.setFrame(0)")
     browser.find_element(By.ID, "play").click()

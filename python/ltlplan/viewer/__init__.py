@@ -79,6 +79,18 @@ def _dfa_table(doc: dict[str, Any], m: Any, d: Any) -> dict[str, Any] | None:
     return json.loads(dfa.to_json_text())
 
 
+def _edge_label(letters: list[str], everything: list[str]) -> str:
+    """A short label of a transition: its letters, ``any``, or ``not`` the few it misses."""
+    if len(letters) == len(everything):
+        return "any"
+    if len(letters) <= 2:
+        return " ".join(letters)
+    missing = [x for x in everything if x not in letters]
+    if len(missing) <= 2:
+        return "not " + " ".join(missing)
+    return f"{len(letters)} letters"
+
+
 def _dfa_graph(table: dict[str, Any]) -> dict[str, Any]:
     """States and edges of the DFA, edges labelled with the letters that take them."""
     letters = [sorted(x) for x in table["letters"]]
@@ -88,7 +100,11 @@ def _dfa_graph(table: dict[str, Any]) -> dict[str, Any]:
         for a, r in enumerate(row):
             text = "{" + ",".join(letters[a]) + "}"
             grouped.setdefault((q, int(r)), []).append(text)
-    edges = [{"source": q, "target": r, "letters": ls} for (q, r), ls in sorted(grouped.items())]
+    everything = ["{" + ",".join(x) + "}" for x in letters]
+    edges = [
+        {"source": q, "target": r, "letters": ls, "label": _edge_label(ls, everything)}
+        for (q, r), ls in sorted(grouped.items())
+    ]
     formulas = table.get("state_formulas") or [""] * n
     return {
         "num_states": n,
