@@ -609,8 +609,8 @@ def cmd_ltl2dfa(args: argparse.Namespace) -> int:
         _save_figure(fig, args.plot)
         say(f"wrote {args.plot}")
         wrote = True
-    if not wrote:
-        say(dfa.to_json())
+    if not wrote:  # the table is the data: printed even with --quiet
+        sys.stdout.write(dfa.to_json().rstrip("\n") + "\n")
     return EXIT_OK
 
 

@@ -611,6 +611,8 @@ def test_version_and_quiet(capsys) -> None:
     # quiet keeps the data and the errors
     assert main(["-q", "ltl2dfa", "F g1", "--json", "-"]) == 0
     assert json.loads(capsys.readouterr().out)["num_states"] == 2
+    assert main(["-q", "ltl2dfa", "F g1"]) == 0  # no output option: the table on stdout
+    assert json.loads(capsys.readouterr().out)["num_states"] == 2
     assert main(["-q", "plan", PAPER, "--ltl", "F nowhere"]) == 2
     assert "unknown proposition" in _one_line_error(capsys.readouterr().err)
     # a failed plan is still exit status 1 when quiet
