@@ -21,8 +21,8 @@ problems to find what closes the way:
     and where the route would cross it against the direction.
 ``safety_rule``
     Without one of the task's own safety rules (a top-level conjunct whose every live DFA state
-    is accepting, ``G !us``, ``G(g1 -> G !us)``) a route exists: the rule, its English reading,
-    and the region the route would have to enter.
+    is accepting, ``G !us``, ``G(g1 -> G !us)``, or the "not before" part of ``!us U g1``) a
+    route exists: the rule, its English reading, and the region the route would have to enter.
 ``several``
     No single relaxation opens a route, relaxing several together does (listed in ``causes``).
 ``walled_off``
@@ -31,7 +31,8 @@ problems to find what closes the way:
 ``start_violates``
     The start's own label already breaks the task and no relaxation above changes that.
 ``unknown``
-    None of the above (e.g. a task given as a DFA table, whose rules cannot be relaxed).
+    None of the above (e.g. no free cell lies in two required regions at once, a task given as
+    a DFA table whose rules cannot be relaxed, or the time budget ran out).
 """
 
 from __future__ import annotations
