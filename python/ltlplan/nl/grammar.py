@@ -325,6 +325,7 @@ link: conn_and clause            -> l_and
     | conn_and ALWAYS? IMMEDIATELY AFTER ev -> l_imm_always
     | conn_and ONLY IMMEDIATELY AFTER ev -> l_imm_only
     | conn_and (NEVER | NOT)? vverb np OTHERWISE -> l_otherwise
+    | COMMA? SOIS np                           -> l_so
     | COMMA? AND? vverb? EVERY ONLY? num       -> l_each
 ell_mod: count | LAST -> m_last | FIRST -> m_first
 conn_and: COMMA | AND | BUT | COMMA AND | COMMA BUT | AND BUT | COMMA? AND ALSO
@@ -357,6 +358,7 @@ act: posact
    | NEVER np mods                              -> a_never_np
    | FORBID posact                              -> a_forbid
    | NEITHER vverb REG NOR REG mods             -> a_neither
+   | (NEVER | NOT) vverb REG NOR REG mods       -> a_neither
    | NOT posact                                 -> a_not
    | NEVER posact                               -> a_not
    | NOT EVER posact                            -> a_not
@@ -445,6 +447,8 @@ sub: UNTIL ev                                   -> s_until
    | WHEN ev                                    -> s_after
    | WHEN posact                                -> s_while
    | ASLONGAS AVOID np                          -> s_avoiding
+   | ONTHEWAY TO np                             -> s_ontheway_to
+   | FROM ev                                    -> s_after
    | ASLONGAS NEVER posact                      -> s_while_never
 
 ev: ev_core (FIRST | BEFORE | ONTHEWAY)?
@@ -474,7 +478,7 @@ np: REG                                         -> np_one
 %declare REPEAT FORBIDDEN EVERY FOLLOWED IMMEDIATELY ATMOST ATLEAST EXACTLY ONLY MORETHAN
 %declare FEWERTHAN ORMORE ORFEWER TIMES AND OR EITHER NEITHER NOR BOTH COMMA PERIOD BUT INORDER
 %declare ANYORDER BACK ONLYTHEN REG NUM EVER WHEN EVENTUALLY ALSO ALLOWED START FROM BY FORBID
-%declare CORRECTION MAKE ROUNDTRIP OTHERWISE COMES ONTHEWAY
+%declare CORRECTION MAKE ROUNDTRIP OTHERWISE COMES ONTHEWAY SOIS
 """
 
 _DECLARED = frozenset(
@@ -1230,6 +1234,8 @@ def _sub(tree, ctx: _Ctx) -> Sub:
         return Sub(kind, act=_posact(sub[0], ctx))
     if kind == "ontheway":
         return Sub("ontheway")
+    if kind == "ontheway_to":  # "on your way to B, avoid A": while going to B
+        return Sub("while", act=Act("visit", _np(sub[0], ctx)))
     if kind == "while_never":  # "go to B as long as you never enter A"
         return Sub("while", act=_posact(sub[0], ctx, neg=True))
     if kind == "avoiding":  # "go to B, avoiding A"
@@ -1407,6 +1413,10 @@ def _clause(tree, ctx: _Ctx) -> Task:
     if kind == "task" and val.permits and not (val.stages or val.cons or val.avoid):  # type: ignore[union-attr]
         # "if you reached B you may go to A": a permission from B on
         s = _sub(subs[0], ctx)
+        if s.kind == "only_after" and s.place is not None:
+            # "you may enter B only after you have visited A": B is forbidden before A and
+            # nothing is required
+            return Task(cons=[WeakUntil(Not(g), s.place) for g, _ in val.permits])  # type: ignore[union-attr]
         when = s.place if s.kind in ("after", "if", "whenever") else None
         return Task(permits=[(g, when) for g, _ in val.permits])  # type: ignore[union-attr]
     if kind != "act":
@@ -1478,6 +1488,17 @@ def _sent(tree, ctx: _Ctx) -> tuple[Task, bool | None]:
             else:
                 p, _state = _ev(next(x for x in kids if x.data == "ev"), ctx)
                 task = _immediate_links(task, "always" if c.data == "l_imm_always" else "only", p, None)
+        elif c.data == "l_so":  # "A is off limits, and so is B": the same predicate for B
+            assert task is not None
+            np = _np(next(x for x in c.children if hasattr(x, "data")), ctx)
+            if np.op != "and":
+                raise Reject("'and so is' with a choice")
+            if task.avoid and not (task.stages or task.cons or task.stay is not None or task.stay_here):
+                task.avoid = task.avoid + [g for g in np.items if g not in task.avoid]
+            elif len(task.stages) == 1 and not (task.cons or task.avoid or task.stay is not None or task.stay_here):
+                task.stages = [task.stages[0] + list(np.items)]
+            else:
+                raise Reject("'and so is' after more than one avoidance or goal")
         elif c.data == "l_each":  # "A, then B, visiting each only once": strictly ordered
             assert task is not None
             n = _num(next(x for x in c.children if getattr(x, "data", None) == "num"), ctx)
@@ -1677,6 +1698,10 @@ def parse_task(
     while terms and terms[-1].kind == "COMMA":
         terms = terms[:-1]
     terms = _comma_sequence(terms)
+    # "and you should then go to B": the "then" joins the clauses
+    for k in range(len(terms) - 1):
+        if terms[k].kind == "MUST" and terms[k + 1].kind in ("THEN", "FINALLY"):
+            terms[k], terms[k + 1] = terms[k + 1], terms[k]
     # a comma before a full stop adds nothing ("Go to A, please.")
     terms = [t for k, t in enumerate(terms) if not (t.kind == "COMMA" and k + 1 < len(terms) and terms[k + 1].kind == "PERIOD")]
     # a comma after a comma or a full stop adds nothing ("go to A; on the way, avoid B")
