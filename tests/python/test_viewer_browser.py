@@ -262,6 +262,26 @@ def test_tooltip_names_cell_labels_and_clearance(browser, paper_page) -> None:
     assert tip.is_displayed() and "x " in tip.text
 
 
+def test_tooltip_says_whether_the_robot_fits(browser, tmp_path) -> None:
+    doc = json.loads(Path(PAPER).read_text())
+    doc["robot_radius"] = 0.2
+    mp, js, page = tmp_path / "robot.json", tmp_path / "r.json", tmp_path / "r.html"
+    mp.write_text(json.dumps(doc))
+    assert main(["plan", str(mp), "--ltl", "F g2", "--json", str(js), "--html", str(page)]) == 0
+    assert _open(browser, page) == []
+    from ltlplan.map import Map
+
+    o = Map.from_json(str(mp)).obstacles[0].rect
+    near = _js(browser, f"return window.ltlplanViewer.describe({o[2] + 0.1}, {(o[1] + o[3]) / 2}).text")
+    assert "robot (radius 0.200 m) does not fit here" in near
+    g2 = Map.from_json(str(mp)).region("g2").rect
+    x, y = (g2[0] + g2[2]) / 2, (g2[1] + g2[3]) / 2
+    text = _js(browser, f"return window.ltlplanViewer.describe({x}, {y}).text")
+    assert "robot (radius 0.200 m) fits, " in text
+    radius = float(browser.find_element(By.ID, "robot-disc").get_attribute("r"))
+    assert radius == pytest.approx(0.2)  # the disc has the robot's radius
+
+
 def _lattice_map(path: Path, n: int = 58) -> None:
     obstacles = [
         {"name": f"o{i}_{j}", "rect": [1.3 + i, 1.3 + j, 1.7 + i, 1.7 + j]}
