@@ -916,6 +916,10 @@ def cmd_view(args: argparse.Namespace) -> int:
             f"map mismatch: the result was made on map '{info.get('name')}' ({info.get('source')}), whose "
             f"geometry differs from '{m.name}' ({map_path}); pass --any-map to draw it on this map anyway"
         )
+    if args.ltl is not None:  # the task, for a result that does not hold it (e.g. from ltlplan-run)
+        doc = {**doc, "formula": args.ltl, "dfa": None}
+    elif args.dfa is not None:
+        doc = {**doc, "dfa": _read_json(args.dfa, "DFA file")}
     data = view_data(doc, m, max_tree_edges=args.max_tree_edges, max_frames=args.max_frames, title=args.title)
     _write_output(args.out, render_html(data), "viewer")
     for note in data["notes"]:
@@ -1025,6 +1029,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("result", help="result JSON written by 'ltlplan plan --json'")
     p.add_argument("--map", help="map JSON file (default: the map the result names)")
     p.add_argument("-o", "--out", required=True, metavar="FILE", help="HTML file to write ('-' for stdout)")
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--ltl", help="the task, for a result without one (e.g. written by ltlplan-run)")
+    g.add_argument("--dfa", help="the task as a DFA table file, for a result without one")
     p.add_argument("--title", help="page title (default: map name and formula)")
     _flag(
         p, "max_tree_edges", type=int, default=20000, help="tree/roadmap edges drawn at most (default 20000)"

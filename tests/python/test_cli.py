@@ -746,3 +746,28 @@ def test_view_writes_the_page(seq_plan_json, tmp_path, monkeypatch, capsys) -> N
     bad.write_text("[1, 2]")
     assert main(["view", str(bad), "--map", PAPER, "-o", str(page)]) == 2
     assert "not a result" in _one_line_error(capsys.readouterr().err)
+
+
+def test_view_takes_the_task_for_a_result_without_one(seq_plan_json, tmp_path, capsys) -> None:
+    # a result without its task and map record, as the standalone executable writes it
+    doc = json.loads(seq_plan_json.read_text())
+    for key in ("formula", "dfa", "map", "tracking"):
+        doc.pop(key)
+    bare, page = tmp_path / "bare.json", tmp_path / "bare.html"
+    bare.write_text(json.dumps(doc))
+    assert main(["view", str(bare), "-o", str(page)]) == 2  # which map?
+    assert "--map MAP" in _one_line_error(capsys.readouterr().err)
+    assert main(["view", str(bare), "--map", PAPER, "-o", str(page)]) == 0
+    assert '"dfa":null' in page.read_text(encoding="utf-8")
+    assert main(["view", str(bare), "--map", PAPER, "--ltl", SEQUENTIAL_LTL, "-o", str(page)]) == 0
+    assert '"dfa":{"num_states":6' in page.read_text(encoding="utf-8")
+    table = tmp_path / "t.dfa.json"
+    table.write_text(json.dumps(SEQUENTIAL_DFA))
+    assert main(["view", str(bare), "--map", PAPER, "--dfa", str(table), "-o", str(page)]) == 0
+    text = page.read_text(encoding="utf-8")
+    data = json.loads(text[text.index("const DATA = ") + 13 : text.index(";\n  const NS")])
+    assert data["dfa"]["num_states"] == 6
+    states = data["frames"]["state"]  # the path animated, the DFA stepped on each cell entered
+    assert states[0] == 0 and states[-1] == 4
+    assert [q for k, q in enumerate(states) if k == 0 or q != states[k - 1]] == [0, 1, 2, 3, 4]
+    capsys.readouterr()

@@ -178,10 +178,12 @@ def _frames_from_path(
     states: list[int] = []
     if table is not None:
         index = _letter_index(table["letters"])
+        props = set(table.get("propositions") or {x for letter in table["letters"] for x in letter})
         q, prev = int(table["initial"]), None
         for c in cells:
             if c >= 0 and c != prev:
-                a = index.get(tuple(sorted(d.label_names(c))))
+                # the cell's letter projected on the DFA's propositions (e.g. "start" dropped)
+                a = index.get(tuple(sorted(set(d.label_names(c)) & props)))
                 if a is not None:
                     q = int(table["transitions"][q][a])
                 prev = c
