@@ -589,6 +589,88 @@ MAPS: dict[str, list[tuple[str, str, str]]] = {
 }
 
 
+# Shapes added with the grammar's general constructions (adverb placement, subject
+# pronouns, "them", "followed by", "A, B, then C", predicates, ellipsis, bounded
+# permissions); emitted after the lines above so those keep their places.
+STRICT_AB = "(!{b} U {a}) & F {b} & (!{a} U ({a} U (!{a} U {b})))"
+GENERAL: dict[str, list[tuple[str, Ltl]]] = {
+    "coordination": [
+        ("Go first to {a}, then to {b}.", "F({a} & F {b})"),
+        ("{A}, {b}, then {c}.", "F({a} & F({b} & F {c}))"),
+        ("Head to {a}, {b}, then {c}.", "F({a} & F({b} & F {c}))"),
+        ("Go to {a} followed by {b}.", "F({a} & F {b})"),
+        ("Visit {a}. Also, visit {b}.", "F {a} & F {b}"),
+        ("Go to {a} or {b} or {c}.", "F({a} | {b} | {c})"),
+        ("Go to any one of {a}, {b}, {c}.", "F({a} | {b} | {c})"),
+        ("Go to {a} and {b} and keep visiting them.", "G F {a} & G F {b}"),
+        ("Your next stop is {a}.", "F {a}"),
+        ("Make a stop at {a}, then go to {b}.", "F({a} & F {b})"),
+        ("You should visit {a}, and you should then visit {b}.", "F({a} & F {b})"),
+        ("It must go to {a}.", "F {a}"),
+    ],
+    "passive": [
+        ("Make sure that {a} is never entered.", "G !{a}"),
+        ("Ensure {a} and {b} both get visited.", "F {a} & F {b}"),
+        ("{A} is off limits, and so is {b}.", "G !{a} & G !{b}"),
+        ("{A} gets visited first, then {b}.", "F({a} & F {b})"),
+        ("{A} is your final destination.", "F {a}"),
+    ],
+    "negation-scope": [
+        ("Never enter {a} nor {b}.", "G !{a} & G !{b}"),
+        ("I do not want you to go into {a}.", "G !{a}"),
+        ("You may never enter {a}.", "G !{a}"),
+        ("Head to {a} but not through {b}.", "F {a} & G !{b}"),
+    ],
+    "trailing-clause": [
+        ("Get to {a} without passing through {b} at any point.", "F {a} & G !{b}"),
+        ("Reach {a} as long as you never enter {b}.", "F {a} & G !{b}"),
+        ("Go to {a} as long as you avoid {b}.", "F {a} & G !{b}"),
+        ("Wait in {a} until it gets to {b}.", "{a} U {b}"),
+        ("Go to {a} only once you have been to {b}.", "(!{a} U {b}) & F {a}"),
+    ],
+    "fronted-clause": [
+        ("Always, you must stay out of {a}.", "G !{a}"),
+        ("Eventually you should get to {a}.", "F {a}"),
+        ("Go to {a}. Once you arrive, head to {b}.", "F({a} & F {b})"),
+        ("When you are done with {a}, go to {b}.", "F({a} & F {b})"),
+        ("From {a}, head to {b}.", "F({a} & F {b})"),
+        ("On your way to {a}, stay away from {b}.", "F {a} & G !{b}"),
+    ],
+    "quantified-event": [
+        ("A visit to {a} must always be followed by a visit to {b}.", "G({a} -> F {b})"),
+        ("Visiting {a} must be followed by visiting {b}.", "G({a} -> F {b})"),
+    ],
+    "counting": [
+        ("Visit {a} three times at most.", lambda a, **_: at_most_f(a, 3)),
+        ("Go to {a} once and only once.", "F {a} & !F({a} & F(!{a} & F {a}))"),
+        ("You can visit {a} at most once.", "!F({a} & F(!{a} & F {a}))"),
+        ("You may go to {a} no more than twice.", lambda a, **_: at_most_f(a, 2)),
+    ],
+    "ordering": [
+        ("Go to {a} and then {b}, entering each only once.", STRICT_AB),
+        ("Visit {a}, then {b}, visiting each of them only once.", STRICT_AB),
+    ],
+    "permission": [
+        ("You may go to {a} only after you have visited {b}.", "!{a} W {b}"),
+        ("You can enter {a}, but only once {b} has been visited.", "!{a} W {b}"),
+    ],
+}
+GENERAL_REFUSE: list[tuple[str, list[str] | str]] = [
+    ("Go to g1, but only after visiting g2, and stay there.", ["g1", "g2", "g3"]),
+    ("Visit g2 exactly once and then g1 exactly once.", ["g1", "g2", "g3"]),
+    ("Keep visiting them.", ["g1", "g2"]),
+    ("Visit the kitchen; it is off limits.", ["kitchen", "office"]),
+    ("Visit the lab twice, then go to the office.", ["lab", "office", "hall"]),
+]
+
+
+def at_most_f(a: str, n: int) -> str:
+    f = f"F {a}"
+    for _ in range(n):
+        f = f"F({a} & F(!{a} & {f}))"
+    return f"!{f}"
+
+
 def write_maps() -> dict[str, list[dict[str, str]]]:
     """Write each many-place map as an ltlplan map file (regions on a grid)."""
     out = {}
@@ -867,6 +949,10 @@ def build() -> list[dict]:
             emit("refuse", text, None, map_name=regs, expect="refuse")
         else:
             emit("refuse", text, None, list(regs), expect="refuse")
+    for construction, shapes in GENERAL.items():
+        instances(construction, shapes, 3)
+    for text, regs in GENERAL_REFUSE:
+        emit("refuse", text, None, list(regs), expect="refuse")
     return rows
 
 
