@@ -1318,8 +1318,9 @@ class _Composer:
             if msem.stay:
                 for s in msem.stay:
                     self.constraints.append(Globally(Implies(cond, Globally(s))))
-            else:  # "do not change floors if already on the second floor"
-                self.stay.extend(cgoals)
+            else:  # "if you are in A, do not leave": the condition is kept
+                for g in cgoals:
+                    self.constraints.append(Globally(Implies(g, Globally(g))))
             return
         if msem.kind in ("visit", "patrol"):
             if link in ("AFTER", "ONLYIF"):
