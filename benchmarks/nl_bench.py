@@ -1,9 +1,10 @@
-"""Latency of the offline English -> LTL translator (no embeddings).
+"""Latency of the offline English -> LTL translator, with and without embeddings; fuzzing.
 
 Usage::
 
     PYTHONPATH=python python benchmarks/nl_bench.py [--n 2000] [--repeat 3] [--dev FILE.jsonl]
-        [--challenge [FILE.jsonl]] [--embeddings] [--fuzz N]
+        [--challenge [FILE.jsonl]] [--town] [--embeddings] [--threads N]
+        [--fuzz N] [--fuzz-embeddings N]
 
 Translates synthetic commands (:func:`ltlplan.nl.synth.generate_pairs`, every pattern)
 over one fixed map, after one warm-up pass (the region index is built once per map, as
@@ -15,10 +16,17 @@ the index cache is exercised as well).  The acceptance target is a median under 
 ``tests/data/nl_challenge/challenge.jsonl``, each line with its own regions or map): a
 first pass (region indices built, word list loaded) and a second, warm pass, refusals
 included; with ``--embeddings`` the same with the sentence-embedding model, whose loading
-is timed apart (target: median under 30 ms once loaded).  ``--fuzz N`` runs the fuzz
-strategies of ``tests/python/test_nl_challenge_fuzz.py`` on N inputs in all, a third each
-(phrase sequences, mutated challenge sentences, arbitrary text), and reports every input
-that raised an undocumented error or got an answer that does not parse.
+is timed apart.  Few challenge commands need the model, so ``--town --embeddings`` times
+commands over an invented town of about a hundred places whose place phrase only the
+model can ground ("the sushi place"), each with its phrase new to the cache (target:
+median under 30 ms once the model is loaded).  ``--threads`` sets torch's intra-op
+threads for this process (the library leaves that setting alone).
+
+``--fuzz N`` runs the fuzz strategies of ``tests/python/test_nl_challenge_fuzz.py`` on N
+inputs in all, a quarter each (phrase sequences, mutated challenge sentences, commands
+over the town, arbitrary text), and reports every input that raised an undocumented
+error or got an answer that does not parse; ``--fuzz-embeddings N`` the same with the
+embedding model.  The exit status is 1 on any fuzz failure or a median over 10 ms.
 """
 
 from __future__ import annotations
@@ -111,6 +119,114 @@ def bench_challenge(path: str, embeddings: bool) -> dict[str, dict[str, float]]:
     return out
 
 
+#: Phrases for places of the town (tests/python/nl_town.py) that no name, alias, kind or
+#: fuzzy match gives: only the embedding model can ground them (or refuse them).
+TOWN_PARAPHRASES = [
+    "sushi place",
+    "thai place",
+    "vet",
+    "urgent care",
+    "grocer",
+    "noodle shop",
+    "pizza place",
+    "bookshop",
+    "dental office",
+    "fitness center",
+    "movie theater",
+    "playhouse",
+    "flower shop",
+    "jeweler",
+    "watering hole",
+    "gas pump",
+    "laundry",
+    "barber",
+    "pet shop",
+    "toy shop",
+    "furniture shop",
+    "gelato place",
+    "aquatics center",
+    "town council",
+    "law court",
+    "curry house",
+    "taqueria",
+    "espresso bar",
+    "animal hospital",
+    "shopping center",
+]
+TOWN_TEMPLATES = ["Go to the {x}.", "Visit {p}, then the {x}.", "Avoid the {x} until you reach {p}."]
+
+
+def bench_town(embeddings: bool, threads: int | None) -> dict[str, dict[str, float]]:
+    """Commands over the invented town of ~100 places.  Without embeddings: kinds and
+    proper names (lexical grounding).  With: commands whose place phrase only the
+    embedding model can ground, timed with the model loaded and the town's region
+    matrix encoded, the phrase caches emptied before each command (every phrase new, as in
+    use) and again with them kept (a phrase seen before)."""
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
+    from nl_town import PLACES, town
+
+    regions = town()
+    out: dict[str, dict[str, float]] = {}
+    if threads is not None:
+        import torch
+
+        torch.set_num_threads(threads)  # the application's choice, made here, not by the library
+    if not embeddings:
+        texts = [t.format(x=k, p=p) for t in TOWN_TEMPLATES for _r, p, k in PLACES]
+        for t in texts:
+            with contextlib.suppress(ValueError):
+                translate(t, regions, embeddings=False)
+        times = []
+        for t in texts:
+            t0 = time.perf_counter()
+            with contextlib.suppress(ValueError):
+                translate(t, regions, embeddings=False)
+            times.append(time.perf_counter() - t0)
+        out["town_lexical"] = _stats(times)
+        return out
+    from ltlplan.nl.embeddings import default_grounder
+
+    t0 = time.perf_counter()
+    emb = default_grounder(required=True)
+    emb._encode(["warm up"])
+    out["town_model_load"] = {"n": 1, "median_ms": (time.perf_counter() - t0) * 1e3}
+    from ltlplan.nl.grounding import coerce_regions, region_index
+
+    t0 = time.perf_counter()
+    emb.region_matrix(coerce_regions(regions))
+    out["town_region_matrix"] = {"n": 1, "median_ms": (time.perf_counter() - t0) * 1e3}
+    texts = [
+        t.format(x=x, p=PLACES[i % len(PLACES)][1])
+        for t in TOWN_TEMPLATES
+        for i, x in enumerate(TOWN_PARAPHRASES)
+    ]
+    for t in texts[:5]:  # the command shapes' parses, as a warm pass would have them
+        with contextlib.suppress(ValueError):
+            translate(t, regions, embeddings=emb)
+    for label, clear in (("town_emb_new_phrase", True), ("town_emb_seen_phrase", False)):
+        times = []
+        used = 0
+        calls0 = emb.encode_calls
+        index = region_index(regions)
+        for t in texts:
+            if clear:  # the phrase new to the embedding and the fuzzy-match caches
+                emb._phrases.clear()
+                index._fuzzy_cache.clear()
+            t0 = time.perf_counter()
+            try:
+                tr = translate(t, regions, embeddings=emb)
+                used += any(g.method == "embedding" for g in tr.groundings.values())
+            except ValueError:
+                pass
+            times.append(time.perf_counter() - t0)
+        out[label] = {
+            **_stats(times),
+            "n_grounded_by_embedding": used,
+            "n_encode_calls": emb.encode_calls - calls0,
+        }
+    return out
+
+
 def run_fuzz(n: int, embeddings: bool = False) -> dict[str, float]:
     """The fuzz strategies of the tests on ``n`` inputs in all (a quarter each: phrase
     sequences, mutated challenge sentences, town commands, arbitrary text); failures are
@@ -174,7 +290,7 @@ def main(argv: list[str] | None = None) -> int:
         help="time every command of this challenge file (default: the repository's)",
     )
     ap.add_argument(
-        "--embeddings", action="store_true", help="with --challenge: also with the embedding model"
+        "--embeddings", action="store_true", help="with --challenge / --town: also with the embedding model"
     )
     ap.add_argument("--fuzz", type=int, metavar="N", help="run the fuzz strategies on N inputs in all")
     ap.add_argument(
@@ -182,6 +298,14 @@ def main(argv: list[str] | None = None) -> int:
         type=int,
         metavar="N",
         help="the fuzz strategies on N inputs with the embedding model",
+    )
+    ap.add_argument(
+        "--town",
+        action="store_true",
+        help="time commands over the invented town of ~100 places (with --embeddings: phrases only the model grounds)",
+    )
+    ap.add_argument(
+        "--threads", type=int, help="torch intra-op threads for the embedding model (default: torch's)"
     )
     ap.add_argument("--json", action="store_true", help="print JSON only")
     args = ap.parse_args(argv)
@@ -194,6 +318,10 @@ def main(argv: list[str] | None = None) -> int:
         if args.embeddings:
             for k, v in bench_challenge(args.challenge, embeddings=True).items():
                 out[f"challenge_emb_{k}"] = v
+    if args.town:
+        out.update(bench_town(False, args.threads))
+        if args.embeddings:
+            out.update(bench_town(True, args.threads))
     if args.fuzz:
         out["fuzz"] = run_fuzz(args.fuzz)
     if args.fuzz_embeddings:

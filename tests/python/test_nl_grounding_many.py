@@ -299,3 +299,47 @@ def test_an_unknown_identifier_with_a_fuzzy_twin_is_refused(embeddings) -> None:
     assert idx.fuzzy("goal 1")[0][0] == "g1"
     with pytest.raises((UnknownReferenceError, AmbiguousTaskError)):
         translate("go to g7", ["g1"], embeddings=emb)
+
+
+def _fuzzy_oracle(idx, phrase: str) -> list[tuple[str, float]]:
+    """The full difflib ranking, every form of every region compared."""
+    import difflib
+
+    allowed = idx.compatible(phrase)
+    scores: dict[str, float] = {}
+    for region, forms in idx.display.items():
+        if allowed is not None and region not in allowed:
+            continue
+        for f in forms:
+            s = difflib.SequenceMatcher(None, phrase, f).ratio()
+            if s > scores.get(region, 0.0):
+                scores[region] = s
+    return sorted(scores.items(), key=lambda kv: (-kv[1], kv[0]))
+
+
+@pytest.mark.parametrize("n", [3, 25, None])
+def test_fuzzy_ranking_with_bounds_equals_the_full_comparison(n) -> None:
+    regions = town(n) if n != 3 else ["g1", "g2", "green_room"]
+    idx = region_index(regions)
+    phrases = [
+        "bookshop",
+        "sushi place",
+        "marlo grand",
+        "the gren room",
+        "g7",
+        "trattoria vsta",
+        "precint",
+        "andaz hotel",
+        "kestral",
+        "zzz",
+        "a",
+        "fenwik park",
+        "post ofice",
+        "room 3",
+        "goal 1",
+    ]
+    for phrase in phrases:
+        full = _fuzzy_oracle(idx, phrase)
+        assert idx.fuzzy(phrase) == full[:5], phrase
+        assert idx.fuzzy(phrase, top=None) == full, phrase
+        assert idx.fuzzy(phrase, top=2) == full[:2], phrase

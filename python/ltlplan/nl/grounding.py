@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import difflib
 import re
+from collections import Counter
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -151,6 +152,7 @@ _DESCRIPTION_BREAKS = frozenset(
         "or",
     ]
 )
+_NAME_CHARS = re.compile(r"\w+")  # letters, digits and "_", as str.isalnum() or "_"
 _NAMED_KIND = re.compile(r"^(.+?)\s*\(([^()]+)\)$")
 #: Last words of proper place names that may be left out ("Marlow Grand Hotel" -> "Marlow Grand").
 _PLACE_WORDS = frozenset(
@@ -194,6 +196,9 @@ _PLACE_WORDS = frozenset(
         "bistro",
     }
 )
+#: Regions :meth:`RegionIndex.fuzzy` ranks by default, and the phrases it remembers per map.
+FUZZY_TOP = 5
+_FUZZY_CACHE = 1024
 _NEGATORS_AFTER = frozenset({"that", "which", "except", "other", "not", "but"})
 #: Head nouns of kinds ("chinese restaurant", "shoe store") that name the kind alone ("the
 #: restaurant"): a head several places share is ambiguous, and the user is asked which.
@@ -374,11 +379,7 @@ def coerce_regions(regions: Any) -> tuple[RegionInfo, ...]:
         raise ValueError("regions: the map has no region, so a task cannot name any place")
     seen: set[str] = set()
     for r in infos:
-        if (
-            not r.name
-            or not (r.name[0].islower() or r.name[0] == "_")
-            or not all(c.isalnum() or c == "_" for c in r.name)
-        ):
+        if not r.name or not (r.name[0].islower() or r.name[0] == "_") or not _NAME_CHARS.fullmatch(r.name):
             raise ValueError(
                 f"regions: {r.name!r} is not a valid proposition (lowercase letters, digits and '_', "
                 "starting with a letter)"
@@ -432,6 +433,10 @@ class RegionIndex:
     ambiguous: dict[tuple[str, ...], set[str]] = field(default_factory=dict)
     numbers: dict[str, set[int]] = field(default_factory=dict)
     region_words: dict[str, set[str]] = field(default_factory=dict)
+    _forms: list[tuple[str, str, Counter[str]]] | None = field(default=None, repr=False)
+    _fuzzy_cache: dict[tuple[str, int | None], tuple[tuple[str, float], ...]] = field(
+        default_factory=dict, repr=False
+    )
 
     @property
     def names(self) -> list[str]:
@@ -706,6 +711,20 @@ class RegionIndex:
                         )
                         i = nend
                         continue
+                # an unknown word before a shared kind word ("the noodle shop"): the longer
+                # phrase is for fuzzy matching or the embedding model to resolve, not "shop"
+                if (
+                    pat.method == "kind"
+                    and len(pat.tokens) == 1
+                    and i > 0
+                    and (not mentions or mentions[-1].end < i)
+                    and toks[i - 1].isalpha()
+                    and toks[i - 1] not in _FUNCTION_WORDS
+                    and toks[i - 1] not in ADJECTIVES
+                    and toks[i - 1] not in GENERIC_NOUNS
+                ):
+                    i = end
+                    continue
                 raise ambiguous_error(phrase, [(r, top) for r in regs])
             mentions.append(Mention(i, end, (regs[0],), phrase, round(top, 3), pat.method))
             i = end
@@ -802,19 +821,48 @@ class RegionIndex:
                 out.add(r.name)
         return out
 
-    def fuzzy(self, phrase: str) -> list[tuple[str, float]]:
-        """Regions ranked by string similarity of ``phrase`` to their names and aliases
-        (only the :meth:`compatible` ones when the phrase states a number)."""
+    def fuzzy(self, phrase: str, top: int | None = FUZZY_TOP) -> list[tuple[str, float]]:
+        """Regions ranked by string similarity of ``phrase`` to their names, aliases and
+        descriptions (``difflib`` ratio, best form per region), best ``top`` first (all with
+        ``top=None``); only the :meth:`compatible` ones when the phrase states a number.
+
+        On a map with hundreds of phrase forms the exact ratio is computed only where an
+        upper bound on it (difflib's ``quick_ratio``: shared letters, precomputed per form)
+        could still reach the ``top`` best, so the ranking is the same as the full one.
+        """
+        key = (phrase, top)
+        hit = self._fuzzy_cache.get(key)
+        if hit is not None:
+            return list(hit)
         allowed = self.compatible(phrase)
-        scores: dict[str, float] = {}
-        for region, forms in self.display.items():
+        if self._forms is None:
+            self._forms = [
+                (f, region, Counter(f)) for region, fs in self.display.items() for f in dict.fromkeys(fs)
+            ]
+        pc = Counter(phrase)
+        lp = len(phrase)
+        bounds: list[tuple[float, str, str]] = []
+        for f, region, fc in self._forms:
             if allowed is not None and region not in allowed:
                 continue
-            for f in forms:
-                s = difflib.SequenceMatcher(None, phrase, f).ratio()
-                if s > scores.get(region, 0.0):
-                    scores[region] = s
-        return sorted(scores.items(), key=lambda kv: (-kv[1], kv[0]))
+            total = lp + len(f)
+            if total:
+                bounds.append((2.0 * sum((pc & fc).values()) / total, f, region))
+        bounds.sort(key=lambda b: -b[0])
+        best: dict[str, float] = {}
+        for bound, f, region in bounds:
+            if top is not None and len(best) >= top and sorted(best.values(), reverse=True)[top - 1] > bound:
+                break  # no form left can enter the top
+            s = difflib.SequenceMatcher(None, phrase, f).ratio()
+            if s > best.get(region, 0.0):
+                best[region] = s
+        ranked = sorted(best.items(), key=lambda kv: (-kv[1], kv[0]))
+        if top is not None:
+            ranked = ranked[:top]
+        if len(self._fuzzy_cache) >= _FUZZY_CACHE:
+            self._fuzzy_cache.pop(next(iter(self._fuzzy_cache)))
+        self._fuzzy_cache[key] = tuple(ranked)
+        return ranked
 
 
 @lru_cache(maxsize=1)
