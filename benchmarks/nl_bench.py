@@ -302,7 +302,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument(
         "--town",
         action="store_true",
-        help="time commands over the invented town of ~100 places (with --embeddings: phrases only the model grounds)",
+        help="time commands over a town of ~100 places (--embeddings: phrases only the model grounds)",
     )
     ap.add_argument(
         "--threads", type=int, help="torch intra-op threads for the embedding model (default: torch's)"
