@@ -7,6 +7,17 @@ server and NVIDIA's API platform serve) with the standard library only: ``POST
 code.  Prompt, extraction, validation, retries and voting are those of
 :mod:`ltlplan.nl.prompts`.
 
+An endpoint cannot take a logits processor, so two ways keep its answers within the map:
+
+* ``constrained=True`` sends a grammar of the answers (``LTL: `` + an LTLf formula over
+  the map's names as the prompt shows them, :func:`~ltlplan.nl.constrained.gbnf_grammar`)
+  in the request field ``grammar_field`` names: ``"grammar"`` (llama.cpp's server, the
+  default), ``"guided_grammar"`` (vLLM up to 0.10) or ``"structured_outputs.grammar"``
+  (a dotted path: a nested object, newer vLLM).  A server that answers the grammar with
+  HTTP 400 or 422 is asked again without it, and the translation's notes say so;
+* always, each answer is parsed and checked against the map's names, and a bad answer
+  is sent back with the error (``retries`` times).
+
 >>> translate("go to g1 then g2", ["g1", "g2"], method="api",           # doctest: +SKIP
 ...           base_url="http://localhost:8000/v1", model="meta-llama/Llama-3.1-8B-Instruct")
 """
@@ -22,9 +33,31 @@ from typing import Any
 
 from .prompts import run_model_pipeline
 
-__all__ = ["ChatEndpoint", "translate_api"]
+__all__ = ["ChatEndpoint", "EndpointError", "translate_api"]
 
 DEFAULT_KEY_ENV = "LTLPLAN_API_KEY"
+
+
+class EndpointError(ValueError):
+    """The endpoint answered with an HTTP error (``.status``) or could not be reached
+    (``.status`` is ``None``)."""
+
+    def __init__(self, message: str, status: int | None = None) -> None:
+        super().__init__(message)
+        self.status = status
+
+
+def _set_path(body: dict[str, Any], path: str, value: Any) -> None:
+    """``body["a"]["b"] = value`` for the path ``"a.b"``."""
+    keys = path.split(".")
+    d = body
+    for k in keys[:-1]:
+        nxt = d.get(k)
+        if not isinstance(nxt, dict):
+            nxt = {}
+            d[k] = nxt
+        d = nxt
+    d[keys[-1]] = value
 
 
 class ChatEndpoint:
@@ -79,11 +112,13 @@ class ChatEndpoint:
         except urllib.error.HTTPError as e:
             detail = e.read().decode("utf-8", "replace")[:300] if e.fp is not None else ""
             hint = f" (set {self.api_key_env})" if e.code in (401, 403) else ""
-            raise ValueError(f"endpoint {self.url} answered HTTP {e.code}{hint}: {detail}") from None
+            raise EndpointError(
+                f"endpoint {self.url} answered HTTP {e.code}{hint}: {detail}", e.code
+            ) from None
         except urllib.error.URLError as e:
-            raise ValueError(f"cannot reach endpoint {self.url}: {e.reason}") from None
+            raise EndpointError(f"cannot reach endpoint {self.url}: {e.reason}") from None
         except TimeoutError:
-            raise ValueError(f"endpoint {self.url} did not answer within {self.timeout_s} s") from None
+            raise EndpointError(f"endpoint {self.url} did not answer within {self.timeout_s} s") from None
         try:
             out = json.loads(payload)
         except json.JSONDecodeError:
@@ -100,8 +135,12 @@ class ChatEndpoint:
         temperature: float = 0.7,
         max_tokens: int = 64,
         seed: int | None = None,
+        grammar: str | None = None,
+        grammar_field: str = "grammar",
     ) -> list[str]:
-        """``n`` answers; servers that return fewer choices than asked are called again."""
+        """``n`` answers; servers that return fewer choices than asked are called again.
+        With ``grammar``, the request carries it in the field ``grammar_field`` (a dotted
+        path for a nested object)."""
         answers: list[str] = []
         calls = 0
         while len(answers) < n and calls < n:
@@ -115,6 +154,8 @@ class ChatEndpoint:
             }
             if seed is not None:
                 body["seed"] = seed + calls
+            if grammar is not None:
+                _set_path(body, grammar_field, grammar)
             out = self._post(body)
             calls += 1
             choices = out.get("choices")
@@ -147,12 +188,16 @@ def translate_api(
     examples: Sequence[tuple[str, str, list[str]]] | None = None,
     endpoint: ChatEndpoint | None = None,
     system: str | None = None,
+    constrained: bool = False,
+    grammar_field: str = "grammar",
 ) -> Any:
     """Translate with a hosted model (see :func:`ltlplan.nl.translate`).
 
     ``base_url`` and ``model`` default to ``$LTLPLAN_API_BASE_URL`` and
     ``$LTLPLAN_API_MODEL``; the key is read from ``$LTLPLAN_API_KEY`` (or the variable
-    named by ``api_key_env``).
+    named by ``api_key_env``).  ``constrained=True`` sends the grammar of well-formed
+    answers over the map's names in the request field ``grammar_field`` (see the module
+    docstring); answers are validated and retried either way.
     """
     if endpoint is None:
         base_url = base_url or os.environ.get("LTLPLAN_API_BASE_URL")
@@ -162,12 +207,45 @@ def translate_api(
         if not model:
             raise ValueError("model: give the served model name (or set LTLPLAN_API_MODEL) for method='api'")
         endpoint = ChatEndpoint(base_url, model, api_key_env=api_key_env, timeout_s=timeout_s)
+    if (
+        not isinstance(grammar_field, str)
+        or not grammar_field
+        or any(not k for k in grammar_field.split("."))
+    ):
+        raise ValueError(f"grammar_field: a request field name such as 'grammar', got {grammar_field!r}")
     limit = max_new_tokens if max_new_tokens is not None else max_tokens
+    grammar: str | None = None
+    if constrained:
+        from .constrained import gbnf_grammar
+        from .grounding import coerce_regions
+        from .prompts import lift_names
+
+        grammar = gbnf_grammar(lift_names([r.name for r in coerce_regions(regions)]))
+    notes: list[str] = []
 
     def gen(messages: list[dict[str, str]], n: int) -> list[str]:
-        return endpoint.complete(messages, n, temperature=temperature, max_tokens=limit, seed=seed)
+        nonlocal grammar
+        try:
+            return endpoint.complete(
+                messages,
+                n,
+                temperature=temperature,
+                max_tokens=limit,
+                seed=seed,
+                grammar=grammar,
+                grammar_field=grammar_field,
+            )
+        except EndpointError as e:
+            if grammar is None or e.status not in (400, 422):
+                raise
+            grammar = None  # the server does not take the grammar: validate and retry instead
+            notes.append(
+                f"the endpoint refused the grammar field '{grammar_field}' (HTTP {e.status}); "
+                "its answers were validated against the map instead"
+            )
+            return endpoint.complete(messages, n, temperature=temperature, max_tokens=limit, seed=seed)
 
-    return run_model_pipeline(
+    tr = run_model_pipeline(
         text,
         regions,
         gen,
@@ -177,3 +255,7 @@ def translate_api(
         examples=examples,
         system=system,
     )
+    tr.notes.extend(notes)
+    if grammar is not None:
+        tr.notes.append(f"decoding constrained by the grammar sent as '{grammar_field}'")
+    return tr

@@ -28,10 +28,11 @@ step costs one dictionary look-up per sequence.
 from __future__ import annotations
 
 import re
+from collections import OrderedDict
 from collections.abc import Iterable, Sequence
 from typing import Any
 
-__all__ = ["LtlLogitsProcessor", "LtlPrefixAutomaton", "VocabularyTrie", "token_strings"]
+__all__ = ["LtlLogitsProcessor", "LtlPrefixAutomaton", "VocabularyTrie", "gbnf_grammar", "token_strings"]
 
 _NAME = re.compile(r"[a-z_][A-Za-z0-9_]*\Z")
 _WORD_CHARS = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_")
@@ -290,16 +291,57 @@ class VocabularyTrie:
         return out
 
 
-_TRIES: dict[int, tuple[Any, VocabularyTrie]] = {}
+#: Tries of the last few tokenizers (least recently used out): one per loaded model.
+_TRIES: OrderedDict[int, tuple[Any, VocabularyTrie]] = OrderedDict()
+_TRIES_KEPT = 4
 
 
 def _trie_for(tokenizer: Any, strings: Sequence[str | None]) -> VocabularyTrie:
     hit = _TRIES.get(id(tokenizer))
     if hit is not None and hit[0] is tokenizer:
+        _TRIES.move_to_end(id(tokenizer))
         return hit[1]
     trie = VocabularyTrie(strings)
     _TRIES[id(tokenizer)] = (tokenizer, trie)
+    while len(_TRIES) > _TRIES_KEPT:
+        _TRIES.popitem(last=False)
     return trie
+
+
+def gbnf_grammar(names: Iterable[str], prefix: str = "LTL: ") -> str:
+    """A context-free grammar (GBNF, the ``root ::= ...`` notation that llama.cpp's server
+    and vLLM's xgrammar backend read) of answers ``prefix`` + an LTLf formula over
+    ``names``, for endpoints that constrain decoding by a grammar instead of a logits
+    processor.
+
+    Its language is a part of :class:`LtlPrefixAutomaton`'s complete formulas (so of what
+    :func:`ltlplan.ltl.parse` reads): the operators of the parser's canonical syntax,
+    single optional spaces around symbols, a space after a letter operator (``F g1``,
+    ``a U b``; ``F(`` may be glued), and only the given names.
+
+    Raises
+    ------
+    ValueError
+        For no names, or a name the parser would not read as a bare proposition.
+    """
+    automaton = LtlPrefixAutomaton(names)  # validates the names
+    alts = " | ".join(f'"{n}"' for n in sorted(automaton.names))
+    pre = f'"{prefix}" ' if prefix else ""
+    return (
+        "\n".join(
+            [
+                f"root ::= {pre}formula",
+                "formula ::= unit (binop unit)*",
+                'unit ::= "!" " "? unit | unop " " unit | unop " "? group | atom',
+                'atom ::= name | "true" | "false" | group',
+                'group ::= "(" " "? formula " "? ")"',
+                'unop ::= "F" | "G" | "X" | "N"',
+                'binop ::= " "? ("&" | "|" | "->" | "<->") " "? | " " ("U" | "R" | "W" | "M") " "',
+                f"name ::= {alts}",
+            ]
+        )
+        + "\n"
+    )
 
 
 def _processor_base() -> type:

@@ -13,6 +13,7 @@ Needs the optional packages ``torch`` and ``transformers``.
 from __future__ import annotations
 
 import os
+from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -20,7 +21,14 @@ from typing import Any
 from .grounding import coerce_regions
 from .prompts import lift_names, render_prompt, run_model_pipeline, uses_special_tokens
 
-__all__ = ["LocalModel", "SecondOpinion", "load_model", "second_opinion", "translate_llm"]
+__all__ = [
+    "LocalModel",
+    "SecondOpinion",
+    "clear_model_cache",
+    "load_model",
+    "second_opinion",
+    "translate_llm",
+]
 
 
 class LocalModel:
@@ -152,17 +160,31 @@ class LocalModel:
         return [self.tokenizer.decode(seq[start:], skip_special_tokens=True) for seq in out]
 
 
-_CACHE: dict[tuple[str, str, bool, str], LocalModel] = {}
+#: Loaded models kept by :func:`load_model` (least recently used out): a model is large.
+MODEL_CACHE_SIZE = 2
+_CACHE: OrderedDict[tuple[str, str, bool, str], LocalModel] = OrderedDict()
 
 
 def load_model(
     model: str | os.PathLike[str], device: str = "cpu", local_files_only: bool = True, dtype: Any = None
 ) -> LocalModel:
-    """A :class:`LocalModel`, cached per (path, device)."""
+    """A :class:`LocalModel`, cached per (path, device, dtype); at most
+    :data:`MODEL_CACHE_SIZE` stay loaded (least recently used out)."""
     key = (str(model), device, local_files_only, str(dtype))
-    if key not in _CACHE:
-        _CACHE[key] = LocalModel(model, device=device, local_files_only=local_files_only, dtype=dtype)
-    return _CACHE[key]
+    lm = _CACHE.get(key)
+    if lm is None:
+        lm = LocalModel(model, device=device, local_files_only=local_files_only, dtype=dtype)
+        _CACHE[key] = lm
+        while len(_CACHE) > MODEL_CACHE_SIZE:
+            _CACHE.popitem(last=False)
+    else:
+        _CACHE.move_to_end(key)
+    return lm
+
+
+def clear_model_cache() -> None:
+    """Unload the models :func:`load_model` keeps."""
+    _CACHE.clear()
 
 
 def translate_llm(
@@ -256,6 +278,16 @@ def _is_transformers_model(model: Any) -> bool:
     return isinstance(model, PreTrainedModel)
 
 
+#: ``SecondOpinion.confidence`` by status.
+CONFIDENCE = {
+    "agree": "high",
+    "disagree": "conflict",
+    "parser refused": "model only",
+    "model failed": "parser only",
+    "both failed": "none",
+}
+
+
 @dataclass
 class SecondOpinion:
     """The grammar parser's answer next to a model's, and whether they agree.
@@ -275,6 +307,8 @@ class SecondOpinion:
     parser_error, model_error : Exception or None
         What each raised (for the parser, an :class:`AmbiguousTaskError` carries the
         candidate readings).
+    method : str
+        The model's front end, ``"llm"`` or ``"api"``.
     """
 
     text: str
@@ -284,6 +318,7 @@ class SecondOpinion:
     model: Any
     parser_error: Exception | None
     model_error: Exception | None
+    method: str = "llm"
 
     @property
     def parser_ltl(self) -> str | None:
@@ -293,24 +328,46 @@ class SecondOpinion:
     def model_ltl(self) -> str | None:
         return None if self.model is None else self.model.ltl
 
+    @property
+    def confidence(self) -> str:
+        """The confidence signal: ``"high"`` (two independent readers agree),
+        ``"conflict"`` (they disagree: the user decides), ``"parser only"`` / ``"model
+        only"`` (one answered) or ``"none"``."""
+        return CONFIDENCE[self.status]
 
-def second_opinion(text: str, regions: Any, model: Any = None, **kw: Any) -> SecondOpinion:
+    @property
+    def translation(self) -> Any:
+        """The answer to act on without asking: the parser's when the two agree or only
+        the parser answered; ``None`` on a conflict, a refusal by the parser (the model
+        alone is not trusted) or when both failed."""
+        return self.parser if self.status in ("agree", "model failed") else None
+
+
+def second_opinion(
+    text: str, regions: Any, model: Any = None, *, method: str = "llm", **kw: Any
+) -> SecondOpinion:
     """Translate ``text`` with the grammar parser and with a model, and compare.
 
     Agreement (LTLf equivalence of the two answers) is a confidence signal: an answer
     both give is more trustworthy than either alone; a disagreement or a refusal is for
-    the user to settle.  ``kw`` goes to :func:`translate_llm` (``tokenizer``,
-    ``num_samples``, ``constrained``, ...); ``parser_kwargs`` (a dict) to the parser.
+    the user to settle.  ``method="llm"`` (default) asks a local model (``kw`` go to
+    :func:`translate_llm`: ``tokenizer``, ``num_samples``, ``constrained``, ...);
+    ``method="api"`` a hosted endpoint (``model`` is the served model's name; ``kw`` go
+    to :func:`ltlplan.nl.api.translate_api`: ``base_url``, ``endpoint``, ``constrained``,
+    ``grammar_field``, ...).  ``parser_kwargs`` (a dict) go to the parser.
 
     Raises
     ------
     ValueError
-        For bad arguments (no model, bad regions), as the two translators raise them.
+        For bad arguments (no model, bad regions, an unknown ``method``), as the two
+        translators raise them.
     """
     from ..ltl.checks import equivalent
     from .rules import TranslationError
     from .translation import translate
 
+    if method not in ("llm", "api"):
+        raise ValueError(f"method: 'llm' or 'api' for the second opinion, got {method!r}")
     parser_kwargs = dict(kw.pop("parser_kwargs", None) or {})
     names = [r.name for r in coerce_regions(regions)]
     parser = model_tr = None
@@ -320,8 +377,15 @@ def second_opinion(text: str, regions: Any, model: Any = None, **kw: Any) -> Sec
         parser = translate(text, regions, method="rules", **parser_kwargs)
     except TranslationError as e:  # AmbiguousTaskError included
         perr = e
+    except ValueError as e:  # a place phrase no region or several regions fit
+        perr = e
     try:
-        model_tr = translate_llm(text, regions, model=model, **kw)
+        if method == "llm":
+            model_tr = translate_llm(text, regions, model=model, **kw)
+        else:
+            from .api import translate_api
+
+            model_tr = translate_api(text, regions, model=model, **kw)
     except TranslationError as e:
         merr = e
     agree: bool | None = None
@@ -334,4 +398,4 @@ def second_opinion(text: str, regions: Any, model: Any = None, **kw: Any) -> Sec
         status = "model failed"
     else:
         status = "both failed"
-    return SecondOpinion(text, status, agree, parser, model_tr, perr, merr)
+    return SecondOpinion(text, status, agree, parser, model_tr, perr, merr, method)
