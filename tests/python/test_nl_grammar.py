@@ -265,6 +265,17 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("You may go to g1 only after you have visited g2.", "!g1 W g2"),
         ("You can enter the hall, but only once the office has been visited.", "!hall W office"),
     ],
+    "only then, before that, comes": [
+        ("Visit the hall first, and only then go to g1.", "(!g1 U hall) & F g1"),
+        ("First g2, and only then the lobby.", "(!lobby U g2) & F lobby"),
+        ("Do not enter the office till after the garden.", "(!office U garden) & F office"),
+        ("Go to the lobby. Before that, go to the hall.", "F(hall & F lobby)"),
+        ("Reach g3; visit the kitchen beforehand.", "F(kitchen & F g3)"),
+        ("The office comes after the hall.", "F(hall & F office)"),
+        ("The garden comes first, then g2.", "F(garden & F g2)"),
+        ("Visit g1, g2 and g3 in exactly this order.", "F(g1 & F(g2 & F g3))"),
+        ("Go to the office but skip the hall.", "F office & G !hall"),
+    ],
     "sequences and strict order": [
         ("Go to g2 followed by the hall.", "F(g2 & F hall)"),
         ("Go to the office, g1, then the lobby.", "F(office & F(g1 & F lobby))"),

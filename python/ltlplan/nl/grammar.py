@@ -313,6 +313,8 @@ lead: (THEN | FINALLY | AND | BUT | FIRST | ALSO) COMMA?
 bare: np mods
 bare_link: conn_then clause      -> l_then
     | conn_then TO? np mods      -> l_ellip
+    | COMMA? AND? ONLYTHEN clause  -> l_only_then
+    | COMMA? AND? ONLYTHEN TO? np  -> l_only_then
     | conn_and clause            -> l_and
 link: conn_and clause            -> l_and
     | COMMA? BUT? (NOT | NEVER) (TO | THRU)? np -> l_not
@@ -326,6 +328,8 @@ link: conn_and clause            -> l_and
     | conn_and ONLY IMMEDIATELY AFTER ev -> l_imm_only
     | conn_and (NEVER | NOT)? vverb np OTHERWISE -> l_otherwise
     | COMMA? SOIS np                           -> l_so
+    | COMMA? AND? ONLYTHEN clause                -> l_only_then
+    | COMMA? AND? ONLYTHEN TO? np                -> l_only_then
     | COMMA? AND? vverb? EVERY ONLY? num       -> l_each
 ell_mod: count | LAST -> m_last | FIRST -> m_first
 conn_and: COMMA | AND | BUT | COMMA AND | COMMA BUT | AND BUT | COMMA? AND ALSO
@@ -345,6 +349,8 @@ core: (premod COMMA?)* MUST? premod* act      -> c_act
     | IMMEDIATELY AFTER np COMES np             -> c_comes
     | NOT vnoun np BE pred                      -> c_no_visit
     | np COMES ONLY IMMEDIATELY AFTER np        -> c_comes_only
+    | np COMES AFTER np                         -> c_comes_after
+    | np COMES mod+                             -> c_comes_mod
 
 premod: ALWAYS | EVENTUALLY | REPEAT | IMMEDIATELY | FIRST | ONLY
 pmod: MUST | NOT | NEVER | ALWAYS | MAY
@@ -1355,6 +1361,19 @@ def _core(tree, ctx: _Ctx) -> tuple[str, object]:
             raise Reject("'no visit ... is' + a predicate other than allowed")
         np = _np(next(c for c in sub if c.data.startswith("np_")), ctx)
         return "act", Act("visit", np, True)
+    if d == "c_comes_after":  # "B comes after A"
+        b, a = (_np(c, ctx) for c in sub if c.data.startswith("np_"))
+        if b.op == "nor" or a.op == "nor":
+            raise Reject("comes after with neither")
+        return "act", Act("visit", b, False, (), via=a, via_first=True)
+    if d == "c_comes_mod":  # "A comes first", "B comes last"
+        from lark import Tree
+
+        np = _np(next(c for c in sub if c.data.startswith("np_")), ctx)
+        mods = _mods_of(Tree("mods", [c for c in sub if not c.data.startswith("np_")]), ctx)
+        if not mods or any(m[0] == "count" for m in mods):
+            raise Reject("comes + a count")
+        return "act", Act("visit", np, False, mods)
     if d in ("c_comes", "c_comes_only"):  # "right after A comes B", "B comes only right after A"
         nps = [_np(c, ctx) for c in sub if c.data.startswith("np_")]
         if any(len(n.items) != 1 for n in nps):
@@ -1440,7 +1459,8 @@ def _sent(tree, ctx: _Ctx) -> tuple[Task, bool | None]:
     """The sentence's task, and whether it opens with "then" (``None``: with "also")."""
     from lark import Tree
 
-    lead_then = False
+    lead_then: bool | None = False
+    lead_first = False  # "Go to A. Before that, go to B.": this sentence's goals come first
     prev_trailing = False
     prev_condition = False
     started_bare = False
@@ -1452,6 +1472,7 @@ def _sent(tree, ctx: _Ctx) -> tuple[Task, bool | None]:
             lead_then = any(t.type in ("THEN", "FINALLY") for t in c.children)
             if any(t.type == "ALSO" for t in c.children):
                 lead_then = None  # "Also, go to B.": in any order with what came before
+            lead_first = any(t.type == "FIRST" for t in c.children)
         elif c.data == "clause" or c.data in ("fronted", "trailing", "only_then"):
             task = _clause(c, ctx)
         elif c.data in ("l_and", "l_then"):
@@ -1488,6 +1509,20 @@ def _sent(tree, ctx: _Ctx) -> tuple[Task, bool | None]:
             else:
                 p, _state = _ev(next(x for x in kids if x.data == "ev"), ctx)
                 task = _immediate_links(task, "always" if c.data == "l_imm_always" else "only", p, None)
+        elif c.data == "l_only_then":  # "visit A first, and only then B": B not before A
+            assert task is not None
+            cl = next((x for x in c.children if hasattr(x, "data") and not x.data.startswith("np_")), None)
+            npt = next((x for x in c.children if hasattr(x, "data") and x.data.startswith("np_")), None)
+            t2 = _clause(cl, ctx) if cl is not None else act_task(Act("visit", _np(npt, ctx), False), ctx)
+            goals1 = [g for st in task.stages for g in st]
+            if len(task.stages) != 1 or len(goals1) != 1 or task.cons or task.avoid or task.stay is not None:
+                raise Reject("'and only then' after more than one goal")
+            if len(t2.stages) != 1 or t2.cons or t2.avoid or t2.first or t2.last:
+                raise Reject("'and only then' before more than a visit")
+            a = goals1[0]
+            bs = list(t2.stages[0])
+            task = _combine(task, t2, then=True, ctx=ctx)
+            task.cons = task.cons + [Until(Not(b), a) for b in bs]
         elif c.data == "l_so":  # "A is off limits, and so is B": the same predicate for B
             assert task is not None
             np = _np(next(x for x in c.children if hasattr(x, "data")), ctx)
@@ -1570,6 +1605,8 @@ def _sent(tree, ctx: _Ctx) -> tuple[Task, bool | None]:
             and any(getattr(x, "data", None) == "trailing" for x in c.children)
         )
     assert task is not None
+    if lead_first:
+        task.first = True
     return task, lead_then
 
 

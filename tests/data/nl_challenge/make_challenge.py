@@ -664,6 +664,23 @@ GENERAL_REFUSE: list[tuple[str, list[str] | str]] = [
 ]
 
 
+GENERAL2: dict[str, list[tuple[str, Ltl]]] = {
+    "ordering": [
+        ("Visit {a} first, and only then go to {b}.", "(!{b} U {a}) & F {b}"),
+        ("First {a}, and only then {b}.", "(!{b} U {a}) & F {b}"),
+        ("Do not go to {a} till after {b}.", "(!{a} U {b}) & F {a}"),
+        ("Go to {a}. Before that, go to {b}.", "F({b} & F {a})"),
+        ("Reach {a}; visit {b} beforehand.", "F({b} & F {a})"),
+        ("{A} comes after {b}.", "F({b} & F {a})"),
+        ("{A} comes first, then {b}.", "F({a} & F {b})"),
+    ],
+    "coordination": [
+        ("Visit {a}, {b} and {c} in this exact order.", "F({a} & F({b} & F {c}))"),
+        ("Go to {a} but skip {b}.", "F {a} & G !{b}"),
+    ],
+}
+
+
 def at_most_f(a: str, n: int) -> str:
     f = f"F {a}"
     for _ in range(n):
@@ -953,6 +970,8 @@ def build() -> list[dict]:
         instances(construction, shapes, 3)
     for text, regs in GENERAL_REFUSE:
         emit("refuse", text, None, list(regs), expect="refuse")
+    for construction, shapes in GENERAL2.items():
+        instances(construction, shapes, 3)
     return rows
 
 
