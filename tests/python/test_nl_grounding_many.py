@@ -343,3 +343,16 @@ def test_fuzzy_ranking_with_bounds_equals_the_full_comparison(n) -> None:
         assert idx.fuzzy(phrase) == full[:5], phrase
         assert idx.fuzzy(phrase, top=None) == full, phrase
         assert idx.fuzzy(phrase, top=2) == full[:2], phrase
+
+
+def test_fuzzy_ranking_without_the_fast_bound_is_the_same(monkeypatch) -> None:
+    import ltlplan.nl.grounding as g
+
+    idx = region_index(town(40))
+    phrases = ["bookshop", "marlo grand", "trattoria vsta", "zzz", "fenwik park", "post ofice"]
+    fast = {p: idx.fuzzy(p) for p in phrases}
+    monkeypatch.setattr(g, "_indel_similarity", None)
+    idx._fuzzy_cache.clear()
+    for p in phrases:
+        assert idx.fuzzy(p) == fast[p] == _fuzzy_oracle(idx, p)[:5], p
+    idx._fuzzy_cache.clear()

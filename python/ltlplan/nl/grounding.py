@@ -42,6 +42,11 @@ from .lexicon import (
 )
 from .normalize import CombinedSpeller, SpellCorrector, number_variants, ordinal_variants, tokenize
 
+try:  # a fast upper bound for the fuzzy ranking (see RegionIndex.fuzzy)
+    from rapidfuzz.distance.Indel import normalized_similarity as _indel_similarity
+except ImportError:  # pragma: no cover - rapidfuzz is a dependency; the bound below is exact too
+    _indel_similarity = None  # type: ignore[assignment]
+
 __all__ = [
     "AmbiguousReferenceError",
     "Grounding",
@@ -827,8 +832,9 @@ class RegionIndex:
         ``top=None``); only the :meth:`compatible` ones when the phrase states a number.
 
         On a map with hundreds of phrase forms the exact ratio is computed only where an
-        upper bound on it (difflib's ``quick_ratio``: shared letters, precomputed per form)
-        could still reach the ``top`` best, so the ranking is the same as the full one.
+        upper bound on it (the longest-common-subsequence similarity of ``rapidfuzz``, or
+        difflib's ``quick_ratio`` without it) could still reach the ``top`` best, so the
+        ranking is the same as the full one.
         """
         key = (phrase, top)
         hit = self._fuzzy_cache.get(key)
@@ -839,19 +845,27 @@ class RegionIndex:
             self._forms = [
                 (f, region, Counter(f)) for region, fs in self.display.items() for f in dict.fromkeys(fs)
             ]
-        pc = Counter(phrase)
-        lp = len(phrase)
         bounds: list[tuple[float, str, str]] = []
-        for f, region, fc in self._forms:
-            if allowed is not None and region not in allowed:
-                continue
-            total = lp + len(f)
-            if total:
-                bounds.append((2.0 * sum((pc & fc).values()) / total, f, region))
+        if _indel_similarity is not None:
+            # 2 * LCS / (len a + len b) >= difflib's ratio: its matching blocks are a common subsequence
+            for f, region, _fc in self._forms:
+                if allowed is None or region in allowed:
+                    bounds.append((_indel_similarity(phrase, f), f, region))
+        else:  # difflib's own quick_ratio bound: letters in common
+            pc = Counter(phrase)
+            lp = len(phrase)
+            for f, region, fc in self._forms:
+                total = lp + len(f)
+                if total and (allowed is None or region in allowed):
+                    bounds.append((2.0 * sum((pc & fc).values()) / total, f, region))
         bounds.sort(key=lambda b: -b[0])
         best: dict[str, float] = {}
         for bound, f, region in bounds:
-            if top is not None and len(best) >= top and sorted(best.values(), reverse=True)[top - 1] > bound:
+            if (
+                top is not None
+                and len(best) >= top
+                and sorted(best.values(), reverse=True)[top - 1] > bound + 1e-9
+            ):
                 break  # no form left can enter the top
             s = difflib.SequenceMatcher(None, phrase, f).ratio()
             if s > best.get(region, 0.0):
