@@ -11,6 +11,13 @@ independent of the compiled core, so it can be imported on its own::
     >>> to_english(f)
     'visit g1, then g2; never enter us'
 
+Modules, lowest first: ``formula`` (hash-consed formulas, printer), ``parser``,
+``normal`` (normal forms), ``semantics`` (the direct evaluator), ``letters``
+(alphabets), ``minimize`` (table minimisation), ``export`` (HOA / DOT writers),
+``dfa`` (the :class:`Dfa` type), ``patterns`` (syntactic warnings),
+``construct`` (:func:`to_dfa`), ``hoa`` (the HOA reader), ``lint``, ``checks``,
+``english``.  Each imports only modules before it.
+
 Semantics: LTLf over finite non-empty traces; ``X`` is strong next, ``N``
 (``WX``) weak next.  See ``docs/ltl.md``.
 """
@@ -18,7 +25,8 @@ Semantics: LTLf over finite non-empty traces; ``X`` is strong next, ``N``
 from __future__ import annotations
 
 from .checks import check_propositions, counterexample, equivalent, is_satisfiable, is_valid
-from .dfa import Dfa, make_letters, to_dfa
+from .construct import to_dfa
+from .dfa import Dfa
 from .english import to_english
 from .formula import (
     FALSE,
@@ -42,9 +50,11 @@ from .formula import (
     to_string,
 )
 from .hoa import HoaError, from_hoa
-from .lint import LtlfSemanticsWarning, lint
+from .letters import make_letters
+from .lint import lint
 from .normal import nnf
 from .parser import LtlSyntaxError, parse
+from .patterns import LtlfSemanticsWarning
 from .semantics import holds
 
 __all__ = [

@@ -15,8 +15,10 @@ import difflib
 from collections import deque
 from collections.abc import Iterable
 
-from .dfa import MAX_ALL_SUBSETS_PROPS, Dfa, _as_letter, make_letters, to_dfa
+from .construct import to_dfa
+from .dfa import Dfa
 from .formula import Formula
+from .letters import MAX_ALL_SUBSETS_PROPS, as_letter, make_letters
 from .parser import parse
 
 __all__ = [
@@ -93,7 +95,7 @@ def _common_alphabet(
                 f"(limit {MAX_ALL_SUBSETS_PROPS}); pass the letters that can occur instead"
             )
         return make_letters(union, None)
-    letters = [_as_letter(x, f"props[{k}]") for k, x in enumerate(items)]
+    letters = [as_letter(x, f"props[{k}]") for k, x in enumerate(items)]
     allp: set[str] = set().union(*letters) if letters else set()
     return make_letters(union | allp, letters)
 

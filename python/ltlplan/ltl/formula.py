@@ -2,8 +2,10 @@
 
 Every formula is built through the constructors of this module (``Ap``,
 ``Not``, ``And``, ...) or by :func:`ltlplan.ltl.parse`.  Construction goes
-through a global table, so two structurally equal formulas are always the same
+through an intern table, so two structurally equal formulas are always the same
 Python object: equality and hashing are by identity, which is exact and fast.
+The table holds its formulas weakly: a formula no longer referenced anywhere is
+freed and its entry removed, so the table never outgrows the live formulas.
 Formulas are immutable; attributes cannot be assigned after construction.
 
 The structure is kept as written: ``parse("b & a")`` is ``And(b, a)``, not
@@ -16,8 +18,9 @@ from __future__ import annotations
 
 import re
 import sys
+import weakref
 import zlib
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 
 __all__ = [
@@ -103,7 +106,31 @@ _ACC_CONST = {
 }
 
 _MASK = (1 << 61) - 1
-_TABLE: dict[tuple, Formula] = {}
+#: The intern table: structure key ``(op, args, name)`` -> weak reference to the node.
+#: A key holds its operands strongly, which the node does anyway; when the node dies,
+#: the reference's callback removes the entry.
+_TABLE: dict[tuple, weakref.ref[Formula]] = {}
+
+
+def _forget(key: tuple) -> Callable[[weakref.ref[Formula]], None]:
+    def drop(ref: weakref.ref[Formula]) -> None:
+        if _TABLE.get(key) is ref:
+            del _TABLE[key]
+
+    return drop
+
+
+def interned(key: tuple) -> Formula | None:
+    """The live node with structure key ``(op, args, name)``, or ``None`` (never creates one)."""
+    ref = _TABLE.get(key)
+    return None if ref is None else ref()
+
+
+def intern_table_size() -> int:
+    """Number of entries in the intern table (the live formulas, plus entries whose
+    node has just died and whose callback has not run yet)."""
+    return len(_TABLE)
+
 
 _setattr = object.__setattr__
 
@@ -127,7 +154,7 @@ class Formula:
     object, so ``==`` and ``hash`` are identity-based and O(1).
     """
 
-    __slots__ = ("_props", "acc", "args", "height", "name", "op", "shash", "size", "skey")
+    __slots__ = ("__weakref__", "_props", "acc", "args", "height", "name", "op", "shash", "size", "skey")
 
     op: int
     args: tuple[Formula, ...]
@@ -145,9 +172,11 @@ class Formula:
     @staticmethod
     def _make(op: int, args: tuple[Formula, ...], name: str | None) -> Formula:
         key = (op, args, name)
-        node = _TABLE.get(key)
-        if node is not None:
-            return node
+        ref = _TABLE.get(key)
+        if ref is not None:
+            node = ref()
+            if node is not None:
+                return node
         node = object.__new__(Formula)
         _setattr(node, "op", op)
         _setattr(node, "args", args)
@@ -194,7 +223,7 @@ class Formula:
         _setattr(node, "skey", skey)
         _setattr(node, "acc", acc)
         _setattr(node, "_props", None)
-        _TABLE[key] = node
+        _TABLE[key] = weakref.ref(node, _forget(key))
         return node
 
     # -- immutability -----------------------------------------------------
@@ -224,19 +253,27 @@ class Formula:
         """The atomic proposition names occurring in the formula."""
         p = self._props
         if p is None:
-            if self.op == OP_AP:
-                p = frozenset((self.name,))  # type: ignore[arg-type]
-            elif not self.args:
-                p = frozenset()
-            elif len(self.args) == 1:
-                p = self.args[0].propositions
+            if self.height > RECURSION_SAFE_HEIGHT:
+                for g in bottom_up(self):  # operands first: no deep recursion
+                    if g._props is None:
+                        _setattr(g, "_props", g._props_of_args())
             else:
-                acc: set[str] = set()
-                for a in self.args:
-                    acc |= a.propositions
-                p = frozenset(acc)
-            _setattr(self, "_props", p)
+                _setattr(self, "_props", self._props_of_args())
+            p = self._props
+            assert p is not None
         return p
+
+    def _props_of_args(self) -> frozenset[str]:
+        if self.op == OP_AP:
+            return frozenset((self.name,))  # type: ignore[arg-type]
+        if not self.args:
+            return frozenset()
+        if len(self.args) == 1:
+            return self.args[0].propositions
+        acc: set[str] = set()
+        for x in self.args:
+            acc |= x.propositions
+        return frozenset(acc)
 
     @property
     def is_propositional(self) -> bool:
@@ -270,6 +307,23 @@ class Formula:
 
     def __repr__(self) -> str:
         return f"parse({to_string(self)!r})"
+
+
+def _height(f: Formula) -> int:
+    return f.height
+
+
+def bottom_up(f: Formula) -> list[Formula]:
+    """The distinct subformulas of ``f`` (``f`` included), operands before the nodes
+    that use them (by height).  Memoised recursive algorithms call themselves on
+    this list first, so each call finds its operands done and recursion stays one
+    level deep however deep ``f`` is."""
+    return sorted(f.subformulas(), key=_height)
+
+
+#: Formulas up to this height are walked by plain recursion (one Python frame per level,
+#: well within the default recursion limit); deeper ones bottom-up (:func:`bottom_up`).
+RECURSION_SAFE_HEIGHT = 200
 
 
 def _rebuild(op: int, args: tuple[Formula, ...], name: str | None) -> Formula:
@@ -459,14 +513,21 @@ def _fmt(f: Formula, spot: bool, memo: dict[int, tuple[str, int]]) -> tuple[str,
     return res
 
 
+def _print(f: Formula, spot: bool) -> str:
+    memo: dict[int, tuple[str, int]] = {}
+    if f.height > RECURSION_SAFE_HEIGHT:
+        for g in bottom_up(f):
+            _fmt(g, spot, memo)
+    return _fmt(f, spot, memo)[0]
+
+
 def to_string(formula: Formula) -> str:
     """Print ``formula`` in ltlplan syntax (``X`` strong, ``N`` weak next).
 
     The output has minimal parentheses and round-trips:
     ``parse(to_string(f)) is f``.
     """
-    with deep_recursion():
-        return _fmt(_check(formula), False, {})[0]
+    return _print(_check(formula), False)
 
 
 def to_spot(formula: Formula) -> str:
@@ -476,5 +537,4 @@ def to_spot(formula: Formula) -> str:
     ``X[!]`` and weak next ``X``, which is how Spot (``from_ltlf``) and Lydia
     read them.  Parse it back with ``parse(text, dialect="spot")``.
     """
-    with deep_recursion():
-        return _fmt(_check(formula), True, {})[0]
+    return _print(_check(formula), True)

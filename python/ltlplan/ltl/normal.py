@@ -23,7 +23,6 @@ from __future__ import annotations
 from operator import attrgetter
 
 from .formula import (
-    _TABLE,
     FALSE,
     OP_AND,
     OP_AP,
@@ -41,9 +40,11 @@ from .formula import (
     OP_U,
     OP_W,
     OP_X,
+    RECURSION_SAFE_HEIGHT,
     TRUE,
     Formula,
-    deep_recursion,
+    bottom_up,
+    interned,
 )
 
 __all__ = ["ALIVE", "END", "mk_and", "mk_not_ap", "mk_or", "nnf"]
@@ -64,7 +65,7 @@ def mk_not_ap(p: Formula) -> Formula:
 
 def _lookup(op: int, arg: Formula) -> Formula | None:
     """The node ``op(arg)`` if it already exists (never creates one)."""
-    return _TABLE.get((op, (arg,), None))
+    return interned((op, (arg,), None))
 
 
 def _and_sorted(items: list[Formula]) -> Formula:
@@ -533,5 +534,8 @@ def nnf(formula: Formula, negate: bool = False) -> Formula:
     """
     if len(_NNF_MEMO) > 1_000_000:
         _NNF_MEMO.clear()
-    with deep_recursion():
-        return _nnf(formula, negate, _NNF_MEMO)
+    if formula.height > RECURSION_SAFE_HEIGHT:
+        for g in bottom_up(formula):  # operands first, both polarities: recursion stays shallow
+            _nnf(g, False, _NNF_MEMO)
+            _nnf(g, True, _NNF_MEMO)
+    return _nnf(formula, negate, _NNF_MEMO)
