@@ -894,9 +894,9 @@ def plot_plan(
                 linestyle="--",
             )
     elif tracking and result.tracking is not None:
-        from .control.plot import plot_tracking
+        from .control.figures import draw_tracking
 
-        plot_tracking(ax, result.tracking, title="", max_error=False)
+        draw_tracking(ax, result.tracking, title="", max_error=False)
     else:
         plot_path(ax, result.path)
     if not result.solved:

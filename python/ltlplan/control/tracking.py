@@ -48,7 +48,7 @@ if TYPE_CHECKING:
     from numpy.typing import ArrayLike
 
     from .. import _core
-    from ..plan import PlanResult
+    from .protocols import PlanLike
 
 Rect = tuple[float, float, float, float]
 
@@ -1365,7 +1365,7 @@ def _compress(trace: Sequence[Sequence[str]]) -> list[Sequence[str]]:
 # --------------------------------------------------------------------------------------------
 # the plan-level entry point
 # --------------------------------------------------------------------------------------------
-def stage_milestones(result: PlanResult) -> dict[int, Rect]:
+def stage_milestones(result: PlanLike) -> dict[int, Rect]:
     """Vertex indices of ``result.path`` where route stages end, mapped to the cell each lies in.
 
     The robot must actually enter these cells (a stage ends by entering its target cell, which
@@ -1391,13 +1391,13 @@ def stage_milestones(result: PlanResult) -> dict[int, Rect]:
     return out
 
 
-def track_and_verify(result: PlanResult, **options: Any) -> TrackingReport:
+def track_and_verify(result: PlanLike, **options: Any) -> TrackingReport:
     """Drive the robot along a solved plan's path and verify the driven trajectory.
 
     Parameters
     ----------
     result
-        A solved :class:`ltlplan.plan.PlanResult`.
+        A solved plan (:class:`ltlplan.plan.PlanResult`, or any :class:`~.protocols.PlanLike`).
     **options
         :class:`TrackingOptions` fields (``wheel_base``, ``max_wheel_speed``, ``dt``, ``kp``,
         ``ki``, ``kd``, ``integral_limit``, ``waypoint_spacing``, ``switch_radius``,
