@@ -276,6 +276,17 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("Visit g1, g2 and g3 in exactly this order.", "F(g1 & F(g2 & F g3))"),
         ("Go to the office but skip the hall.", "F office & G !hall"),
     ],
+    "informal text and drones": [
+        ("go to the hall then go to g1 dont go to the garden", "F(hall & F g1) & G !garden"),
+        ("visit g1 and g2 never enter the lobby", "F g1 & F g2 & G !lobby"),
+        ("Do not go into the kitchen at all.", "G !kitchen"),
+        ("Fly over the hall to the office.", "F(hall & F office)"),
+        ("Don't fly over the garden.", "G !garden"),
+        ("Land on g3 and stay there.", "F G g3"),
+        ("Go to the lobby and end there.", "F G lobby"),
+        ("Go to g2. Then to the office.", "F(g2 & F office)"),
+        ("Go to the office without visiting the hall first.", "(!hall U office) & F office"),
+    ],
     "sequences and strict order": [
         ("Go to g2 followed by the hall.", "F(g2 & F hall)"),
         ("Go to the office, g1, then the lobby.", "F(office & F(g1 & F lobby))"),
@@ -334,6 +345,7 @@ def test_ambiguous_commands_are_refused_with_readings(text: str) -> None:
         "Visit g2 exactly once and then g1 exactly once.",  # the order of counted visits
         "Visit the hall twice, then go to the lobby.",
         "Keep visiting them.",  # "them" with no list before it
+        "Go to the office passing through the hall.",  # no comma: not read as a route
     ],
 )
 def test_unresolved_reference_and_counted_order_are_refused(text: str) -> None:

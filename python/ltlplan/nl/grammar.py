@@ -241,6 +241,28 @@ def _subject_pronoun(out: list[Terminal]) -> None:
         k += 1
 
 
+_RUN_ON_VERBS = frozenset({"GO", "VISIT", "AVOID", "STAY", "LEAVE", "KEEP"})
+
+
+def _run_on(terms: list[Terminal]) -> list[Terminal]:
+    """A negative imperative run on without punctuation ("go to A then go to B dont go to
+    C"): after the object of a motion verb, "do not" / "never" + a verb, or "avoid",
+    starts a new clause (a comma is put in).  A subject ("A must not be entered") is not
+    an object, and "A, then B" lists are left alone."""
+    out: list[Terminal] = []
+    for k, t in enumerate(terms):
+        if k >= 2 and terms[k - 1].kind == "REG" and terms[k - 1].mention is not None:
+            j = k - 1  # back over a list of places to the word before it
+            while j >= 2 and terms[j - 1].kind in ("AND", "COMMA", "OR") and terms[j - 2].kind == "REG":
+                j -= 2
+            obj = j >= 1 and terms[j - 1].kind in _GOAL_BEFORE
+            neg_verb = t.kind in ("NOT", "NEVER") and k + 1 < len(terms) and terms[k + 1].kind in _RUN_ON_VERBS
+            if obj and (neg_verb or t.kind == "AVOID"):
+                out.append(Terminal("COMMA", ()))
+        out.append(t)
+    return out
+
+
 def _comma_sequence(terms: list[Terminal]) -> list[Terminal]:
     """"Go to A, B, then C": places listed with commas only and closed by "then" are a
     sequence (the commas read as "then"), when they are the destinations of a motion verb
@@ -310,7 +332,7 @@ start: sent (PERIOD+ sent)* PERIOD*
 sent: lead? clause link*
     | lead? bare bare_link*
 lead: (THEN | FINALLY | AND | BUT | FIRST | ALSO) COMMA?
-bare: np mods
+bare: TO? np mods
 bare_link: conn_then clause      -> l_then
     | conn_then TO? np mods      -> l_ellip
     | COMMA? AND? ONLYTHEN clause  -> l_only_then
@@ -762,6 +784,25 @@ def attach(sub: Sub, act: Act, ctx: _Ctx) -> Task:
     if k in ("without", "while"):
         assert sub.act is not None
         leaving = sub.act.kind == "leave" and not sub.act.neg and k == "without"
+        if k == "without" and ("first",) in sub.act.mods:
+            # "go to B without visiting A first": A not before B
+            side_np = sub.act.np
+            main = act_task(act, ctx)
+            if (
+                sub.act.kind != "visit"
+                or sub.act.neg
+                or side_np is None
+                or side_np.op == "nor"
+                or len(sub.act.mods) != 1
+                or len(main.stages) != 1
+                or len(main.stages[0]) != 1
+                or main.cons
+                or main.avoid
+            ):
+                raise Reject("'without ... first' without one goal")
+            g = main.stages[0][0]
+            main.cons = [Until(Not(b), g) for b in side_np.items]
+            return main
         if k == "without" and ("always",) in sub.act.mods:  # "without entering A at any point"
             sub.act.mods = tuple(m for m in sub.act.mods if m != ("always",))
         side = Task() if leaving else act_task(sub.act, ctx)
@@ -1735,6 +1776,7 @@ def parse_task(
     while terms and terms[-1].kind == "COMMA":
         terms = terms[:-1]
     terms = _comma_sequence(terms)
+    terms = _run_on(terms)
     # "and you should then go to B": the "then" joins the clauses
     for k in range(len(terms) - 1):
         if terms[k].kind == "MUST" and terms[k + 1].kind in ("THEN", "FINALLY"):

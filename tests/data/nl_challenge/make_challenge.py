@@ -681,6 +681,21 @@ GENERAL2: dict[str, list[tuple[str, Ltl]]] = {
 }
 
 
+GENERAL3: dict[str, list[tuple[str, Ltl]]] = {
+    "negation-scope": [
+        ("go to {a} then go to {b} dont go to {c}", "F({a} & F {b}) & G !{c}"),
+        ("Do not go into {a} at all.", "G !{a}"),
+        ("Don't fly over {a}.", "G !{a}"),
+        ("Go to {a} without visiting {b} first.", "(!{b} U {a}) & F {a}"),
+    ],
+    "coordination": [
+        ("Land on {a} and stay there.", "F G {a}"),
+        ("Go to {a}. Then to {b}.", "F({a} & F {b})"),
+        ("Fly over {a} to {b}.", "F({a} & F {b})"),
+    ],
+}
+
+
 def at_most_f(a: str, n: int) -> str:
     f = f"F {a}"
     for _ in range(n):
@@ -971,6 +986,8 @@ def build() -> list[dict]:
     for text, regs in GENERAL_REFUSE:
         emit("refuse", text, None, list(regs), expect="refuse")
     for construction, shapes in GENERAL2.items():
+        instances(construction, shapes, 3)
+    for construction, shapes in GENERAL3.items():
         instances(construction, shapes, 3)
     return rows
 
