@@ -454,3 +454,30 @@ def test_phrase_sequences_raise_only_documented_errors(text: str) -> None:
         return  # AmbiguousTaskError is a TranslationError
     assert tr.formula.propositions <= {r if isinstance(r, str) else r["name"] for r in REGIONS}
     assert parse(tr.ltl) == tr.formula
+
+
+class _StandInGrounder:
+    """An embedding grounder stand-in: ranks by a fixed table (no model)."""
+
+    threshold = 0.45
+
+    def __init__(self, table: dict[str, list[tuple[str, float]]]) -> None:
+        self.table = table
+
+    def rank(self, phrase, regions):
+        return list(self.table.get(phrase, []))
+
+
+def test_translation_records_whether_embeddings_took_part(monkeypatch) -> None:
+    assert translate("Go to the lobby.", REGIONS, embeddings=False).embeddings == "off"
+    tr = translate("Go to the lobby.", REGIONS, embeddings=_StandInGrounder({}))
+    assert tr.embeddings == "not needed" and tr.to_dict()["embeddings"] == "not needed"
+    g = _StandInGrounder({"cooking room": [("kitchen", 0.8), ("office", 0.2)]})
+    tr = translate("Go to the cooking room.", REGIONS, embeddings=g)
+    assert tr.ltl == "F kitchen" and tr.embeddings == "used"
+    import ltlplan.nl.embeddings as emb_mod
+
+    monkeypatch.setattr(emb_mod, "default_grounder", lambda required=False: None)
+    with pytest.raises(UnknownReferenceError):
+        translate("Go to the cooking room.", REGIONS, embeddings="auto")
+    assert translate("Go to the lobby.", REGIONS, embeddings="auto").embeddings == "not needed"

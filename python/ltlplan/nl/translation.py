@@ -59,6 +59,13 @@ class Translation:
         For model methods: the valid formulas proposed by the samples (before voting).
     raw : list of str
         For model methods: the raw model outputs.
+    embeddings : str
+        Whether the sentence-embedding model took part: ``"used"`` (a phrase of the answer
+        was grounded by it), ``"consulted"`` (it was asked about a phrase, but the answer
+        uses none of its groundings), ``"not needed"`` (allowed, but every phrase was
+        grounded lexically; not loaded for this command), ``"unavailable"``
+        (``embeddings="auto"`` and the optional packages are missing: the answer may differ
+        where they are installed), ``"off"`` (``embeddings=False``, and model methods).
     """
 
     text: str
@@ -71,6 +78,7 @@ class Translation:
     notes: list[str] = field(default_factory=list)
     candidates: list[str] = field(default_factory=list)
     raw: list[str] = field(default_factory=list)
+    embeddings: str = "off"
 
     @property
     def propositions(self) -> list[str]:
@@ -91,6 +99,7 @@ class Translation:
             "latency_s": self.latency_s,
             "notes": list(self.notes),
             "candidates": list(self.candidates),
+            "embeddings": self.embeddings,
         }
 
     def __str__(self) -> str:
@@ -109,6 +118,7 @@ class _PhraseResolver:
         self.fuzzy_threshold = fuzzy_threshold
         self.margin = margin
         self.notes = notes
+        self.embedding_state = "off" if embeddings is False or embeddings is None else "not needed"
 
     def __call__(self, prep: str, words: list[str], clause: Clause) -> Mention | None:
         phrase = " ".join(words)
@@ -154,8 +164,14 @@ class _PhraseResolver:
         if self.embeddings is True or self.embeddings == "auto":
             from .embeddings import default_grounder
 
-            return default_grounder(required=self.embeddings is True)
-        return self.embeddings
+            g = default_grounder(required=self.embeddings is True)
+            if g is None:
+                self.embedding_state = "unavailable"
+                return None
+        else:
+            g = self.embeddings
+        self.embedding_state = "consulted"
+        return g
 
 
 def _groundings(mentions: list[Mention]) -> dict[str, Grounding]:
@@ -377,15 +393,19 @@ def translate_with_rules(
         used = res.mentions
         method_note = "read by the clause rules (the grammar found no reading)"
     notes.append(method_note)
+    groundings = _groundings(used)
     return Translation(
         text=text,
         ltl=str(f),
         formula=f,
-        groundings=_groundings(used),
+        groundings=groundings,
         english=english(f),
         method="rules",
         latency_s=time.perf_counter() - t0,
         notes=notes,
+        embeddings="used"
+        if any(g.method == "embedding" for g in groundings.values())
+        else resolver.embedding_state,
     )
 
 
