@@ -203,8 +203,20 @@ def bench_town(embeddings: bool, threads: int | None) -> dict[str, dict[str, flo
     for t in texts[:5]:  # the command shapes' parses, as a warm pass would have them
         with contextlib.suppress(ValueError):
             translate(t, regions, embeddings=emb)
+    model_s = [0.0]
+    call_model = emb._call_model
+
+    def timed(texts: list[str]) -> object:  # the model's share of a command's time
+        t0 = time.perf_counter()
+        try:
+            return call_model(texts)
+        finally:
+            model_s[0] += time.perf_counter() - t0
+
+    emb._call_model = timed  # type: ignore[method-assign]
     for label, clear in (("town_emb_new_phrase", True), ("town_emb_seen_phrase", False)):
         times = []
+        rest = []
         used = 0
         calls0 = emb.encode_calls
         index = region_index(regions)
@@ -212,6 +224,7 @@ def bench_town(embeddings: bool, threads: int | None) -> dict[str, dict[str, flo
             if clear:  # the phrase new to the embedding and the fuzzy-match caches
                 emb._phrases.clear()
                 index._fuzzy_cache.clear()
+            model_s[0] = 0.0
             t0 = time.perf_counter()
             try:
                 tr = translate(t, regions, embeddings=emb)
@@ -219,11 +232,15 @@ def bench_town(embeddings: bool, threads: int | None) -> dict[str, dict[str, flo
             except ValueError:
                 pass
             times.append(time.perf_counter() - t0)
+            rest.append(times[-1] - model_s[0])
         out[label] = {
             **_stats(times),
             "n_grounded_by_embedding": used,
             "n_encode_calls": emb.encode_calls - calls0,
         }
+        r = _stats(rest)
+        out[label + "_without_model"] = {k: r[k] for k in ("n", "median_ms", "p95_ms", "mean_ms", "max_ms")}
+    emb._call_model = call_model  # type: ignore[method-assign]
     return out
 
 

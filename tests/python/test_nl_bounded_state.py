@@ -46,11 +46,20 @@ def test_vocabulary_tries_are_bounded() -> None:
 
 
 def test_region_indices_are_bounded() -> None:
-    info = grounding_mod._index_cached.cache_info()
-    assert info.maxsize is not None and info.maxsize <= 64
-    for i in range(info.maxsize + 5):
+    limit = grounding_mod.INDEX_CACHE_SIZE
+    assert 1 <= limit <= 64
+    first = grounding_mod.region_index(["r0", "kitchen"])
+    assert grounding_mod.region_index(["r0", "kitchen"]) is first  # found again, not rebuilt
+    for i in range(1, limit + 5):
         grounding_mod.region_index([f"r{i}", "kitchen"])
-    assert grounding_mod._index_cached.cache_info().currsize <= info.maxsize
+    assert len(grounding_mod._INDICES) == limit
+    assert grounding_mod.region_index(["r0", "kitchen"]) is not first  # dropped, rebuilt
+    # an index found by the quick key is the one the full check builds
+    regs = [{"name": "k1", "description": "the kitchen", "aliases": "galley", "rect": [0, 0, 1, 1]}]
+    a = grounding_mod.region_index(regs)
+    assert a is grounding_mod.region_index(grounding_mod.coerce_regions(regs))
+    with pytest.raises(ValueError, match="not a valid proposition"):
+        grounding_mod.region_index([{"name": "Bad Name"}])
     idx = grounding_mod.region_index(["g1", "g2", "kitchen"])
     for i in range(grounding_mod._FUZZY_CACHE + 10):
         idx.fuzzy(f"place {i}")

@@ -148,6 +148,7 @@ class EmbeddingGrounder:
                 raise TypeError(f"model: expected a directory or an object with encode(), got {model!r}")
             self.model = model
         self._maps = _LRU(map_cache)
+        self._last: tuple[Any, Any] = (None, None)  # the last regions tuple and its matrix
         self._phrases = _LRU(phrase_cache)
         self.encoded_texts = 0
         self.encode_calls = 0
@@ -173,11 +174,14 @@ class EmbeddingGrounder:
     def region_matrix(self, regions: Sequence[RegionInfo]) -> Any:
         """The unit vectors of the regions' texts (rows in the order given), encoded in one
         batch the first time a map needs them and kept in the map cache."""
-        key = tuple(regions)
+        if self._last[0] is regions and isinstance(regions, tuple):
+            return self._last[1]
+        key = tuple((r.name, r.description, r.aliases) for r in regions)
         mat = self._maps.get(key)
         if mat is None:
             mat = self._encode([region_text(r) for r in regions])
             self._maps.put(key, mat)
+        self._last = (regions, mat)
         return mat
 
     def phrase_vectors(self, phrases: Sequence[str]) -> Any:
@@ -240,6 +244,7 @@ class EmbeddingGrounder:
         """Forget the cached region matrices and phrase vectors (the model stays loaded)."""
         self._maps.clear()
         self._phrases.clear()
+        self._last = (None, None)
 
 
 @lru_cache(maxsize=1)

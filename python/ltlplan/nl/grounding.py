@@ -22,8 +22,9 @@ candidate regions.
 from __future__ import annotations
 
 import difflib
+import heapq
 import re
-from collections import Counter
+from collections import Counter, OrderedDict
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -43,7 +44,9 @@ from .lexicon import (
 from .normalize import CombinedSpeller, SpellCorrector, number_variants, ordinal_variants, tokenize
 
 try:  # a fast upper bound for the fuzzy ranking (see RegionIndex.fuzzy)
+    import numpy as np
     from rapidfuzz.distance.Indel import normalized_similarity as _indel_similarity
+    from rapidfuzz.process import cdist as _cdist
 except ImportError:  # pragma: no cover - rapidfuzz is a dependency; the bound below is exact too
     _indel_similarity = None  # type: ignore[assignment]
 
@@ -848,9 +851,14 @@ class RegionIndex:
         bounds: list[tuple[float, str, str]] = []
         if _indel_similarity is not None:
             # 2 * LCS / (len a + len b) >= difflib's ratio: its matching blocks are a common subsequence
-            for f, region, _fc in self._forms:
-                if allowed is None or region in allowed:
-                    bounds.append((_indel_similarity(phrase, f), f, region))
+            sims = _cdist(
+                [phrase], [f for f, _r, _c in self._forms], scorer=_indel_similarity, dtype=np.float64
+            )[0]
+            bounds = [
+                (float(b), f, region)
+                for b, (f, region, _fc) in zip(sims, self._forms, strict=True)
+                if allowed is None or region in allowed
+            ]
         else:  # difflib's own quick_ratio bound: letters in common
             pc = Counter(phrase)
             lp = len(phrase)
@@ -860,16 +868,15 @@ class RegionIndex:
                     bounds.append((2.0 * sum((pc & fc).values()) / total, f, region))
         bounds.sort(key=lambda b: -b[0])
         best: dict[str, float] = {}
+        kth = -1.0  # the top-th best exact score so far
         for bound, f, region in bounds:
-            if (
-                top is not None
-                and len(best) >= top
-                and sorted(best.values(), reverse=True)[top - 1] > bound + 1e-9
-            ):
+            if top is not None and kth > bound + 1e-6:  # (a tolerance for rounding)
                 break  # no form left can enter the top
             s = difflib.SequenceMatcher(None, phrase, f).ratio()
             if s > best.get(region, 0.0):
                 best[region] = s
+                if top is not None and len(best) >= top:
+                    kth = heapq.nlargest(top, best.values())[-1]
         ranked = sorted(best.items(), key=lambda kv: (-kv[1], kv[0]))
         if top is not None:
             ranked = ranked[:top]
@@ -892,23 +899,76 @@ def _keyword_speller() -> SpellCorrector:
     return SpellCorrector(vocab, known)
 
 
-@lru_cache(maxsize=64)
+#: Region indices kept (least recently used out), one per set of regions.
+INDEX_CACHE_SIZE = 64
+_INDICES: OrderedDict[tuple[Any, ...], RegionIndex] = OrderedDict()
+_LAST: list[Any] = [None, None]  # the last regions object given and its index (a tuple only)
+
+
 def _index_cached(regions: tuple[RegionInfo, ...]) -> RegionIndex:
-    idx = RegionIndex(regions)
-    for r in regions:
-        idx._add_region(r)
-    idx._finish()
+    key = tuple((r.name, r.description, r.aliases) for r in regions)
+    idx = _INDICES.get(key)
+    if idx is None:
+        idx = RegionIndex(regions)
+        for r in regions:
+            idx._add_region(r)
+        idx._finish()
+        _INDICES[key] = idx
+        while len(_INDICES) > INDEX_CACHE_SIZE:
+            _INDICES.popitem(last=False)
+    else:
+        _INDICES.move_to_end(key)
     return idx
 
 
+def _cheap_key(regions: Any) -> tuple[Any, ...] | None:
+    """The cache key of a list of names or region dicts without building RegionInfo
+    objects (None when the input needs the full check of :func:`coerce_regions`)."""
+    if not isinstance(regions, list) or not regions:
+        return None
+    key = []
+    for x in regions:
+        if isinstance(x, str):
+            key.append((x, "", ()))
+        elif isinstance(x, dict) and isinstance(x.get("name"), str):
+            aliases = x.get("aliases") or ()
+            if isinstance(aliases, str):
+                aliases = (aliases,)
+            elif not all(isinstance(a, str) for a in aliases):
+                return None
+            desc = x.get("description") or ""
+            if not isinstance(desc, str):
+                return None
+            key.append((x["name"], desc, tuple(aliases)))
+        else:
+            return None
+    return tuple(key)
+
+
 def region_index(regions: Any) -> RegionIndex:
-    """The (cached) :class:`RegionIndex` of a map or a list of regions."""
+    """The (cached) :class:`RegionIndex` of a map or a list of regions.
+
+    Indices are kept per set of regions (names, descriptions, aliases), at most
+    :data:`INDEX_CACHE_SIZE`; a list of names or dicts already seen is looked up without
+    being checked again.
+    """
+    if _LAST[0] is regions and isinstance(regions, tuple):
+        return _LAST[1]
+    key = _cheap_key(regions)
+    if key is not None:
+        idx = _INDICES.get(key)
+        if idx is not None:
+            _INDICES.move_to_end(key)
+            return idx
     infos = (
         regions
         if isinstance(regions, tuple) and all(isinstance(r, RegionInfo) for r in regions)
         else coerce_regions(regions)
     )
-    return _index_cached(infos)
+    idx = _index_cached(infos)
+    if infos is regions:  # a tuple of RegionInfo: immutable, so its identity is its content
+        _LAST[0], _LAST[1] = regions, idx
+    return idx
 
 
 def content_words(words: Iterable[str]) -> list[str]:
