@@ -287,6 +287,21 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("Go to g2. Then to the office.", "F(g2 & F office)"),
         ("Go to the office without visiting the hall first.", "(!hall U office) & F office"),
     ],
+    "not before, over the whole clause": [
+        ("Go to g1 and stay there, but not before g2.", "(!g1 U g2) & F G g1"),
+        ("Reach the office and remain there, but not before you have visited the hall.", "(!office U hall) & F G office"),
+    ],
+    "inversion, emphasis and motion frames": [
+        ("At no point should you enter the kitchen.", "G !kitchen"),
+        ("You should not at any point go into g2.", "G !g2"),
+        ("It is important that you avoid the hall.", "G !hall"),
+        ("It is essential to reach the lobby.", "F lobby"),
+        ("Go to g1 and from there to g2.", "F(g1 & F g2)"),
+        ("Head for the garden, then make for the office.", "F(garden & F office)"),
+        ("Go out to the garden.", "F garden"),
+        ("Step onto g3.", "F g3"),
+        ("Go ahead to the lobby.", "F lobby"),
+    ],
     "sequences and strict order": [
         ("Go to g2 followed by the hall.", "F(g2 & F hall)"),
         ("Go to the office, g1, then the lobby.", "F(office & F(g1 & F lobby))"),
@@ -345,6 +360,7 @@ def test_ambiguous_commands_are_refused_with_readings(text: str) -> None:
         "Visit g2 exactly once and then g1 exactly once.",  # the order of counted visits
         "Visit the hall twice, then go to the lobby.",
         "Keep visiting them.",  # "them" with no list before it
+        "Go to g1 and then g3, but not before g2.",  # not g1 before g2, or not g3?
         "Go to the office passing through the hall.",  # no comma: not read as a route
     ],
 )

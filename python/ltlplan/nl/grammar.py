@@ -350,6 +350,7 @@ link: conn_and clause            -> l_and
     | conn_and ONLY IMMEDIATELY AFTER ev -> l_imm_only
     | conn_and (NEVER | NOT)? vverb np OTHERWISE -> l_otherwise
     | COMMA? SOIS np                           -> l_so
+    | COMMA? BUT? NOT BEFORE ev                -> l_notbefore
     | COMMA? AND? ONLYTHEN clause                -> l_only_then
     | COMMA? AND? ONLYTHEN TO? np                -> l_only_then
     | COMMA? AND? vverb? EVERY ONLY? num       -> l_each
@@ -1564,6 +1565,16 @@ def _sent(tree, ctx: _Ctx) -> tuple[Task, bool | None]:
             bs = list(t2.stages[0])
             task = _combine(task, t2, then=True, ctx=ctx)
             task.cons = task.cons + [Until(Not(b), a) for b in bs]
+        elif c.data == "l_notbefore":  # "go to A and stay there, but not before B"
+            assert task is not None
+            p, _state = _ev(next(x for x in c.children if getattr(x, "data", None) == "ev"), ctx)
+            if len(task.stages) != 1 or task.first or task.last:
+                # "go to A and then C, but not before B": A, C or both?
+                raise Reject("'but not before' without exactly one goal stage")
+            goals = list(task.stages[0])
+            if p in goals:
+                raise Reject("'A, but not before A'")
+            task.cons = task.cons + [Until(Not(g), p) for g in goals]
         elif c.data == "l_so":  # "A is off limits, and so is B": the same predicate for B
             assert task is not None
             np = _np(next(x for x in c.children if hasattr(x, "data")), ctx)
@@ -1777,6 +1788,10 @@ def parse_task(
         terms = terms[:-1]
     terms = _comma_sequence(terms)
     terms = _run_on(terms)
+    # "at no point should you enter A": the negation inverted before the modal
+    for k in range(len(terms) - 1):
+        if terms[k].kind == "NEVER" and terms[k + 1].kind == "MUST" and (k == 0 or terms[k - 1].kind in _CLAUSE_START):
+            terms[k], terms[k + 1] = terms[k + 1], terms[k]
     # "and you should then go to B": the "then" joins the clauses
     for k in range(len(terms) - 1):
         if terms[k].kind == "MUST" and terms[k + 1].kind in ("THEN", "FINALLY"):

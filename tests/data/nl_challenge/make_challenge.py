@@ -696,6 +696,23 @@ GENERAL3: dict[str, list[tuple[str, Ltl]]] = {
 }
 
 
+GENERAL4: dict[str, list[tuple[str, Ltl]]] = {
+    "negation-scope": [
+        ("At no point should you enter {a}.", "G !{a}"),
+        ("You should not at any point go into {a}.", "G !{a}"),
+    ],
+    "coordination": [
+        ("Go to {a} and from there to {b}.", "F({a} & F {b})"),
+        ("Head for {a}, then make for {b}.", "F({a} & F {b})"),
+        ("It is essential to reach {a}.", "F {a}"),
+    ],
+    "ordering": [
+        ("Go to {a} and stay there, but not before {b}.", "(!{a} U {b}) & F G {a}"),
+        ("Reach {a} and remain there, but not before you have visited {b}.", "(!{a} U {b}) & F G {a}"),
+    ],
+}
+
+
 def at_most_f(a: str, n: int) -> str:
     f = f"F {a}"
     for _ in range(n):
@@ -988,6 +1005,8 @@ def build() -> list[dict]:
     for construction, shapes in GENERAL2.items():
         instances(construction, shapes, 3)
     for construction, shapes in GENERAL3.items():
+        instances(construction, shapes, 3)
+    for construction, shapes in GENERAL4.items():
         instances(construction, shapes, 3)
     return rows
 
