@@ -302,6 +302,11 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("Step onto g3.", "F g3"),
         ("Go ahead to the lobby.", "F lobby"),
     ],
+    "stay there until": [
+        ("Go to the hall and stay there until you have visited g1.", "F(hall & (hall U g1))"),
+        ("Go to g2 and wait there until you reach the lobby, then go to the office.",
+         "F(g2 & (g2 U lobby)) & F(lobby & F office)"),
+    ],
     "sequences and strict order": [
         ("Go to g2 followed by the hall.", "F(g2 & F hall)"),
         ("Go to the office, g1, then the lobby.", "F(office & F(g1 & F lobby))"),
@@ -360,6 +365,7 @@ def test_ambiguous_commands_are_refused_with_readings(text: str) -> None:
         "Visit g2 exactly once and then g1 exactly once.",  # the order of counted visits
         "Visit the hall twice, then go to the lobby.",
         "Keep visiting them.",  # "them" with no list before it
+        "Go to g1, then stay in the hall until you reach g2.",  # held from g1 on: not read
         "Go to g1 and then g3, but not before g2.",  # not g1 before g2, or not g3?
         "Go to the office passing through the hall.",  # no comma: not read as a route
     ],

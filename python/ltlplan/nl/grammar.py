@@ -598,6 +598,7 @@ class Task:
     anchor: Formula | None = None  # "avoid A until you reach B": B, where a "then" goes on
     resp: tuple[Formula, Formula] | None = None  # (a, b) of "b right after a": for "only then"
     counted: bool = False  # a count of visits ("A twice"): its place in a sequence is not kept
+    stay_until: tuple[Formula, Formula] | None = None  # "stay in A until B" (the whole task)
 
 
 def _mods(mods: tuple) -> tuple[set[str], tuple[str, int] | None, int | None]:
@@ -864,7 +865,7 @@ def attach(sub: Sub, act: Act, ctx: _Ctx) -> Task:
             return Task(cons=[f], anchor=p)
         if stay_kind:
             s = base.stay if base.stay is not None else ctx.here()
-            return Task(cons=[Until(s, p)], anchor=p)
+            return Task(cons=[Until(s, p)], anchor=p, stay_until=(s, p))
         raise Reject("until with a visit")
     if k == "before":
         if goal_kind:
@@ -949,6 +950,16 @@ def attach(sub: Sub, act: Act, ctx: _Ctx) -> Task:
 
 def _combine(t1: Task, t2: Task, then: bool, ctx: _Ctx) -> Task:
     """``t1`` and then ``t2`` (clauses joined by "and", "then", commas or sentences)."""
+    if t2.stay_until is not None and t1.stages:
+        s, p = t2.stay_until
+        last = t1.stages[-1]
+        if len(last) == 1 and last[0] == s:
+            # "go to A and stay there until B": A is held from its entry until B
+            if len(t1.stages) != 1 or t1.cons or t1.avoid or t1.stay is not None or t1.stay_here or t1.permits:
+                raise Reject("'stay there until' after a sequence")
+            return Task(cons=[Finally(conj([s, Until(s, p)]))], anchor=p)
+        if then:  # "go to C, then stay in A until B": from C on
+            raise Reject("'then stay in A until B' after a goal")
     if then and (t1.counted or t2.counted) and (t1.stages or t2.stages or (t1.counted and t2.counted)):
         raise Reject("'then' with a count of visits: the order of the counted visits is not kept")
     out = Task(
