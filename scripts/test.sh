@@ -3,6 +3,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
+# Static checks of the Python package: types (mypy; settings in pyproject.toml) and the
+# import layers and cycles (import-linter; contracts in .importlinter), on the source tree.
+.venv/bin/python -m mypy
+PYTHONPATH=python .venv/bin/lint-imports --no-cache
 JOBS=$(nproc 2>/dev/null || echo 2)
 # The C++ suite runs with the optional OMPL backend built in (its tests skip without it).
 cmake -S . -B build/tests -DCMAKE_BUILD_TYPE=Release -DLTLPLAN_BUILD_TESTS=ON -DLTLPLAN_WERROR=ON -DLTLPLAN_WITH_OMPL=ON

@@ -443,6 +443,7 @@ class _Task:
         from . import ltl
 
         text = self.formula if formula is None else str(formula)
+        assert text is not None
         key = (text, tuple(sorted(tuple(letter) for letter in d.letters())))
         if key not in self._dfas:
             # No warnings: an unsatisfiable relaxed task is an answer here, not the user's mistake.
@@ -570,7 +571,7 @@ def _passage_candidates(
                     (float(v[j]), f"'{names[idx[i]]}'", f"'{names[idx[i + 1 + j]]}'", _gap_box(a, rest[j]))
                 )
     boundary = "the workspace boundary"
-    for i in idx:
+    for i in [int(j) for j in idx]:
         a = obs[i]
         sides = (
             (a[0] - wx0, (wx0, a[1], a[0], a[3])),
@@ -814,6 +815,8 @@ def _explain(
         except ValueError:
             front = None
     if front is not None:
+        region: str | None
+        regions: tuple[str, ...]
         region, regions = _required(front[2])
         if task.parsed is not None and len(regions) > 1 and " or " not in region:
             # Names a letter carries only because regions overlap on this map (g1 inside us) are
@@ -855,7 +858,7 @@ def _explain(
 
     # (a) Covered by obstacles: the region has no free cell for the robot's centre.
     covered = set(d.regions_without_cells())
-    both = bool(region) and " or " not in region
+    both = region is not None and region != "" and " or " not in region
     blocked = [r for r in regions if r in covered]
     if regions and not start_violates and (blocked if both else len(blocked) == len(regions)):
         name = blocked[0]

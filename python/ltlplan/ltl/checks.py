@@ -86,7 +86,7 @@ def _common_alphabet(
     union = set(f1.propositions | f2.propositions)
     if props is None:
         return make_letters(union, None)
-    items = list(props)  # type: ignore[arg-type]
+    items = list(props)
     if all(isinstance(x, str) for x in items):
         union |= set(items)  # type: ignore[arg-type]
         if len(union) > MAX_ALL_SUBSETS_PROPS:

@@ -22,6 +22,7 @@ import weakref
 import zlib
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
+from typing import Any
 
 __all__ = [
     "FALSE",
@@ -109,10 +110,10 @@ _MASK = (1 << 61) - 1
 #: The intern table: structure key ``(op, args, name)`` -> weak reference to the node.
 #: A key holds its operands strongly, which the node does anyway; when the node dies,
 #: the reference's callback removes the entry.
-_TABLE: dict[tuple, weakref.ref[Formula]] = {}
+_TABLE: dict[tuple[Any, ...], weakref.ref[Formula]] = {}
 
 
-def _forget(key: tuple) -> Callable[[weakref.ref[Formula]], None]:
+def _forget(key: tuple[Any, ...]) -> Callable[[weakref.ref[Formula]], None]:
     def drop(ref: weakref.ref[Formula]) -> None:
         if _TABLE.get(key) is ref:
             del _TABLE[key]
@@ -120,7 +121,7 @@ def _forget(key: tuple) -> Callable[[weakref.ref[Formula]], None]:
     return drop
 
 
-def interned(key: tuple) -> Formula | None:
+def interned(key: tuple[Any, ...]) -> Formula | None:
     """The live node with structure key ``(op, args, name)``, or ``None`` (never creates one)."""
     ref = _TABLE.get(key)
     return None if ref is None else ref()
@@ -162,7 +163,7 @@ class Formula:
     acc: bool
     height: int
     size: int
-    skey: tuple
+    skey: tuple[Any, ...]
     shash: int
     _props: frozenset[str] | None
 
@@ -185,7 +186,7 @@ class Formula:
             sh = zlib.crc32(name.encode("utf-8"))  # type: ignore[union-attr]
             height = 0
             size = 1
-            skey: tuple = (0, name, 0)
+            skey: tuple[Any, ...] = (0, name, 0)
             acc = False
         elif op == OP_NOT and args[0].op == OP_AP:
             sh = (args[0].shash * 31 + 7) & _MASK
@@ -233,13 +234,13 @@ class Formula:
     def __delattr__(self, key: str) -> None:
         raise AttributeError("Formula objects are immutable")
 
-    def __reduce__(self) -> tuple:
+    def __reduce__(self) -> tuple[Any, ...]:
         return (_rebuild, (self.op, self.args, self.name))
 
     def __copy__(self) -> Formula:
         return self
 
-    def __deepcopy__(self, memo: dict) -> Formula:
+    def __deepcopy__(self, memo: dict[int, Any]) -> Formula:
         return self
 
     # -- inspection -------------------------------------------------------

@@ -22,6 +22,7 @@ from __future__ import annotations
 import re
 from collections.abc import Iterable
 from dataclasses import dataclass, field
+from typing import Any
 
 from .dfa import Dfa
 from .export import dfa_to_dot, dfa_to_hoa, letter_text
@@ -138,7 +139,7 @@ def _hoa_tokens(text: str) -> list[_Tok]:
 
 
 # label expressions: ('t',), ('f',), ('ap', i), ('not', e), ('and', a, b), ('or', a, b)
-_Label = tuple
+_Label = tuple[Any, ...]
 
 
 @dataclass
@@ -259,7 +260,7 @@ class _HoaParser:
             vals.append(self.take())
         return vals
 
-    def parse(self) -> dict:
+    def parse(self) -> dict[str, Any]:
         first = self.peek()
         if first.kind != "header" or first.text != "HOA:":
             raise self.err("missing header: HOA text must start with 'HOA: v1'", first)
@@ -269,7 +270,7 @@ class _HoaParser:
             raise self.err(
                 f"unsupported HOA version {version[0].text if version else ''!r}; expected v1", first
             )
-        info: dict = {
+        info: dict[str, Any] = {
             "states": None,
             "start": [],
             "ap": None,
@@ -301,7 +302,7 @@ class _HoaParser:
                 if info["ap"] is not None:
                     raise self.err("'AP:' given twice", h)
                 info["ap"] = names
-                self.num_ap = count  # type: ignore[assignment]
+                self.num_ap = count
                 continue
             vals = self.header_values()
             if name == "States":
@@ -386,7 +387,7 @@ def _eval(label: _Label, mask: int) -> bool:
     return _eval(label[1], mask) or _eval(label[2], mask)
 
 
-def _acceptance(info: dict) -> tuple[str, int]:
+def _acceptance(info: dict[str, Any]) -> tuple[str, int]:
     """('all', -1) / ('none', -1) / ('inf', k)."""
     if info["acceptance"] is None:
         raise HoaError("HOA: missing 'Acceptance:' header")
@@ -533,7 +534,7 @@ def from_hoa(
 
     def matches(label: _Label, mask: int) -> bool:
         if label[0] == "mask":
-            return label[1] == mask
+            return bool(label[1] == mask)
         return _eval(label, mask)
 
     def state_marked(q: int) -> bool:
@@ -615,8 +616,8 @@ def from_hoa(
             acc.append(last or state_marked(q))
         else:
             acc.append(state_marked(q))
-        st = body.get(q)
-        names.append(st.name if st is not None else "")
+        st_q = body.get(q)
+        names.append(st_q.name if st_q is not None else "")
     if trap >= 0:
         rows[trap] = [trap] * len(masks)
     dfa = Dfa._trusted(

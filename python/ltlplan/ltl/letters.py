@@ -34,13 +34,13 @@ def as_letter(x: object, what: str) -> frozenset[str]:
     if isinstance(x, dict):
         raise ValueError(f"{what} must be a set of proposition names, got a dict")
     try:
-        items = frozenset(x)  # type: ignore[arg-type]
+        items: frozenset[object] = frozenset(x)  # type: ignore[call-overload]
     except TypeError:
         raise ValueError(f"{what} must be a set of proposition names, got {x!r}") from None
     for name in items:
         if not isinstance(name, str):
             raise ValueError(f"{what} contains {name!r}; proposition names must be strings")
-    return items
+    return items  # type: ignore[return-value]  # every item checked to be a str
 
 
 def make_letters(

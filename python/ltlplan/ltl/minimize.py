@@ -14,6 +14,7 @@ from typing import Any
 
 from .formula import FALSE, TRUE, Formula
 
+_np: Any
 try:  # numpy is optional: it only speeds up minimisation.
     import numpy as _np
 except ImportError:  # pragma: no cover - exercised only without numpy
@@ -62,7 +63,8 @@ def _moore_numpy(trans: Any, acc: list[bool]) -> list[int]:
             else:
                 k2 = len(firsts)
             if k2 == k:
-                return new.tolist()
+                out: list[int] = new.tolist()
+                return out
             cls, k = new, k2
 
 

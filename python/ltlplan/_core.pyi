@@ -1,0 +1,462 @@
+"""
+ltlplan C++ core: maps, cell decomposition, DFA product search, sampling planners
+"""
+from __future__ import annotations
+import collections.abc
+import numpy
+import numpy.typing
+import typing
+__all__: list[str] = ['Cell', 'CellEdge', 'DEFAULT_MAX_CELLS', 'DeadlineExceeded', 'Decomposition', 'Dfa', 'GoalSchedule', 'Map', 'Obstacle', 'OneWayZone', 'PlanResult', 'Region', 'Route', 'ScheduledLeg', 'Stage', 'StageResult', 'cell_letters', 'decompose', 'default_plan_options_json', 'goal_schedule', 'has_ompl', 'plan', 'planner_names', 'run_config_file', 'search_product', 'segment_rect_distance', 'shortest_path', 'timeout_result']
+class Region:
+    @property
+    def aliases(self) -> list[str]:
+        ...
+    @property
+    def description(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def rect(self) -> tuple[float, float, float, float]:
+        ...
+class Obstacle:
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def rect(self) -> tuple[float, float, float, float]:
+        ...
+class OneWayZone:
+    @property
+    def direction(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def rect(self) -> tuple[float, float, float, float]:
+        ...
+class Map:
+    @staticmethod
+    def from_dict(data: dict, fast: bool = True) -> Map:
+        """
+        Parse and validate a map from a dict (raises ValueError). fast: read a well-formed dict directly (False: always through a JSON document; the result is the same).
+        """
+    @staticmethod
+    def from_json_text(text: str) -> Map:
+        """
+        Parse and validate a map from JSON text (raises ValueError).
+        """
+    def region_names(self) -> list[str]:
+        ...
+    def to_json_text(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def obstacles(self) -> list[Obstacle]:
+        ...
+    @property
+    def one_way(self) -> list[OneWayZone]:
+        ...
+    @property
+    def regions(self) -> list[Region]:
+        ...
+    @property
+    def robot_radius(self) -> float:
+        ...
+    @property
+    def start(self) -> tuple[float, float]:
+        ...
+    @property
+    def tasks_json(self) -> str:
+        ...
+    @property
+    def warnings(self) -> list[str]:
+        ...
+    @property
+    def workspace(self) -> tuple[float, float, float, float]:
+        ...
+class Cell:
+    def __repr__(self) -> str:
+        ...
+    @property
+    def area(self) -> float:
+        ...
+    @property
+    def center(self) -> tuple[float, float]:
+        ...
+    @property
+    def id(self) -> int:
+        ...
+    @property
+    def label_indices(self) -> list[int]:
+        ...
+    @property
+    def rect(self) -> tuple[float, float, float, float]:
+        ...
+class CellEdge:
+    @property
+    def midpoint(self) -> tuple[float, float]:
+        ...
+    @property
+    def portal(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def side(self) -> str:
+        ...
+    @property
+    def source(self) -> int:
+        ...
+    @property
+    def target(self) -> int:
+        ...
+    @property
+    def width(self) -> float:
+        ...
+class Decomposition:
+    def __len__(self) -> int:
+        ...
+    def cell(self, id: typing.SupportsInt | typing.SupportsIndex) -> Cell:
+        ...
+    def cells_intersecting(self, rect: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]) -> list[int]:
+        ...
+    def first_collision(self, points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], margin: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Any:
+        """
+        First segment i (points[i] -> points[i+1]) where the robot touches an obstacle or leaves the workspace, as (i, obstacle index or -1 for the boundary); None when the polyline is free.
+        """
+    def has_edge(self, arg0: typing.SupportsInt | typing.SupportsIndex, arg1: typing.SupportsInt | typing.SupportsIndex) -> bool:
+        ...
+    def label_names(self, cell: typing.SupportsInt | typing.SupportsIndex) -> list[str]:
+        ...
+    def letters(self) -> list[list[str]]:
+        """
+        Distinct cell labels (lists of region names) plus the empty letter.
+        """
+    def locate(self, point: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]) -> int:
+        """
+        Cell containing the point, or -1.
+        """
+    def locate_many(self, points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.int32]:
+        ...
+    def neighbors(self, cell: typing.SupportsInt | typing.SupportsIndex) -> list[int]:
+        ...
+    def out_edges(self, cell: typing.SupportsInt | typing.SupportsIndex) -> list[CellEdge]:
+        ...
+    def regions_without_cells(self) -> list[str]:
+        ...
+    def segment_obstacle_distance(self, a: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], b: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]) -> float:
+        ...
+    def segment_valid(self, a: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], b: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], margin: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> bool:
+        ...
+    def trace_polyline(self, points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> list[int]:
+        """
+        Cells a polyline passes through, in order (-1: outside free cells).
+        """
+    @property
+    def alphabet_key(self) -> str:
+        """
+        One string naming the map's regions and cell letters: what a task's DFA depends on.
+        """
+    @property
+    def cells(self) -> list[Cell]:
+        ...
+    @property
+    def edges(self) -> list[CellEdge]:
+        ...
+    @property
+    def free_area(self) -> float:
+        ...
+    @property
+    def map(self) -> Map:
+        ...
+    @property
+    def merged(self) -> bool:
+        ...
+    @property
+    def num_cells(self) -> int:
+        ...
+    @property
+    def rects(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (N, 4) array of the cells' [xmin, ymin, xmax, ymax].
+        """
+    @property
+    def start_cell(self) -> int:
+        ...
+class DeadlineExceeded(TimeoutError):
+    pass
+class Dfa:
+    @staticmethod
+    def from_json_text(text: str) -> Dfa:
+        ...
+    def __init__(self, propositions: collections.abc.Sequence[str], letters: collections.abc.Sequence[collections.abc.Sequence[str]], num_states: typing.SupportsInt | typing.SupportsIndex, initial: typing.SupportsInt | typing.SupportsIndex, accepting: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], transitions: collections.abc.Sequence[collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex]], trap: typing.Any = None) -> None:
+        """
+        A DFA table: transitions[state][letter]; letters are lists of proposition names.
+        """
+    def accepts(self, trace: collections.abc.Sequence[collections.abc.Sequence[str]]) -> bool:
+        ...
+    def is_empty(self) -> bool:
+        ...
+    def letter_index(self, letter: collections.abc.Sequence[str]) -> int:
+        ...
+    def step(self, state: typing.SupportsInt | typing.SupportsIndex, letter: collections.abc.Sequence[str]) -> int:
+        ...
+    def to_json_text(self) -> str:
+        ...
+    @property
+    def accepting(self) -> set[int]:
+        ...
+    @property
+    def initial(self) -> int:
+        ...
+    @property
+    def letters(self) -> list[list[str]]:
+        ...
+    @property
+    def num_letters(self) -> int:
+        ...
+    @property
+    def num_states(self) -> int:
+        ...
+    @property
+    def propositions(self) -> list[str]:
+        ...
+    @property
+    def state_formulas(self) -> list[str]:
+        ...
+    @property
+    def trap(self) -> typing.Any:
+        ...
+class Stage:
+    def __repr__(self) -> str:
+        ...
+    @property
+    def cells(self) -> list[int]:
+        ...
+    @property
+    def dfa_state(self) -> int:
+        ...
+    @property
+    def target_cell(self) -> int:
+        ...
+class Route:
+    @property
+    def cells(self) -> list[int]:
+        ...
+    @property
+    def cost(self) -> float:
+        ...
+    @property
+    def expanded(self) -> int:
+        ...
+    @property
+    def generated(self) -> int:
+        ...
+    @property
+    def message(self) -> str:
+        ...
+    @property
+    def stages(self) -> list[Stage]:
+        ...
+    @property
+    def status(self) -> str:
+        ...
+    @property
+    def steps(self) -> list[tuple[int, int]]:
+        ...
+    @property
+    def time_s(self) -> float:
+        ...
+class ScheduledLeg:
+    @property
+    def dfa_state(self) -> int:
+        ...
+    @property
+    def excluded(self) -> list[str]:
+        ...
+    @property
+    def goal(self) -> str:
+        ...
+    @property
+    def next_state(self) -> int:
+        ...
+class GoalSchedule:
+    @property
+    def legs(self) -> list[ScheduledLeg]:
+        ...
+    @property
+    def reason(self) -> str:
+        ...
+    @property
+    def satisfiable(self) -> bool:
+        ...
+    @property
+    def supported(self) -> bool:
+        ...
+class StageResult:
+    @property
+    def cells(self) -> list[int]:
+        ...
+    @property
+    def channel_path(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        the stage's route-channel path (empty with low_level="sampling")
+        """
+    @property
+    def clearance_share(self) -> float:
+        """
+        share of the soft clearance the stage kept (1, 0.25 or 0)
+        """
+    @property
+    def dfa_state(self) -> int:
+        ...
+    @property
+    def excluded_regions(self) -> list[str]:
+        ...
+    @property
+    def first_solution_s(self) -> float:
+        ...
+    @property
+    def goal_region(self) -> str:
+        ...
+    @property
+    def graph_edge_index(self) -> numpy.typing.NDArray[numpy.int32]:
+        """
+        Tree/roadmap edges as (M, 2) node indices (with record_graph=True).
+        """
+    @property
+    def graph_edges(self) -> int:
+        ...
+    @property
+    def graph_nodes(self) -> int:
+        ...
+    @property
+    def graph_points(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Tree/roadmap nodes (with record_graph=True).
+        """
+    @property
+    def index(self) -> int:
+        ...
+    @property
+    def iterations(self) -> int:
+        ...
+    @property
+    def motion_checks(self) -> int:
+        ...
+    @property
+    def path(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        The stage's part of the final (shortened) path.
+        """
+    @property
+    def radius_only(self) -> bool:
+        """
+        the stage's motions were checked against the robot radius alone
+        """
+    @property
+    def raw_path(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        The stage's path as the planner returned it.
+        """
+    @property
+    def samples(self) -> int:
+        ...
+    @property
+    def source(self) -> str:
+        """
+        "sampling" (the planner's path) or "channel" (the route-channel path)
+        """
+    @property
+    def status(self) -> str:
+        ...
+    @property
+    def target_cell(self) -> int:
+        ...
+    @property
+    def time_s(self) -> float:
+        ...
+class PlanResult:
+    def to_json_text(self) -> str:
+        ...
+    @property
+    def counts(self) -> dict:
+        ...
+    @property
+    def message(self) -> str:
+        ...
+    @property
+    def options_json(self) -> str:
+        ...
+    @property
+    def path(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def path_length(self) -> float:
+        ...
+    @property
+    def raw_path(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def replans(self) -> int:
+        ...
+    @property
+    def route(self) -> Route:
+        ...
+    @property
+    def stages(self) -> list[StageResult]:
+        ...
+    @property
+    def status(self) -> str:
+        ...
+    @property
+    def timings(self) -> dict:
+        ...
+def cell_letters(decomposition: Decomposition, dfa: Dfa) -> list[int]:
+    """
+    Index of each cell's letter in the DFA's alphabet.
+    """
+def decompose(map: Map, merge: bool = True, timeout_s: typing.SupportsFloat | typing.SupportsIndex = 0.0, max_cells: typing.SupportsInt | typing.SupportsIndex = 4000000, progress: typing.Any = None) -> Decomposition:
+    """
+    Rectangular cell decomposition of the map's free space. timeout_s > 0: raise DeadlineExceeded (a TimeoutError) when it takes longer; more than max_cells cells (0 = no limit): ValueError with the numbers. progress: called with the share done (0 to 1) now and then.
+    """
+def default_plan_options_json() -> str:
+    ...
+def goal_schedule(decomposition: Decomposition, dfa: Dfa) -> GoalSchedule:
+    """
+    The goal-scheduling baseline's legs, read off the DFA.
+    """
+def has_ompl() -> bool:
+    """
+    Whether the OMPL backend (planner="ompl:<Name>") was built in.
+    """
+def plan(decomposition: Decomposition, dfa: Dfa, options: typing.Any = {}, handle_sigint: bool = False, elapsed_s: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> PlanResult:
+    """
+    Plan with options given as a dict or JSON text (keys as in the JSON config). With handle_sigint (main thread only), Ctrl-C stops planning and the result has status "cancelled". elapsed_s: time the caller already spent (decomposition, DFA); timeout_s counts it.
+    """
+def planner_names() -> list[str]:
+    """
+    Low-level planners this build offers.
+    """
+def run_config_file(path: str) -> str:
+    """
+    What ltlplan-run does: load a JSON config, plan, return the result JSON text.
+    """
+def search_product(decomposition: Decomposition, dfa: Dfa, algorithm: str = 'dijkstra', max_expansions: typing.SupportsInt | typing.SupportsIndex = 0, timeout_s: typing.SupportsFloat | typing.SupportsIndex = 0.0, blocked_cells: collections.abc.Sequence[bool] = [], cell_penalty: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex] = []) -> Route:
+    """
+    Search the transition system x DFA product for an accepting route (BFS: fewest cells; Dijkstra: shortest).
+    """
+def segment_rect_distance(a: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], b: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], rect: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]) -> float:
+    ...
+def shortest_path(obstacles: collections.abc.Sequence[tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]], bounds: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], start: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], goal: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]) -> typing.Any:
+    """
+    Exact shortest path for a point from start into the goal rectangle among rectangles (visibility graph): (length, path) or None.
+    """
+def timeout_result(options: typing.Any, message: str, decomposition_s: typing.SupportsFloat | typing.SupportsIndex = 0.0, total_s: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> PlanResult:
+    """
+    A result with status "timeout", no route and no path (options given as for plan, validated).
+    """
+DEFAULT_MAX_CELLS: int = 4000000
