@@ -109,6 +109,7 @@ if(LTLPLAN_BUILD_TESTS)
     tests/cpp/test_planners.cpp
     tests/cpp/test_plan.cpp
     tests/cpp/test_channel.cpp
+    tests/cpp/test_visit.cpp
     tests/cpp/test_shortening.cpp
     tests/cpp/test_visibility.cpp
   )

@@ -246,6 +246,20 @@ class FastMapReader {
     const bool ok = fields(o, [&](std::string_view key, PyObject* v) {
       if (key == "name" || key == "rect") return nameOrRect(key, v, out, &name, &r);
       if (key == "description") return string(v, &out->description);
+      if (key == "target") {
+        Vec2 t;
+        if (!point(v, &t)) return false;
+        out->target = t;
+        return true;
+      }
+      if (key == "target_tolerance") return number(v, &out->target_tolerance);
+      if (key == "heading_tolerance") return number(v, &out->heading_tolerance);
+      if (key == "target_heading") {
+        double h = 0.0;
+        if (!number(v, &h)) return false;
+        out->target_heading = h;
+        return true;
+      }
       if (key != "aliases" || !PyList_CheckExact(v)) return false;
       out->aliases.resize(static_cast<std::size_t>(PyList_GET_SIZE(v)));
       for (Py_ssize_t i = 0; i < PyList_GET_SIZE(v); ++i) {
@@ -281,7 +295,14 @@ void bindMap(py::module_& m) {
       .def_readonly("name", &Region::name)
       .def_property_readonly("rect", [](const Region& r) { return rectTuple(r.rect); })
       .def_readonly("description", &Region::description)
-      .def_readonly("aliases", &Region::aliases);
+      .def_readonly("aliases", &Region::aliases)
+      .def_property_readonly("target", [](const Region& r) -> py::object {
+        if (!r.target) return py::none();
+        return py::make_tuple(r.target->x(), r.target->y());
+      })
+      .def_readonly("target_tolerance", &Region::target_tolerance)
+      .def_readonly("target_heading", &Region::target_heading)
+      .def_readonly("heading_tolerance", &Region::heading_tolerance);
 
   py::class_<Obstacle>(m, "Obstacle")
       .def_readonly("name", &Obstacle::name)
@@ -318,6 +339,7 @@ void bindMap(py::module_& m) {
       .def_readonly("id", &Cell::id)
       .def_property_readonly("rect", [](const Cell& c) { return rectTuple(c.rect); })
       .def_readonly("label_indices", &Cell::labels)
+      .def_readonly("visit_indices", &Cell::visits)
       .def_property_readonly("area", [](const Cell& c) { return c.rect.area(); })
       .def_property_readonly("center", [](const Cell& c) { return std::make_pair(c.rect.center().x(), c.rect.center().y()); })
       .def("__repr__", [](const Cell& c) { return "<Cell " + std::to_string(c.id) + " " + c.rect.str() + ">"; });
@@ -391,6 +413,22 @@ void bindMap(py::module_& m) {
       .def_property_readonly("alphabet_key", &alphabetKey,
                              "One string naming the map's regions and cell letters: what a task's DFA depends on.")
       .def("regions_without_cells", &Decomposition::regionsWithoutCells)
+      .def_property_readonly("visit_depth", &Decomposition::requestedVisitDepth,
+                             "The visit_depth the cells were built for (m; the robot's radius unless given).")
+      .def_property_readonly("visit_rects", [](const Decomposition& d) {
+        std::vector<std::tuple<double, double, double, double>> out;
+        for (std::size_t i = 0; i < d.map().regions.size(); ++i) out.push_back(rectTuple(d.visitRect(static_cast<int>(i))));
+        return out;
+      }, "Per region (map order): its visit area [xmin, ymin, xmax, ymax].")
+      .def_property_readonly("visit_depths", [](const Decomposition& d) {
+        std::vector<double> out;
+        for (std::size_t i = 0; i < d.map().regions.size(); ++i) out.push_back(d.visitDepth(static_cast<int>(i)));
+        return out;
+      }, "Per region: the depth its visit reaches (visit_depth, 0 after the small-region fallback, -1 with a target).")
+      .def_property_readonly("visit_notes", &Decomposition::visitNotes)
+      .def_property_readonly("has_visit_bands", &Decomposition::hasVisitBands)
+      .def("visit_label_names", &Decomposition::visitLabelNames, py::arg("cell"),
+           "Regions visited in the cell, then those it is in without visiting them, each with a trailing '?'.")
       .def("first_collision", [](const Decomposition& d, const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
                                  double margin) -> py::object {
         const auto pts = arrayToPoints(a, "points");
@@ -425,9 +463,15 @@ void bindMap(py::module_& m) {
   py::register_exception<DeadlineExceeded>(m, "DeadlineExceeded", PyExc_TimeoutError);
   m.attr("DEFAULT_MAX_CELLS") = DecompositionOptions::kDefaultMaxCells;
   m.def("decompose", [](const std::shared_ptr<Map>& map, bool merge, double timeout_s, std::size_t max_cells,
-                        const py::object& progress) {
+                        const py::object& progress, const py::object& visit_depth) {
     DecompositionOptions o;
     o.merge = merge;
+    if (!visit_depth.is_none()) {
+      if (PyBool_Check(visit_depth.ptr()) || !PyNumber_Check(visit_depth.ptr())) {
+        throw std::invalid_argument("visit_depth: must be a number >= 0 (metres) or None");
+      }
+      o.visit_depth = visit_depth.cast<double>();
+    }
     o.max_cells = max_cells;
     if (!progress.is_none()) {
       if (!PyCallable_Check(progress.ptr())) throw std::invalid_argument("progress: must be callable (share done, 0 to 1)");
@@ -445,9 +489,11 @@ void bindMap(py::module_& m) {
     return std::const_pointer_cast<Decomposition>(Decomposition::build(map, o));
   }, py::arg("map"), py::arg("merge") = true, py::arg("timeout_s") = 0.0,
      py::arg("max_cells") = DecompositionOptions::kDefaultMaxCells, py::arg("progress") = py::none(),
+     py::arg("visit_depth") = py::none(),
      "Rectangular cell decomposition of the map's free space. timeout_s > 0: raise DeadlineExceeded (a "
      "TimeoutError) when it takes longer; more than max_cells cells (0 = no limit): ValueError with the numbers. "
-     "progress: called with the share done (0 to 1) now and then.");
+     "progress: called with the share done (0 to 1) now and then. visit_depth: how far (m) inside a region the "
+     "robot's centre must get to visit it (None: the robot's radius); cells are split at the visit areas.");
 
   m.def("shortest_path", [](const std::vector<std::tuple<double, double, double, double>>& obstacles,
                             const std::tuple<double, double, double, double>& bounds, const std::pair<double, double>& start,

@@ -153,6 +153,12 @@ void bindPlanning(py::module_& m) {
       .def_readonly("reason", &GoalSchedule::reason)
       .def_readonly("legs", &GoalSchedule::legs);
 
+  m.def("visit_dfa", [](const Decomposition& d, const Dfa& dfa) {
+    const TransitionSystem ts(d, dfa);
+    return ts.dfa();
+  }, py::arg("decomposition"), py::arg("dfa"),
+     "The automaton planning runs on this decomposition: the task's DFA read over three-valued letters where "
+     "the decomposition has visit bands, else the task's DFA.");
   m.def("goal_schedule", [](const Decomposition& d, const Dfa& dfa) {
     const TransitionSystem ts(d, dfa);
     return goalSchedule(ts);

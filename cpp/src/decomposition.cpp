@@ -21,7 +21,7 @@ std::string toString(Side s) {
 
 namespace {
 
-enum class ItemKind { Obstacle, Region, Zone };
+enum class ItemKind { Obstacle, Region, Zone, Visit };
 
 struct Item {
   Rect rect;
@@ -38,10 +38,11 @@ struct Interval {
   int blocked;  // 0 or 1 (an int, not a bool: no partial-register stores in the hot loop)
   int labels;
   int zones;
+  int visits;
 };
 
 bool sameState(const Interval& a, const Interval& b) {
-  return a.blocked == b.blocked && a.labels == b.labels && a.zones == b.zones;
+  return a.blocked == b.blocked && a.labels == b.labels && a.zones == b.zones && a.visits == b.visits;
 }
 
 class Interner {
@@ -103,11 +104,63 @@ std::shared_ptr<const Decomposition> Decomposition::build(std::shared_ptr<const 
   std::shared_ptr<Decomposition> d(new Decomposition());
   d->map_ = std::move(map);
   d->options_ = options;
+  d->computeVisitAreas();
   d->buildMerged();
   d->buildAdjacency();
   d->finish();
   if (d->options_.progress) d->options_.progress(1.0);
   return d;
+}
+
+double Decomposition::requestedVisitDepth() const {
+  return options_.visit_depth ? *options_.visit_depth : map_->robot_radius;
+}
+
+void Decomposition::computeVisitAreas() {
+  const Map& m = *map_;
+  if (options_.visit_depth && (!std::isfinite(*options_.visit_depth) || *options_.visit_depth < 0.0)) {
+    throw std::invalid_argument("visit_depth: must be a finite number >= 0 (metres; how far inside a region the "
+                                "robot's centre must get to visit it), or null for the robot's radius");
+  }
+  const double depth = requestedVisitDepth();
+  const Rect cb = m.configurationBounds();
+  const std::vector<Rect> grown = m.inflatedObstacles();
+  visit_rects_.clear();
+  visit_depths_.clear();
+  visit_notes_.clear();
+  for (const Region& r : m.regions) {
+    if (r.target) {
+      const double h = r.target_tolerance / std::sqrt(2.0);
+      const Vec2& t = *r.target;
+      visit_rects_.push_back(Rect(t.x() - h, t.y() - h, t.x() + h, t.y() + h).intersection(r.rect));
+      visit_depths_.push_back(-1.0);
+      continue;
+    }
+    if (depth == 0.0) {
+      visit_rects_.push_back(r.rect);
+      visit_depths_.push_back(0.0);
+      continue;
+    }
+    const Rect shrunk = r.rect.inflated(-depth);
+    std::string why;
+    char buf[200];
+    if (!(shrunk.xmin < shrunk.xmax) || !(shrunk.ymin < shrunk.ymax)) {
+      std::snprintf(buf, sizeof buf, "it is %.3g x %.3g m, too small for visit_depth %.3g m", r.rect.width(),
+                    r.rect.height(), depth);
+      why = buf;
+    } else if (!shrunk.overlapsInterior(cb) || regionFullyBlocked(shrunk.intersection(cb), grown)) {
+      std::snprintf(buf, sizeof buf, "its part deeper than visit_depth %.3g m is blocked by obstacles", depth);
+      why = buf;
+    }
+    if (why.empty()) {
+      visit_rects_.push_back(shrunk);
+      visit_depths_.push_back(depth);
+    } else {
+      visit_rects_.push_back(r.rect);
+      visit_depths_.push_back(0.0);
+      visit_notes_.push_back("region '" + r.name + "': " + why + "; a visit is the robot's centre inside it");
+    }
+  }
 }
 
 void Decomposition::buildMerged() {
@@ -116,7 +169,7 @@ void Decomposition::buildMerged() {
   const bool merge = options_.merge;
 
   std::vector<Item> items;
-  items.reserve(m.obstacles.size() + m.regions.size() + m.one_way.size());
+  items.reserve(m.obstacles.size() + 2 * m.regions.size() + m.one_way.size());
   auto add = [&](const Rect& r, ItemKind kind, int index) {
     if (!r.overlapsInterior(cb)) return;
     items.push_back({r.intersection(cb), kind, index, 0, 0});
@@ -126,6 +179,7 @@ void Decomposition::buildMerged() {
   }
   for (std::size_t i = 0; i < m.regions.size(); ++i) add(m.regions[i].rect, ItemKind::Region, static_cast<int>(i));
   for (std::size_t i = 0; i < m.one_way.size(); ++i) add(m.one_way[i].rect, ItemKind::Zone, static_cast<int>(i));
+  for (std::size_t i = 0; i < m.regions.size(); ++i) add(visit_rects_[i], ItemKind::Visit, static_cast<int>(i));
 
   xs_.reserve(2 * items.size() + 2);
   xs_ = {cb.xmin, cb.xmax};
@@ -207,10 +261,13 @@ void Decomposition::buildMerged() {
   };
   Interner interner;
   Interner zone_interner;
+  Interner visit_interner;
   const int empty_labels = interner.id({});
   const int empty_zones = zone_interner.id({});
-  std::vector<int> regions;  // regions / zones covering the current interval, sorted
+  const int empty_visits = visit_interner.id({});
+  std::vector<int> regions;  // regions / zones / visit areas covering the current interval, sorted
   std::vector<int> zones;
+  std::vector<int> visits;
   std::vector<double> bps;
   std::vector<Interval> merged;
 
@@ -253,12 +310,15 @@ void Decomposition::buildMerged() {
     int blocked = 0;
     regions.clear();
     zones.clear();
+    visits.clear();
     int label_id = empty_labels;
     int zone_id = empty_zones;
+    int visit_id = empty_visits;
     std::size_t ev = 0;
     for (std::size_t j = 0; j + 1 < bps.size(); ++j) {
       bool labels_changed = false;
       bool zones_changed = false;
+      bool visits_changed = false;
       while (ev < events.size() && events[ev].y <= bps[j]) {
         const Event& e = events[ev++];
         const Item& it = items[static_cast<std::size_t>(e.item)];
@@ -273,11 +333,16 @@ void Decomposition::buildMerged() {
             if (delta > 0) insertSorted(&zones, it.index); else eraseSorted(&zones, it.index);
             zones_changed = true;
             break;
+          case ItemKind::Visit:
+            if (delta > 0) insertSorted(&visits, it.index); else eraseSorted(&visits, it.index);
+            visits_changed = true;
+            break;
         }
       }
       if (labels_changed) label_id = interner.id(regions);
       if (zones_changed) zone_id = zone_interner.id(zones);
-      const Interval iv{bps[j], bps[j + 1], blocked > 0 ? 1 : 0, label_id, zone_id};
+      if (visits_changed) visit_id = visit_interner.id(visits);
+      const Interval iv{bps[j], bps[j + 1], blocked > 0 ? 1 : 0, label_id, zone_id, visit_id};
       if (merge && !merged.empty() && sameState(merged.back(), iv) && merged.back().ymax == iv.ymin) {
         merged.back().ymax = iv.ymax;
       } else {
@@ -303,6 +368,8 @@ void Decomposition::buildMerged() {
         c.id = cell_id;
         c.rect = Rect(xs_[static_cast<std::size_t>(k)], iv.ymin, xs_[static_cast<std::size_t>(k) + 1], iv.ymax);
         c.labels = interner.set(iv.labels);
+        c.visits = visit_interner.set(iv.visits);
+        if (c.visits.size() != c.labels.size()) has_bands_ = true;
         cells_.push_back(std::move(c));
       }
       slab_entries_.push_back({iv.ymin, iv.ymax, cell_id});
@@ -548,6 +615,24 @@ std::vector<std::string> Decomposition::labelNames(int cell) const {
   for (int r : cells_.at(static_cast<std::size_t>(cell)).labels) {
     out.push_back(map_->regions[static_cast<std::size_t>(r)].name);
   }
+  return out;
+}
+
+std::vector<std::string> Decomposition::visitLabelNames(int cell) const {
+  const Cell& c = cells_.at(static_cast<std::size_t>(cell));
+  std::vector<std::string> out;
+  std::vector<std::string> band;
+  for (int r : c.labels) {
+    const std::string& n = map_->regions[static_cast<std::size_t>(r)].name;
+    if (std::binary_search(c.visits.begin(), c.visits.end(), r)) {
+      out.push_back(n);
+    } else {
+      band.push_back(n + "?");
+    }
+  }
+  std::sort(out.begin(), out.end());
+  std::sort(band.begin(), band.end());
+  out.insert(out.end(), band.begin(), band.end());
   return out;
 }
 

@@ -54,6 +54,7 @@ RunConfig RunConfig::fromJson(const nlohmann::json& j, const std::string& base_d
     if (msg.rfind(prefix, 0) == 0) msg = "config: unknown key" + msg.substr(prefix.size()) + ", map, dfa, merge, max_cells";
     throw std::invalid_argument(msg);
   }
+  c.decomposition.visit_depth = c.options.visit_depth;  // cells split where visits begin
   return c;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -84,7 +85,8 @@ bool isIdentifier(const std::string& s) {
   return std::all_of(s.begin(), s.end(), [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_'; });
 }
 
-const std::set<std::string> kRegionKeys = {"name", "rect", "description", "aliases"};
+const std::set<std::string> kRegionKeys = {"name", "rect", "description", "aliases", "target",
+                                           "target_tolerance", "target_heading", "heading_tolerance"};
 const std::set<std::string> kObstacleKeys = {"name", "type", "rect", "polygon"};
 const std::set<std::string> kZoneKeys = {"name", "rect", "direction"};
 const std::set<std::string> kWorkspaceKeys = {"rect"};
@@ -198,6 +200,18 @@ Map Map::fromJson(const nlohmann::json& j) {
               json_util::getStringLazy(al[k], [&] { return where() + ".aliases[" + std::to_string(k) + "]"; }));
         }
       }
+      if (r.contains("target")) {
+        reg.target = json_util::getPoint(r.at("target"), where() + ".target");
+      }
+      if (r.contains("target_tolerance")) {
+        reg.target_tolerance = json_util::getDouble(r.at("target_tolerance"), where() + ".target_tolerance");
+      }
+      if (r.contains("target_heading")) {
+        reg.target_heading = json_util::getDouble(r.at("target_heading"), where() + ".target_heading");
+      }
+      if (r.contains("heading_tolerance")) {
+        reg.heading_tolerance = json_util::getDouble(r.at("heading_tolerance"), where() + ".heading_tolerance");
+      }
       m.regions.push_back(std::move(reg));
     }
   }
@@ -274,6 +288,14 @@ nlohmann::json Map::toJson() const {
     json jr = {{"name", r.name}, {"rect", rect(r.rect)}};
     if (!r.description.empty()) jr["description"] = r.description;
     if (!r.aliases.empty()) jr["aliases"] = r.aliases;
+    if (r.target) {
+      jr["target"] = json::array({r.target->x(), r.target->y()});
+      if (r.target_tolerance != Region::kDefaultTargetTolerance) jr["target_tolerance"] = r.target_tolerance;
+    }
+    if (r.target_heading) {
+      jr["target_heading"] = *r.target_heading;
+      if (r.heading_tolerance != Region::kDefaultHeadingTolerance) jr["heading_tolerance"] = r.heading_tolerance;
+    }
     j["regions"].push_back(jr);
   }
   j["obstacles"] = json::array();
@@ -343,6 +365,44 @@ void Map::validate() {
     }
   }
   const std::vector<Rect> grown = inflatedObstacles();
+  for (std::size_t i = 0; i < regions.size(); ++i) {
+    auto where = [i] { return "regions[" + std::to_string(i) + "]"; };
+    const Region& r = regions[i];
+    if (!std::isfinite(r.target_tolerance) || !(r.target_tolerance > 0.0)) {
+      fail(where() + ".target_tolerance", "must be a finite number > 0 (metres)");
+    }
+    if (!std::isfinite(r.heading_tolerance) || !(r.heading_tolerance > 0.0) || r.heading_tolerance > M_PI) {
+      fail(where() + ".heading_tolerance", "must be a number in (0, pi] (radians)");
+    }
+    if (r.target_heading && !std::isfinite(*r.target_heading)) {
+      fail(where() + ".target_heading", "must be a finite angle (radians)");
+    }
+    if (r.target_heading && !r.target) {
+      fail(where() + ".target_heading", "needs a target point: add \"target\": [x, y] to region '" + r.name + "'");
+    }
+    if (!r.target) continue;
+    const Vec2& t = *r.target;
+    char at[96];
+    std::snprintf(at, sizeof at, "(%g, %g)", t.x(), t.y());
+    if (!std::isfinite(t.x()) || !std::isfinite(t.y())) fail(where() + ".target", "must be finite");
+    if (!r.rect.contains(t)) {
+      fail(where() + ".target", std::string(at) + " is outside the region '" + r.name + "' " + r.rect.str() +
+                                    "; put the target inside its region");
+    }
+    if (!configurationBounds().contains(t)) {
+      fail(where() + ".target", std::string(at) + " is closer than robot_radius to the workspace boundary: the " +
+                                    "robot cannot reach it; move it inwards");
+    }
+    for (const Obstacle& o : obstacles) {
+      // The cells keep the centre out of the obstacles grown by robot_radius into rectangles.
+      if (o.rect.inflated(robot_radius).containsStrict(t)) {
+        fail(where() + ".target", std::string(at) + (o.rect.containsStrict(t) || robot_radius == 0.0
+                                                         ? " is inside obstacle '"
+                                                         : " is within robot_radius of obstacle '") +
+                                      o.name + "': the robot cannot reach it; move it into free space");
+      }
+    }
+  }
   for (const Region& r : regions) {
     if (regionFullyBlocked(r.rect, grown)) {
       warnings.push_back("region '" + r.name + "' is entirely covered by obstacles" +

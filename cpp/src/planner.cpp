@@ -70,6 +70,10 @@ void PlanOptions::validate() const {
   if (!(timeout_s > 0.0) || !std::isfinite(timeout_s)) throw std::invalid_argument("timeout_s: must be a finite number > 0 (seconds)");
   if (!(portal_step >= 0.0) || !std::isfinite(portal_step)) throw std::invalid_argument("portal_step: must be a finite number >= 0 (metres)");
   if (max_replans < 0) throw std::invalid_argument("max_replans: must be >= 0");
+  if (visit_depth && (!(*visit_depth >= 0.0) || !std::isfinite(*visit_depth))) {
+    throw std::invalid_argument("visit_depth: must be a finite number >= 0 (metres; how far inside a region the robot's "
+                                "centre must get to visit it), or null for the robot's radius");
+  }
 }
 
 PlanOptions PlanOptions::fromJson(const nlohmann::json& j) {
@@ -80,13 +84,13 @@ PlanOptions PlanOptions::fromJson(const nlohmann::json& j) {
   enum Key {
     kPlanner, kHighLevel, kSeed, kStepSize, kGoalBias, kMaxIterations, kNumSamples, kKNeighbors,
     kNearestNeighbors, kRecordGraph, kAnytimeIterations, kClearance, kLowLevel, kCorridor, kTimeout, kPortalStep,
-    kMaxExpansions, kShorten, kShortenIterations, kMaxReplans, kNumKeys
+    kMaxExpansions, kShorten, kShortenIterations, kMaxReplans, kVisitDepth, kNumKeys
   };
   static constexpr std::array<std::string_view, kNumKeys> kNames = {
       "planner", "high_level", "seed", "step_size", "goal_bias", "max_iterations",
       "num_samples", "k_neighbors", "nearest_neighbors", "record_graph", "anytime_iterations", "clearance",
       "low_level", "corridor", "timeout_s", "portal_step", "max_expansions", "shorten", "shorten_iterations",
-      "max_replans"};
+      "max_replans", "visit_depth"};
   // One pass over the given keys (an options object has a handful of them).
   std::array<const nlohmann::json*, kNumKeys> given{};
   for (auto it = j.begin(); it != j.end(); ++it) {
@@ -125,6 +129,7 @@ PlanOptions PlanOptions::fromJson(const nlohmann::json& j) {
   if (at(kShorten)) o.shorten = json_util::getBool(*at(kShorten), name(kShorten));
   if (at(kShortenIterations)) o.shorten_iterations = getUInt64(*at(kShortenIterations), name(kShortenIterations));
   if (at(kMaxReplans)) o.max_replans = json_util::getInt(*at(kMaxReplans), name(kMaxReplans));
+  if (at(kVisitDepth) && !at(kVisitDepth)->is_null()) o.visit_depth = getDouble(*at(kVisitDepth), name(kVisitDepth));
   o.validate();
   return o;
 }
@@ -149,7 +154,8 @@ nlohmann::json PlanOptions::toJson() const {
           {"max_expansions", max_expansions},
           {"shorten", shorten},
           {"shorten_iterations", shorten_iterations},
-          {"max_replans", max_replans}};
+          {"max_replans", max_replans},
+          {"visit_depth", visit_depth ? nlohmann::json(*visit_depth) : nlohmann::json(nullptr)}};
 }
 
 namespace {
@@ -217,18 +223,20 @@ nlohmann::json PlanResult::toJson() const {
 }
 
 GoalSchedule goalSchedule(const TransitionSystem& ts) {
-  const Dfa& dfa = ts.dfa();
+  // The legs are read off the task's DFA over the cells' labels; a leg's goal is then reached in
+  // the goal region's visit area (makeLegProblem), its excluded regions are avoided whole.
+  const Dfa& dfa = ts.taskDfa();
   const Decomposition& d = ts.decomposition();
   GoalSchedule out;
   std::set<int> letter_set;
-  for (int c = 0; c < d.numCells(); ++c) letter_set.insert(ts.cellLetter(c));
+  for (int c = 0; c < d.numCells(); ++c) letter_set.insert(ts.cellTaskLetter(c));
   const std::vector<int> letters(letter_set.begin(), letter_set.end());
   // Proposition sets of the letters, by index into dfa.propositions().
   std::vector<std::set<std::string>> names(static_cast<std::size_t>(dfa.numLetters()));
   const auto all = dfa.letters();
   for (int l : letters) names[static_cast<std::size_t>(l)] = std::set<std::string>(all[static_cast<std::size_t>(l)].begin(), all[static_cast<std::size_t>(l)].end());
 
-  int q = ts.initialDfaState();
+  int q = dfa.step(dfa.initial(), ts.cellTaskLetter(d.startCell()));
   std::set<int> visited;
   while (!dfa.isAccepting(q)) {
     const std::string at = "at DFA state " + std::to_string(q);
@@ -343,6 +351,16 @@ std::unique_ptr<CellStageProblem> makeStageProblem(const TransitionSystem& ts, c
   const int entry = st.cells.front();
   if (roles[static_cast<std::size_t>(entry)] != CellRole::Allowed) roles[static_cast<std::size_t>(entry)] = CellRole::ExitOnly;
   roles[static_cast<std::size_t>(st.target_cell)] = CellRole::Target;
+  // Cells with the target's letter (e.g. the other pieces of a region's visit band around it)
+  // lead to the same DFA state: they are not entered (the stage ends in its target), but they
+  // need no clearance, or a small target flanked by them would push the stage off its
+  // clearance everywhere.
+  const int target_letter = ts.cellLetter(st.target_cell);
+  for (int c = 0; c < d.numCells(); ++c) {
+    if (roles[static_cast<std::size_t>(c)] == CellRole::Forbidden && ts.cellLetter(c) == target_letter) {
+      roles[static_cast<std::size_t>(c)] = CellRole::Outside;
+    }
+  }
   if (sample_cells.empty()) sample_cells.push_back(entry);  // nodes may sit in the cell being left
   return std::make_unique<CellStageProblem>(d, std::move(roles), std::move(sample_cells), std::vector<int>{st.target_cell},
                                             start, clearance, std::move(clearances));
@@ -353,7 +371,7 @@ std::unique_ptr<RegionStageProblem> makeLegProblem(const Decomposition& d, const
   const Map& m = d.map();
   std::vector<Rect> excluded;
   for (const auto& n : leg.excluded) excluded.push_back(m.regions[static_cast<std::size_t>(m.regionIndex(n))].rect);
-  return std::make_unique<RegionStageProblem>(d, m.regions[static_cast<std::size_t>(m.regionIndex(leg.goal))].rect,
+  return std::make_unique<RegionStageProblem>(d, d.visitRect(m.regionIndex(leg.goal)),
                                               std::move(excluded), start, clearance, std::move(clearances));
 }
 
@@ -425,7 +443,7 @@ std::string radiusReason(const TransitionSystem& ts, SearchAlgorithm algorithm, 
     DecompositionOptions dopt = d.options();
     dopt.deadline = deadline;
     const auto d0 = Decomposition::build(point, dopt);
-    const TransitionSystem ts0(*d0, ts.dfa());
+    const TransitionSystem ts0(*d0, ts.taskDfa());
     SearchOptions so;
     so.algorithm = algorithm;
     so.timeout_s = std::max(1e-3, std::chrono::duration<double>(deadline - Clock::now()).count());
@@ -698,6 +716,14 @@ PlanResult plan(const Decomposition& decomposition, const Dfa& dfa, const PlanOp
   if (options.sampling.step_size == 0.0) {
     const Rect& ws = decomposition.map().workspace;
     options.sampling.step_size = std::max(ws.width(), ws.height()) / 20.0;
+  }
+  if (options.visit_depth.value_or(decomposition.map().robot_radius) != decomposition.requestedVisitDepth()) {
+    char buf[240];
+    std::snprintf(buf, sizeof buf,
+                  "visit_depth: the options ask for %g m but the decomposition was built for %g m; decompose with the "
+                  "same visit_depth",
+                  options.visit_depth.value_or(decomposition.map().robot_radius), decomposition.requestedVisitDepth());
+    throw std::invalid_argument(buf);
   }
   PlanResult r;
   r.options = options;

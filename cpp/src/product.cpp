@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <set>
@@ -30,8 +31,143 @@ std::string toString(SearchStatus s) {
   return "?";
 }
 
+Dfa visitDfa(const Dfa& task, const std::vector<VisitLetter>& letters, std::vector<int>* letter_index) {
+  const auto& props = task.propositions();
+  const int np = static_cast<int>(props.size());
+  // Propositions: the task's, then "name?" for every proposition that is ever uncertain.
+  std::vector<int> band_prop(static_cast<std::size_t>(np), -1);
+  std::vector<std::string> names = props;
+  for (const VisitLetter& l : letters) {
+    for (int p : l.uncertain) {
+      if (band_prop[static_cast<std::size_t>(p)] < 0) band_prop[static_cast<std::size_t>(p)] = 0;
+    }
+  }
+  for (int p = 0; p < np; ++p) {
+    if (band_prop[static_cast<std::size_t>(p)] == 0) {
+      band_prop[static_cast<std::size_t>(p)] = static_cast<int>(names.size());
+      names.push_back(props[static_cast<std::size_t>(p)] + "?");
+    }
+  }
+  auto propNames = [&](const std::vector<int>& idx) {
+    std::vector<std::string> out;
+    for (int p : idx) out.push_back(props[static_cast<std::size_t>(p)]);
+    return out;
+  };
+  // Letters: the task's own (definite), then the distinct three-valued ones; each letter's
+  // completions as task letter indices.
+  std::vector<std::vector<std::string>> out_letters = task.letters();
+  std::vector<std::vector<int>> completions;
+  for (int l = 0; l < task.numLetters(); ++l) completions.push_back({l});
+  std::map<std::pair<std::vector<int>, std::vector<int>>, int> seen;
+  if (letter_index != nullptr) letter_index->assign(letters.size(), -1);
+  for (std::size_t i = 0; i < letters.size(); ++i) {
+    const VisitLetter& vl = letters[i];
+    int index = -1;
+    if (vl.uncertain.empty()) {
+      index = task.letterIndexOfProps(vl.definite);
+      if (index < 0) {
+        std::string n;
+        for (const auto& x : propNames(vl.definite)) n += (n.empty() ? "" : ", ") + x;
+        throw std::invalid_argument("dfa: the letter {" + n + "} is not in the DFA's alphabet");
+      }
+    } else {
+      const auto key = std::make_pair(vl.definite, vl.uncertain);
+      const auto it = seen.find(key);
+      if (it != seen.end()) {
+        index = it->second;
+      } else {
+        if (vl.uncertain.size() > 12) {
+          throw std::invalid_argument("visit_depth: a cell lies in the visit bands of more than 12 regions at once");
+        }
+        std::vector<int> comp;
+        const std::size_t n = vl.uncertain.size();
+        for (std::size_t mask = 0; mask < (std::size_t{1} << n); ++mask) {
+          std::vector<int> pset = vl.definite;
+          for (std::size_t k = 0; k < n; ++k) {
+            if ((mask >> k) & 1U) pset.push_back(vl.uncertain[k]);
+          }
+          std::sort(pset.begin(), pset.end());
+          const int tl = task.letterIndexOfProps(pset);
+          if (tl < 0) {
+            std::string nm;
+            for (const auto& x : propNames(pset)) nm += (nm.empty() ? "" : ", ") + x;
+            throw std::invalid_argument("dfa: the letter {" + nm +
+                                        "} (a cell in a region's visit band) is not in the DFA's alphabet; build the "
+                                        "DFA over the map's letters (ltlplan.ltl.to_dfa(formula, "
+                                        "letters=decomposition.letters()))");
+          }
+          comp.push_back(tl);
+        }
+        std::sort(comp.begin(), comp.end());
+        comp.erase(std::unique(comp.begin(), comp.end()), comp.end());
+        index = static_cast<int>(out_letters.size());
+        std::vector<std::string> ln = propNames(vl.definite);
+        for (int p : vl.uncertain) ln.push_back(names[static_cast<std::size_t>(band_prop[static_cast<std::size_t>(p)])]);
+        out_letters.push_back(std::move(ln));
+        completions.push_back(std::move(comp));
+        seen.emplace(key, index);
+      }
+    }
+    if (letter_index != nullptr) (*letter_index)[i] = index;
+  }
+  // States: the task's, then the reachable sets of them.
+  const int nq = task.numStates();
+  const int trap = task.trap();
+  std::vector<std::vector<int>> sets;
+  std::map<std::vector<int>, int> set_index;
+  for (int q = 0; q < nq; ++q) {
+    sets.push_back({q});
+    set_index.emplace(std::vector<int>{q}, q);
+  }
+  constexpr std::size_t kMaxStates = 100000;
+  std::vector<std::vector<int>> table;
+  std::vector<int> succ;
+  for (std::size_t s = 0; s < sets.size(); ++s) {
+    std::vector<int> row(out_letters.size(), 0);
+    for (std::size_t l = 0; l < out_letters.size(); ++l) {
+      succ.clear();
+      for (int q : sets[s]) {
+        for (int tl : completions[l]) succ.push_back(task.step(q, tl));
+      }
+      std::sort(succ.begin(), succ.end());
+      succ.erase(std::unique(succ.begin(), succ.end()), succ.end());
+      if (trap >= 0 && std::binary_search(succ.begin(), succ.end(), trap)) succ.assign(1, trap);
+      auto it = set_index.find(succ);
+      if (it == set_index.end()) {
+        if (sets.size() >= kMaxStates) {
+          throw std::invalid_argument("visit_depth: reading the task with visit bands needs more than 100000 automaton "
+                                      "states; use visit_depth 0");
+        }
+        it = set_index.emplace(succ, static_cast<int>(sets.size())).first;
+        sets.push_back(succ);
+      }
+      row[l] = it->second;
+    }
+    table.push_back(std::move(row));
+  }
+  std::vector<int> accepting;
+  std::vector<std::string> formulas;
+  const auto& tf = task.stateFormulas();
+  for (std::size_t s = 0; s < sets.size(); ++s) {
+    bool all = true;
+    for (int q : sets[s]) all = all && task.isAccepting(q);
+    if (all) accepting.push_back(static_cast<int>(s));
+    if (!tf.empty()) {
+      if (sets[s].size() == 1) {
+        formulas.push_back(tf[static_cast<std::size_t>(sets[s][0])]);
+      } else {
+        std::string f;
+        for (int q : sets[s]) f += (f.empty() ? "" : " | ") + ("(" + tf[static_cast<std::size_t>(q)] + ")");
+        formulas.push_back("one of: " + f);
+      }
+    }
+  }
+  return Dfa(names, out_letters, static_cast<int>(sets.size()), task.initial(), accepting, table,
+             trap >= 0 ? trap : -2, formulas);
+}
+
 TransitionSystem::TransitionSystem(const Decomposition& decomposition, const Dfa& dfa)
-    : decomposition_(&decomposition), dfa_(&dfa) {
+    : decomposition_(&decomposition), task_dfa_(&dfa), dfa_(&dfa) {
   const Map& m = decomposition.map();
   std::vector<int> region_to_prop(m.regions.size(), -1);
   for (const auto& p : dfa.propositions()) {
@@ -44,7 +180,10 @@ TransitionSystem::TransitionSystem(const Decomposition& decomposition, const Dfa
     }
     region_to_prop[static_cast<std::size_t>(r)] = dfa.propositionIndex(p);
   }
-  cell_letter_.resize(static_cast<std::size_t>(decomposition.numCells()));
+  cell_task_letter_.resize(static_cast<std::size_t>(decomposition.numCells()));
+  std::vector<VisitLetter> visit_letters;
+  bool bands = false;
+  if (decomposition.hasVisitBands()) visit_letters.resize(static_cast<std::size_t>(decomposition.numCells()));
   std::vector<int> props;
   for (const Cell& c : decomposition.cells()) {
     props.clear();
@@ -62,8 +201,29 @@ TransitionSystem::TransitionSystem(const Decomposition& decomposition, const Dfa
                                   " is not in the DFA's alphabet; build the DFA over the map's letters "
                                   "(ltlplan.ltl.to_dfa(formula, letters=decomposition.letters()))");
     }
-    cell_letter_[static_cast<std::size_t>(c.id)] = l;
+    cell_task_letter_[static_cast<std::size_t>(c.id)] = l;
+    if (!visit_letters.empty()) {
+      VisitLetter& vl = visit_letters[static_cast<std::size_t>(c.id)];
+      for (int r : c.labels) {
+        const int p = region_to_prop[static_cast<std::size_t>(r)];
+        if (p < 0) continue;
+        if (std::binary_search(c.visits.begin(), c.visits.end(), r)) {
+          vl.definite.push_back(p);
+        } else {
+          vl.uncertain.push_back(p);
+        }
+      }
+      std::sort(vl.definite.begin(), vl.definite.end());
+      std::sort(vl.uncertain.begin(), vl.uncertain.end());
+      bands = bands || !vl.uncertain.empty();
+    }
   }
+  if (!bands) {
+    cell_letter_ = cell_task_letter_;
+    return;
+  }
+  visit_dfa_ = std::make_shared<const Dfa>(visitDfa(dfa, visit_letters, &cell_letter_));
+  dfa_ = visit_dfa_.get();
 }
 
 int TransitionSystem::initialDfaState() const {
@@ -77,18 +237,45 @@ std::vector<std::string> TransitionSystem::propositionsWithoutCells() const {
     for (int r : c.labels) carried.insert(r);
   }
   std::vector<std::string> out;
-  for (const auto& p : dfa_->propositions()) {
+  for (const auto& p : task_dfa_->propositions()) {
     if (carried.count(m.regionIndex(p)) == 0) out.push_back(p);
   }
   return out;
 }
 
-std::vector<std::vector<std::string>> mapLetters(const Decomposition& decomposition) {
+namespace {
+
+/// The label sets (region indices, sorted) the cells' letters complete to: a cell's visited
+/// regions plus any subset of the regions it is in without visiting them.
+std::set<std::vector<int>> letterSets(const Decomposition& decomposition) {
   std::set<std::vector<int>> seen;
   seen.insert({});
-  for (const Cell& c : decomposition.cells()) seen.insert(c.labels);
+  std::vector<int> band;
+  for (const Cell& c : decomposition.cells()) {
+    if (c.visits.size() == c.labels.size()) {
+      seen.insert(c.labels);
+      continue;
+    }
+    band.clear();
+    std::set_difference(c.labels.begin(), c.labels.end(), c.visits.begin(), c.visits.end(), std::back_inserter(band));
+    const std::size_t n = std::min<std::size_t>(band.size(), 12);  // visitDfa refuses more
+    for (std::size_t mask = 0; mask < (std::size_t{1} << n); ++mask) {
+      std::vector<int> l = c.visits;
+      for (std::size_t k = 0; k < n; ++k) {
+        if ((mask >> k) & 1U) l.push_back(band[k]);
+      }
+      std::sort(l.begin(), l.end());
+      seen.insert(std::move(l));
+    }
+  }
+  return seen;
+}
+
+}  // namespace
+
+std::vector<std::vector<std::string>> mapLetters(const Decomposition& decomposition) {
   std::vector<std::vector<std::string>> out;
-  for (const auto& l : seen) {
+  for (const auto& l : letterSets(decomposition)) {
     std::vector<std::string> names;
     for (int r : l) names.push_back(decomposition.map().regions[static_cast<std::size_t>(r)].name);
     std::sort(names.begin(), names.end());
@@ -102,17 +289,25 @@ std::string alphabetKey(const Decomposition& decomposition) {
   std::string k;
   for (const Region& r : decomposition.map().regions) k += r.name + ",";
   k += "|;";  // the empty letter
-  std::vector<const std::vector<int>*> sets;
-  sets.reserve(decomposition.cells().size());
-  for (const Cell& c : decomposition.cells()) {
-    if (!c.labels.empty()) sets.push_back(&c.labels);
+  if (!decomposition.hasVisitBands()) {
+    std::vector<const std::vector<int>*> sets;
+    sets.reserve(decomposition.cells().size());
+    for (const Cell& c : decomposition.cells()) {
+      if (!c.labels.empty()) sets.push_back(&c.labels);
+    }
+    std::sort(sets.begin(), sets.end(), [](const auto* a, const auto* b) { return *a < *b; });
+    const std::vector<int>* last = nullptr;
+    for (const auto* s : sets) {
+      if (last != nullptr && *s == *last) continue;
+      last = s;
+      for (int r : *s) k += std::to_string(r) + ",";
+      k += ";";
+    }
+    return k;
   }
-  std::sort(sets.begin(), sets.end(), [](const auto* a, const auto* b) { return *a < *b; });
-  const std::vector<int>* last = nullptr;
-  for (const auto* s : sets) {
-    if (last != nullptr && *s == *last) continue;
-    last = s;
-    for (int r : *s) k += std::to_string(r) + ",";
+  for (const auto& s : letterSets(decomposition)) {
+    if (s.empty()) continue;
+    for (int r : s) k += std::to_string(r) + ",";
     k += ";";
   }
   return k;

@@ -11,7 +11,7 @@ from __future__ import annotations
 from . import _core
 from ._core import Dfa, decompose, search_product
 from .map import Map, MapWarning, ObstacleSpec, OneWaySpec, RegionSpec
-from .plan import HIGH_LEVEL, PLANNERS, PlanResult, PlanStatus, default_options, label_trace, plan
+from .plan import HIGH_LEVEL, PLANNERS, PlanResult, PlanStatus, default_options, label_trace, plan, visit_run
 
 __version__ = "0.1.0"
 
@@ -32,4 +32,5 @@ __all__ = [
     "label_trace",
     "plan",
     "search_product",
+    "visit_run",
 ]

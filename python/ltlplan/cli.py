@@ -134,6 +134,10 @@ _PLANNER_FLAGS: dict[str, tuple[Any, str]] = {
     "anytime_iterations": (int, "extra iterations RRT*/PRM* spend improving a solution"),
     "max_replans": (int, "high-level re-routes after a low-level failure"),
     "portal_step": (float, "spacing of sampled points on portals (m; 0: automatic)"),
+    "visit_depth": (
+        float,
+        "how far inside a region the robot's centre must get to visit it (m; default: robot radius)",
+    ),
 }
 _NOT_FLAGS = ("planner", "high_level", "seed")
 
@@ -659,7 +663,11 @@ def load_plan(
             f"({sx:g}, {sy:g}); the plan was made for another map"
         )
     merge = doc.get("merge", (doc.get("options") or {}).get("merge", True))
-    d = map_obj.decompose(merge=bool(merge))
+    visit_depth = (doc.get("options") or {}).get("visit_depth")
+    try:
+        d = map_obj.decompose(merge=bool(merge), visit_depth=visit_depth)
+    except ValueError as e:
+        raise CliError(f"plan: options.{e}") from None
     formula = doc.get("formula")
     if task is None:
         task = formula if formula else doc.get("dfa")
@@ -697,11 +705,13 @@ def check_planned_path(plan: StoredPlan) -> tuple[list[str], list[list[str]]]:
         i, o = int(hit[0]), int(hit[1])
         what = f"obstacle '{d.map.obstacles[o].name}'" if o >= 0 else "the workspace boundary"
         failures.append(f"planned path: segment {i} touches {what}")
+    from .plan import visit_run
+
     cells = [int(c) for c in d.trace_polyline(np.ascontiguousarray(plan.path))]
-    trace = [sorted(d.label_names(c)) for c in cells if c >= 0]
+    trace = [list(d.visit_label_names(c)) for c in cells if c >= 0]
     if -1 in cells:
         failures.append("planned path: leaves the free cells")
-    elif not plan.dfa.accepts(trace):
+    elif not visit_run(plan.dfa, trace)[1]:
         failures.append("planned path: its label trace is not accepted by the task's DFA")
     return failures, trace
 

@@ -8,6 +8,7 @@ holds them, and gives Python-friendly views of the result.
 from __future__ import annotations
 
 import json
+import math
 import os
 import warnings
 from collections.abc import Callable
@@ -26,12 +27,21 @@ class MapWarning(UserWarning):
 
 @dataclass(frozen=True)
 class RegionSpec:
-    """A named region: its name is an LTL proposition."""
+    """A named region: its name is an LTL proposition.
+
+    ``target`` (optional): the point a visit must reach, within ``target_tolerance`` (m);
+    ``target_heading`` (optional, rad): the heading the robot must have there, within
+    ``heading_tolerance`` (rad).
+    """
 
     name: str
     rect: Rect
     description: str = ""
     aliases: tuple[str, ...] = field(default_factory=tuple)
+    target: tuple[float, float] | None = None
+    target_tolerance: float = 0.1
+    target_heading: float | None = None
+    heading_tolerance: float = 0.1
 
 
 @dataclass(frozen=True)
@@ -56,7 +66,7 @@ class Map:
     def __init__(self, core: _core.Map, source: str | None = None) -> None:
         self._core = core
         self.source = source
-        self._decompositions: dict[bool, _core.Decomposition] = {}
+        self._decompositions: dict[tuple[bool, float | None], _core.Decomposition] = {}
         for w in core.warnings:
             warnings.warn(w, MapWarning, stacklevel=3)
 
@@ -134,7 +144,16 @@ class Map:
     @property
     def regions(self) -> tuple[RegionSpec, ...]:
         return tuple(
-            RegionSpec(r.name, tuple(r.rect), r.description, tuple(r.aliases))  # type: ignore[arg-type]
+            RegionSpec(
+                r.name,
+                tuple(r.rect),  # type: ignore[arg-type]
+                r.description,
+                tuple(r.aliases),
+                None if r.target is None else tuple(r.target),  # type: ignore[arg-type]
+                float(r.target_tolerance),
+                r.target_heading,
+                float(r.heading_tolerance),
+            )
             for r in self._core.regions
         )
 
@@ -173,8 +192,9 @@ class Map:
         timeout_s: float | None = None,
         max_cells: int | None = None,
         progress: Callable[[float], object] | None = None,
+        visit_depth: float | None = None,
     ) -> _core.Decomposition:
-        """Rectangular cell decomposition of the free space (cached per ``merge``).
+        """Rectangular cell decomposition of the free space (cached per ``merge`` and ``visit_depth``).
 
         ``merge=False`` gives the paper's grid (every edge of every rectangle cuts the whole
         map); ``merge=True`` merges neighbouring cells with equal labels. ``timeout_s``: raise
@@ -182,21 +202,36 @@ class Map:
         (default 4,000,000; 0 = no limit): refuse a larger decomposition with a ``ValueError``
         that gives the cell count and the memory it would take. ``progress``: called with the
         share done (0 to 1) while building (not when the cached decomposition is returned).
+        ``visit_depth``: how far (m) inside a region the robot's centre must get for the region
+        to count as visited (``None``: the robot's radius); cells are split at the edges of the
+        regions' visit areas (see docs/map_format.md, "Visiting a region").
         """
         merge = bool(merge)
         if max_cells is not None and (
             isinstance(max_cells, bool) or not isinstance(max_cells, int) or max_cells < 0
         ):
             raise ValueError(f"max_cells: must be an integer >= 0 (0 = no limit), got {max_cells!r}")
-        if merge not in self._decompositions:
-            self._decompositions[merge] = _core.decompose(
+        if visit_depth is not None and (
+            isinstance(visit_depth, bool)
+            or not isinstance(visit_depth, (int, float))
+            or not math.isfinite(visit_depth)
+            or visit_depth < 0
+        ):
+            raise ValueError(
+                "visit_depth: must be a finite number >= 0 (metres) or None for the robot's radius, "
+                f"got {visit_depth!r}"
+            )
+        key = (merge, None if visit_depth is None else float(visit_depth))
+        if key not in self._decompositions:
+            self._decompositions[key] = _core.decompose(
                 self._core,
                 merge,
                 0.0 if timeout_s is None else float(timeout_s),
                 _core.DEFAULT_MAX_CELLS if max_cells is None else int(max_cells),
                 progress,
+                None if visit_depth is None else float(visit_depth),
             )
-        return self._decompositions[merge]
+        return self._decompositions[key]
 
     def __repr__(self) -> str:
         return (

@@ -15,7 +15,7 @@ import pytest
 
 import ltlplan
 from ltlplan import _core
-from ltlplan.plan import resolve_task
+from ltlplan.plan import resolve_task, visit_run
 
 ROOT = Path(__file__).resolve().parents[2]
 MAPS = ROOT / "benchmarks" / "maps"
@@ -133,5 +133,29 @@ def test_small_map_task_is_solved_and_verified_with_default_options(name, kind, 
         assert rep.passed, f"seed {seed}: {rep.reason}"
         assert rep.accepted and rep.collision is None
         assert rep.min_obstacle_distance >= -rep.options.collision_tolerance
-        # the plan's own trace satisfies the task too
-        assert res.dfa.accepts([sorted(x) for x in res.label_trace()])
+        # the plan's own trace satisfies the task too, read with the visit rule
+        trace = res.label_trace()
+        assert visit_run(res.dfa, trace)[1]
+        assert_visits_are_deep(m, res, trace)
+
+
+def assert_visits_are_deep(m, res, trace):
+    """Every cell the path visits a region in lies robot_radius deep in the region (or, for a
+    region too small for the disc, inside it), measured on the cells' rectangles."""
+    d = res.decomposition
+    cells = list(d.trace_polyline(res.path))
+    assert len(cells) == len(trace)
+    rects = {r.name: r.rect for r in m.regions}
+    visited = set()
+    for c, letter in zip(cells, trace, strict=True):
+        cr = d.cell(c).rect
+        for n in letter:
+            if n.endswith("?"):
+                continue
+            r = rects[n]
+            dep = m.robot_radius if min(r[2] - r[0], r[3] - r[1]) > 2 * m.robot_radius else 0.0
+            assert cr[0] >= r[0] + dep - 1e-9 and cr[2] <= r[2] - dep + 1e-9, (n, cr, r)
+            assert cr[1] >= r[1] + dep - 1e-9 and cr[3] <= r[3] - dep + 1e-9, (n, cr, r)
+            visited.add(n)
+    # some region of the task is visited (every task of these maps asks for one)
+    assert visited

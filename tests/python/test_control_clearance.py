@@ -280,13 +280,19 @@ def compressed(seq):
     return out
 
 
-def dense_letters(m, traj, per_step=20):
+def dense_letters(m, traj, per_step=20, depth=0.0):
+    """The three-valued letters at densely sampled points: a region is visited ('g') where the
+    point is ``depth`` inside it, entered without a visit ('g?') where it is inside it but less
+    deep."""
     regions = [(r.name, r.rect) for r in m.regions]
     out = []
     for k in range(len(traj) - 1):
         for t in np.linspace(0.0, 1.0, per_step, endpoint=False):
             p = traj[k] + t * (traj[k + 1] - traj[k])
-            out.append([n for n, r in regions if r[0] < p[0] < r[2] and r[1] < p[1] < r[3]])
+            inside = [(n, min(p[0] - r[0], r[2] - p[0], p[1] - r[1], r[3] - p[1])) for n, r in regions]
+            sure = sorted(n for n, dep in inside if dep > depth)
+            band = sorted(n + "?" for n, dep in inside if 0.0 < dep <= depth)
+            out.append(sure + band)
     return compressed(out)
 
 
@@ -300,16 +306,19 @@ def test_passing_a_corner_adds_no_letter_when_nothing_changes_there():
     assert all(letter == [] for letter in rep.label_trace)
 
 
-def test_a_region_edge_by_a_corner_is_seen_where_the_robot_crosses_it():
+@pytest.mark.parametrize("visit_depth", [0.0, None, 0.12])
+def test_a_region_edge_by_a_corner_is_seen_where_the_robot_crosses_it(visit_depth):
     """Region g's edge x = 3.1 runs through the square-grown corner of the box, where there is
-    no cell: the letter there comes from the regions containing the robot's centre, and the
-    trace agrees with the regions at densely sampled points."""
+    no cell: the letter there comes from the regions (and visit areas) containing the robot's
+    centre, and the trace agrees with a per-point evaluation at densely sampled points (the
+    robot's radius 0.3 m is the default visit_depth)."""
     m = make_map(
         obstacles=[("box", (2.0, 2.0, 3.0, 3.0))],
         regions=[("g", (3.1, 3.1, 5.0, 5.0)), ("h", (3.05, 0.0, 5.0, 3.05))],
         radius=0.3,
     )
-    d = m.decompose()
+    d = m.decompose(visit_depth=visit_depth)
+    depth = 0.3 if visit_depth is None else visit_depth
     rng = np.random.default_rng(7)
     for _ in range(30):
         gap = rng.uniform(0.002, 0.1)
@@ -317,7 +326,9 @@ def test_a_region_edge_by_a_corner_is_seen_where_the_robot_crosses_it():
         traj = traj + rng.normal(0.0, 0.0005, traj.shape)
         rep = verify_trajectory(traj, d, true_dfa(), path=traj)
         assert rep.collision is None, rep.reason
-        assert compressed(rep.label_trace) == dense_letters(m, traj), (gap, rep.label_trace)
+        assert compressed(rep.label_trace) == dense_letters(m, traj, depth=depth), (gap, rep.label_trace)
+    if visit_depth != 0.0:
+        return
     # and the DFA sees the visit to g
     traj = corner_pass(0.3, 0.01)
     rep = verify_trajectory(traj, d, reach_dfa("g"), path=traj)

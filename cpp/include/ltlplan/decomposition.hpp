@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -16,11 +17,14 @@
 
 namespace ltlplan {
 
-/// A free rectangular cell; `labels` are the sorted indices of the regions covering it.
+/// A free rectangular cell; `labels` are the sorted indices of the regions covering it (the
+/// robot's centre is inside them), `visits` those of the regions whose visit area covers it
+/// (the centre is visit_depth inside, or at the region's target): a subset of `labels`.
 struct Cell {
   int id = -1;
   Rect rect;
   std::vector<int> labels;
+  std::vector<int> visits;
 };
 
 /// Side of the `from` cell on which the `to` cell lies.
@@ -67,6 +71,12 @@ struct DecompositionOptions {
   /// Called now and then while building with the share done so far (0 to 1; the sweep is the
   /// first half, joining the cells the second), and with 1 at the end. May be empty.
   std::function<void(double)> progress;
+  /// How far (m) inside a region the robot's centre must be for the region to count as visited;
+  /// empty = the map's robot_radius (the robot's disc inside the region). A region whose
+  /// rectangle shrunk by the depth is empty, or entirely blocked by obstacles, falls back to
+  /// depth 0 (its centre inside the region); a region with a target is visited at its target
+  /// (within target_tolerance) instead. Cells are split at the visit areas' edges.
+  std::optional<double> visit_depth;
   static constexpr std::size_t kDefaultMaxCells = 4000000;
   /// Memory (bytes) a cell takes with its slab entry, adjacency and labels, for the guard's message.
   static constexpr std::size_t kBytesPerCell = 360;
@@ -117,6 +127,24 @@ class Decomposition {
   /// Regions that no free cell carries (entirely covered by grown obstacles).
   std::vector<std::string> regionsWithoutCells() const;
 
+  /// The visit area of region `region`: where the robot's centre counts as visiting it (the
+  /// region shrunk by its visit depth, the square around its target, or the region itself).
+  const Rect& visitRect(int region) const { return visit_rects_.at(static_cast<std::size_t>(region)); }
+  /// The depth (m) a visit of region `region` reaches at least: visit_depth, 0 after the fallback
+  /// for a small region, -1 for a region with a target (visited at its target).
+  double visitDepth(int region) const { return visit_depths_.at(static_cast<std::size_t>(region)); }
+  /// The visit_depth asked for (the map's robot_radius when the options leave it empty).
+  double requestedVisitDepth() const;
+  /// Regions whose visit fell back to depth 0, with the reason (one line each).
+  const std::vector<std::string>& visitNotes() const { return visit_notes_; }
+  /// Names of the regions visited in `cell` (its `visits`), then the names of the regions whose
+  /// area contains the cell without visiting it, each followed by '?' (the three-valued letter
+  /// that planning, the label trace and verification read).
+  std::vector<std::string> visitLabelNames(int cell) const;
+  /// True when some cell lies in a region without visiting it (a band between a region's edge
+  /// and its visit area).
+  bool hasVisitBands() const { return has_bands_; }
+
  private:
   struct SlabEntry {
     double ymin;
@@ -125,6 +153,7 @@ class Decomposition {
   };
   Decomposition() = default;
   void buildGrid();
+  void computeVisitAreas();
   void buildMerged();
   void buildAdjacency();
   void finish();
@@ -141,6 +170,10 @@ class Decomposition {
   std::vector<SlabEntry> slab_entries_;
   int start_cell_ = -1;
   std::unique_ptr<CollisionChecker> collision_;
+  std::vector<Rect> visit_rects_;
+  std::vector<double> visit_depths_;
+  std::vector<std::string> visit_notes_;
+  bool has_bands_ = false;
 };
 
 }  // namespace ltlplan

@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,18 @@ struct Region {
   Rect rect;
   std::string description;
   std::vector<std::string> aliases;
+  /// Optional point a visit must reach: the robot's centre within target_tolerance (m) of it.
+  /// Planning uses the square of half-side target_tolerance / sqrt(2) around it (inside that
+  /// disc). The target must lie in the region and be reachable for the robot's radius.
+  std::optional<Vec2> target;
+  double target_tolerance = kDefaultTargetTolerance;
+  /// Optional heading (rad) the robot must have at the target (docking), within heading_tolerance
+  /// (rad). Needs a target. Planning is geometric; the tracker turns in place at the target and
+  /// verification checks the heading there.
+  std::optional<double> target_heading;
+  double heading_tolerance = kDefaultHeadingTolerance;
+  static constexpr double kDefaultTargetTolerance = 0.1;
+  static constexpr double kDefaultHeadingTolerance = 0.1;
 };
 
 /// Obstacle shapes. Only rectangles are supported; the type field keeps the format open.

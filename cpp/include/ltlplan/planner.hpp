@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -73,12 +74,19 @@ struct PlanOptions {
   std::size_t shorten_iterations = 100;
   /// High-level feedback: how often a failed stage may send the route search around it.
   int max_replans = 3;
+  /// How far (m) inside a region the robot's centre must get for the region to count as visited;
+  /// empty (JSON null) = the robot's radius, i.e. its disc inside the region. A region too small
+  /// for it is visited with the centre inside; a region with a target at its target. Being in a
+  /// region without visiting it counts as in the region where the task forbids it and as outside
+  /// where the task asks for it (see visitDfa). Must equal the decomposition's visit_depth.
+  std::optional<double> visit_depth;
   /// Raise to stop planning from another thread or a signal handler (not part of the JSON).
   std::shared_ptr<std::atomic<bool>> cancel;
 
   /// Keys: planner, high_level, seed, step_size, goal_bias, max_iterations, num_samples,
   /// k_neighbors, nearest_neighbors, record_graph, anytime_iterations, clearance, low_level,
-  /// corridor, timeout_s, portal_step, max_expansions, shorten, shorten_iterations, max_replans.
+  /// corridor, timeout_s, portal_step, max_expansions, shorten, shorten_iterations, max_replans,
+  /// visit_depth.
   /// Unknown keys are errors.
   static PlanOptions fromJson(const nlohmann::json& j);
   nlohmann::json toJson() const;

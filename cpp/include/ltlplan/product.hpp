@@ -2,6 +2,7 @@
 // Transition system (cells) x DFA product, explored on the fly by BFS or Dijkstra.
 
 #include <atomic>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -10,9 +11,33 @@
 
 namespace ltlplan {
 
+/// A three-valued letter: the propositions that hold for sure (the robot's centre is in the
+/// region's visit area) and those that are uncertain (the centre is in the region but not in
+/// its visit area); indices into a DFA's propositions, sorted.
+struct VisitLetter {
+  std::vector<int> definite;
+  std::vector<int> uncertain;
+};
+
+/// The task DFA read robustly over three-valued letters: a trace is accepted when the task DFA
+/// accepts it for every choice of the uncertain propositions, letter by letter (a band letter
+/// counts as in the region where that makes the task harder: entering a region the task
+/// forbids, and as outside where that does: visiting a region the task asks for). States
+/// 0 .. n-1 are the task DFA's own states; further states are sets of them (the task DFA's
+/// state is not yet known); a set that holds the trap is the trap. Letters: the task DFA's
+/// letters (same indices), then one per distinct element of `letters` with uncertain
+/// propositions, its names the definite propositions and the uncertain ones followed by '?'.
+/// `letter_index` (if not null) receives the letter of each element of `letters`. Throws
+/// std::invalid_argument when a completion (definite plus some uncertain propositions) is not in
+/// the task DFA's alphabet or the automaton grows past 100,000 states.
+Dfa visitDfa(const Dfa& task, const std::vector<VisitLetter>& letters, std::vector<int>* letter_index = nullptr);
+
 /// The transition system of a decomposition: states = cells, transitions = directed
 /// adjacency, labels = the cells' region sets, initial state = the cell containing the start.
-/// Binding it to a DFA maps every cell to the index of its letter in the DFA's alphabet.
+/// Binding it to a DFA maps every cell to the index of its letter in the DFA's alphabet. When
+/// the decomposition has visit bands (cells inside a region but not visit_depth deep), the
+/// cells' letters are three-valued and dfa() is the visitDfa() of the task's DFA; otherwise it
+/// is the task's DFA itself.
 class TransitionSystem {
  public:
   /// Throws std::invalid_argument when a DFA proposition is not a region of the map or when a
@@ -20,8 +45,13 @@ class TransitionSystem {
   TransitionSystem(const Decomposition& decomposition, const Dfa& dfa);
 
   const Decomposition& decomposition() const { return *decomposition_; }
+  /// The automaton the product runs on (the task's DFA, or its visitDfa()).
   const Dfa& dfa() const { return *dfa_; }
+  /// The task's DFA as given.
+  const Dfa& taskDfa() const { return *task_dfa_; }
   int cellLetter(int cell) const { return cell_letter_[static_cast<std::size_t>(cell)]; }
+  /// The index in taskDfa()'s alphabet of the cell's labels (the regions containing it).
+  int cellTaskLetter(int cell) const { return cell_task_letter_[static_cast<std::size_t>(cell)]; }
   /// DFA state after reading the start cell's letter.
   int initialDfaState() const;
   /// DFA propositions that no free cell carries.
@@ -29,12 +59,17 @@ class TransitionSystem {
 
  private:
   const Decomposition* decomposition_;
+  const Dfa* task_dfa_;
   const Dfa* dfa_;
+  std::shared_ptr<const Dfa> visit_dfa_;
   std::vector<int> cell_letter_;
+  std::vector<int> cell_task_letter_;
 };
 
 /// The distinct letters (label sets, as region names) of a decomposition's cells, plus the
-/// empty letter: the alphabet to build a task's DFA over.
+/// empty letter: the alphabet to build a task's DFA over. A cell in a visit band contributes
+/// every completion of its three-valued letter (its visited regions plus any subset of the
+/// regions it is in without visiting them).
 std::vector<std::vector<std::string>> mapLetters(const Decomposition& decomposition);
 
 /// One string that determines a task's DFA on this map: the region names in map order, then the

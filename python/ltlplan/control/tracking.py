@@ -426,6 +426,7 @@ def simulate(
     start_pose: Sequence[float] | None = None,
     robot: DiffDriveRobot | None = None,
     precise: Sequence[int] | None = None,
+    headings: Mapping[int, tuple[float, float]] | None = None,
 ) -> Simulation:
     """Drive the robot along ``path`` with the PID tracker.
 
@@ -451,6 +452,10 @@ def simulate(
         Path vertex indices to pass precisely: each is a stop point and counts as reached
         only within ``precise_tolerance`` (what :func:`track_and_verify` does at vertices
         near obstacles).
+    headings
+        Milestone vertex indices mapped to ``(heading, tolerance)`` (rad): once the robot has
+        reached the milestone it turns in place until its heading is within half the tolerance
+        of the given heading (docking at a region's ``target_heading``).
 
     Returns
     -------
@@ -524,6 +529,17 @@ def simulate(
     seg = wp.segment.tolist()
     seg_before = [seg[0], *seg[:-1]]  # segment of the stretch ending in waypoint j - 1
     must_l = must.tolist()
+    heading_of: list[tuple[float, float] | None] = [None] * K
+    if headings:
+        n_path = len(wp.path_index)
+        for i, (h, htol) in headings.items():
+            i = int(i)
+            if not -n_path <= i < n_path:
+                raise ValueError(f"headings: vertex index {i} is out of range for a path of {n_path} points")
+            j = int(vertex_wp[int(wp.path_index[i])])
+            if not must[j]:
+                raise ValueError(f"headings: vertex {i} is not a milestone")
+            heading_of[j] = (float(h), 0.5 * float(htol))
 
     if robot is None:
         robot = opts.robot()
@@ -565,6 +581,7 @@ def simulate(
     while True:
         # --- waypoint switching at the current pose
         before = target
+        docking: float | None = None  # the heading to turn to in place, at a docking milestone
         while True:
             ex = wx[target] - x
             ey = wy[target] - y
@@ -578,6 +595,11 @@ def simulate(
                 reached = dist <= tol_exact
             else:
                 reached = dist <= r_switch or (ex * dx[target] + ey * dy[target]) <= 0.0
+            if reached and heading_of[target] is not None:
+                h, half = heading_of[target]  # type: ignore[misc]
+                if abs(wrap_angle(h - robot.theta)) > half:
+                    docking = h
+                    break
             if not reached:
                 break
             if target == last:
@@ -589,11 +611,16 @@ def simulate(
         if completed or step >= max_steps:
             break
         # --- control
-        heading_error = wrap_angle(math.atan2(ey, ex) - robot.theta)
-        omega = pid.update(heading_error, dt)
-        v = min(v_max, max(k_app * (dist + to_stop[target]), v_min))
-        scale = 1.0 - abs(heading_error) / (tip_exact if exact_seg_l[target] else tip)
-        v = v * scale if scale > 0.0 else 0.0
+        if docking is not None:  # at the target: turn in place to the docking heading
+            heading_error = wrap_angle(docking - robot.theta)
+            omega = pid.update(heading_error, dt)
+            v = 0.0
+        else:
+            heading_error = wrap_angle(math.atan2(ey, ex) - robot.theta)
+            omega = pid.update(heading_error, dt)
+            v = min(v_max, max(k_app * (dist + to_stop[target]), v_min))
+            scale = 1.0 - abs(heading_error) / (tip_exact if exact_seg_l[target] else tip)
+            v = v * scale if scale > 0.0 else 0.0
         v_left, v_right = robot.saturate(v, omega)
         commands.append((v_left, v_right))
         x, y, _ = robot.step(v_left, v_right, dt)
@@ -770,18 +797,25 @@ class TrackingReport:
     final_distance
         Distance from the final position to the path's end (m).
     label_trace
-        Sorted region names of each cell the driven trajectory passes through, in order.
+        The letter of each cell the driven trajectory passes through, in order: the sorted
+        names of the regions it visits (the robot's centre in their visit areas, see
+        ``visit_depth``), then, each with a trailing ``"?"``, those it is in without visiting
+        them.
     cell_trace
         The cells themselves, one per letter of ``label_trace``; -1 for a stretch outside
         every cell (by an obstacle corner, where the disc is clear of the obstacle but the
         centre is inside the rectangle the obstacle was grown into for the cells): its letter
-        is the set of regions containing it.
+        is read from the regions (and visit areas) containing it.
     cell_entry_times
         Approximate time the trajectory entered each cell of ``cell_trace`` (s).
     dfa_states
-        DFA state after each letter of the label trace (the initial state first).
+        DFA state after each letter of the label trace (the initial state first); -1 where a
+        band letter leaves it open between several states (see ``dfa_state_sets``).
+    dfa_state_sets
+        The DFA states possible after each letter: a band letter (``"name?"``) is read both
+        ways, as :func:`ltlplan.plan.visit_run` does.
     accepted
-        The DFA accepts the label trace.
+        The DFA accepts the label trace under every reading of its band letters.
     collision
         :class:`CollisionInfo` of the first collision, or ``None``.
     off_route_cells
@@ -838,6 +872,7 @@ class TrackingReport:
     min_obstacle_distance_time_s: float = 0.0
     min_obstacle_distance_position: tuple[float, float] = (math.nan, math.nan)
     nearest_obstacle: str = ""
+    dfa_state_sets: list[list[int]] = field(default_factory=list)
     options: TrackingOptions = field(default_factory=TrackingOptions)
 
     def summary(self) -> str:
@@ -873,6 +908,7 @@ class TrackingReport:
             "cell_trace": list(self.cell_trace),
             "cell_entry_times": [None if t is None else float(t) for t in self.cell_entry_times],
             "dfa_states": list(self.dfa_states),
+            "dfa_state_sets": [list(x) for x in self.dfa_state_sets],
             "accepted": self.accepted,
             "collision": None if self.collision is None else self.collision.to_dict(),
             "off_route_cells": list(self.off_route_cells),
@@ -1004,23 +1040,53 @@ def obstacle_distances(core_map: Any, points: ArrayLike) -> StepDistances:
     return StepDistances(near.distance, near.obstacle, wall, near.reach)
 
 
+def _letter_at(m: np.ndarray, regions: Sequence[tuple[str, Rect, Rect]]) -> tuple[str, ...]:
+    """The three-valued letter at point m: visited regions, then the others containing it + '?'."""
+    inside = [(n, v) for n, r, v in regions if r[0] < m[0] < r[2] and r[1] < m[1] < r[3]]
+    sure = sorted(n for n, v in inside if v[0] < m[0] < v[2] and v[1] < m[1] < v[3])
+    band = sorted(n + "?" for n, v in inside if not (v[0] < m[0] < v[2] and v[1] < m[1] < v[3]))
+    return tuple(sure + band)
+
+
 def _letters_along(
-    a: np.ndarray, b: np.ndarray, regions: Sequence[tuple[str, Rect]]
+    a: np.ndarray,
+    b: np.ndarray,
+    regions: Sequence[tuple[str, Rect, Rect]],
+    blocks: np.ndarray | None = None,
 ) -> list[tuple[str, ...]]:
-    """The sets of regions containing the points of segment [a, b], in order along it."""
+    """The letters (regions and visit areas containing them) of the points of segment [a, b],
+    in order along it. ``regions``: (name, rect, visit area). ``blocks`` (an (K, 4) array of
+    rectangles, optional): only the parts of the segment inside one of them count (the parts
+    outside every cell, where the obstacles were grown into rectangles)."""
     d = b - a
     cuts = {0.0, 1.0}
-    for _, r in regions:
+    edges = [(r, v) for _, r, v in regions]
+    if blocks is not None:
+        lo, hi = np.minimum(a, b), np.maximum(a, b)
+        near = blocks[
+            (blocks[:, 0] <= hi[0])
+            & (blocks[:, 2] >= lo[0])
+            & (blocks[:, 1] <= hi[1])
+            & (blocks[:, 3] >= lo[1])
+        ]
+        edges += [(tuple(x), tuple(x)) for x in near.tolist()]
+    else:
+        near = None
+    for r, v in edges:
         for k in (0, 1):
             if d[k] != 0.0:
-                for edge in (r[k], r[k + 2]):
+                for edge in (r[k], r[k + 2], v[k], v[k + 2]):
                     f = (edge - a[k]) / d[k]
                     if 0.0 < f < 1.0:
                         cuts.add(float(f))
     out: list[tuple[str, ...]] = []
     for t0, t1 in itertools.pairwise(sorted(cuts)):  # cuts holds 0 and 1
         m = a + 0.5 * (t0 + t1) * d
-        letter = tuple(sorted(n for n, r in regions if r[0] < m[0] < r[2] and r[1] < m[1] < r[3]))
+        if near is not None and not np.any(
+            (near[:, 0] < m[0]) & (m[0] < near[:, 2]) & (near[:, 1] < m[1]) & (m[1] < near[:, 3])
+        ):
+            continue  # inside a cell: the cell's letter covers it
+        letter = _letter_at(m, regions)
         if not out or out[-1] != letter:
             out.append(letter)
     return out
@@ -1056,13 +1122,28 @@ def _trace(
                 j = k + 1
             else:
                 entries.append(None)
-        return cells, [sorted(decomposition.label_names(c)) for c in cells], entries
-    regions = [(str(r.name), tuple(float(v) for v in r.rect)) for r in core_map.regions]
+        return cells, [list(decomposition.visit_label_names(c)) for c in cells], entries
+    regions = [
+        (str(r.name), tuple(float(v) for v in r.rect), tuple(float(v) for v in vr))
+        for r, vr in zip(core_map.regions, decomposition.visit_rects, strict=True)
+    ]
+    radius = float(core_map.robot_radius)
+    blocks = np.array([tuple(o.rect) for o in core_map.obstacles], dtype=float).reshape(-1, 4)
+    blocks = blocks + np.array([-radius, -radius, radius, radius])
+    x0, y0, x1, y1 = (float(v) for v in core_map.workspace)
+    big = 1.0 + max(x1 - x0, y1 - y0)
+    outside = [  # beyond the configuration bounds (the workspace shrunk by the radius)
+        (x0 - big, y0 - big, x0 + radius, y1 + big),
+        (x1 - radius, y0 - big, x1 + big, y1 + big),
+        (x0 - big, y0 - big, x1 + big, y0 + radius),
+        (x0 - big, y1 - radius, x1 + big, y1 + big),
+    ]
+    blocks = np.vstack([blocks, np.array(outside, dtype=float)])
     letter_of: dict[int, tuple[str, ...]] = {}
 
     def cell_letter(c: int) -> tuple[str, ...]:
         if c not in letter_of:
-            letter_of[c] = tuple(sorted(decomposition.label_names(c)))
+            letter_of[c] = tuple(decomposition.visit_label_names(c))
         return letter_of[c]
 
     items: list[tuple[int, tuple[str, ...], int]] = []
@@ -1084,7 +1165,7 @@ def _trace(
             if c >= 0:
                 push(c, cell_letter(c), k)
             else:
-                for letter in _letters_along(a, b, regions):
+                for letter in _letters_along(a, b, regions, blocks):
                     push(-1, letter, k)
     return [c for c, _, _ in items], [list(x) for _, x, _ in items], [k for _, _, k in items]
 
@@ -1229,12 +1310,39 @@ def verify_trajectory(
     # space less the obstacles grown into rectangles; the disc may pass closer to a corner,
     # as the planner's exact test allows), the letter is the set of regions containing it.
     cells, label_trace, entry_steps = _trace(decomposition, core_map, pts)
+    # a region with a target_heading is visited only where the robot also has that heading
+    # (within heading_tolerance): elsewhere in its visit area the letter is the band's
+    for r, vr in zip(core_map.regions, decomposition.visit_rects, strict=True):
+        if r.target_heading is None:
+            continue
+        name = str(r.name)
+        h, htol = float(r.target_heading), float(r.heading_tolerance)
+        for k, letter in enumerate(label_trace):
+            if name not in letter:
+                continue
+            a = entry_steps[k]
+            later = [e for e in entry_steps[k + 1 :] if e is not None]
+            ok = False
+            if a is not None:
+                p0 = int(idx[a])
+                p1 = int(idx[later[0]]) if later and later[0] < len(idx) else len(poses)
+                seg = poses[p0 : max(p1, p0 + 1)]
+                inside = (vr[0] < seg[:, 0]) & (seg[:, 0] < vr[2]) & (vr[1] < seg[:, 1]) & (seg[:, 1] < vr[3])
+                err = np.abs((seg[:, 2] - h + np.pi) % (2.0 * np.pi) - np.pi)
+                ok = bool(np.any(inside & (err <= htol)))
+            if not ok:
+                sure = sorted(n for n in letter if not n.endswith("?") and n != name)
+                band = sorted([n for n in letter if n.endswith("?")] + [name + "?"])
+                label_trace[k] = sure + band
     entry_times: list[float | None] = [None if k is None else float(t[idx[k]]) for k in entry_steps]
     free_cells = [c for c in cells if c >= 0]
 
-    # 3. the DFA on the label trace
-    q = int(dfa.initial)
-    states = [q]
+    # 3. the DFA on the label trace; a band letter ("name?": in the region, not in its visit
+    # area) is read both ways and the run keeps every state it may lead to (ltlplan.plan.visit_run)
+    from ..plan import visit_completions
+
+    qs = frozenset({int(dfa.initial)})
+    state_sets = [qs]
     accepted = False
     dfa_failure: str | None = None
     trap = dfa.trap
@@ -1245,15 +1353,15 @@ def verify_trajectory(
 
     for k, letter in enumerate(label_trace):
         try:
-            q = int(dfa.step(q, letter))
+            qs = frozenset(int(dfa.step(q, c)) for q in qs for c in visit_completions(letter))
         except ValueError:
             dfa_failure = (
                 f"task: the trajectory's letter {_fmt_letter(letter)} ({where(k)}) "
                 "is not in the DFA's alphabet"
             )
             break
-        states.append(q)
-        if trap is not None and q == trap and dfa_failure is None:
+        state_sets.append(qs)
+        if trap is not None and trap in qs and dfa_failure is None:
             when = entry_times[k]
             at = f" at t={when:.2f} s" if when is not None else ""
             dfa_failure = (
@@ -1261,11 +1369,16 @@ def verify_trajectory(
                 f"its trap state (visited so far: {_fmt_trace(label_trace[: k + 1])})"
             )
     if dfa_failure is None:
-        accepted = q in accepting
+        accepted = all(q in accepting for q in qs)
         if not accepted:
+            ending = (
+                f"DFA state {next(iter(qs))}"
+                if len(qs) == 1
+                else f"DFA states {sorted(qs)} (a band letter read both ways)"
+            )
             dfa_failure = (
                 f"task not completed: the label trace {_fmt_trace(label_trace)} ends in non-accepting "
-                f"DFA state {q}"
+                f"{ending}"
             )
     if dfa_failure is not None:
         failures.append(dfa_failure)
@@ -1333,7 +1446,8 @@ def verify_trajectory(
         label_trace=label_trace,
         cell_trace=cells,
         cell_entry_times=entry_times,
-        dfa_states=states,
+        dfa_states=[next(iter(x)) if len(x) == 1 else -1 for x in state_sets],
+        dfa_state_sets=[sorted(x) for x in state_sets],
         accepted=bool(accepted),
         collision=collision,
         off_route_cells=off_route,
@@ -1391,6 +1505,27 @@ def stage_milestones(result: PlanResult) -> dict[int, Rect]:
     return out
 
 
+def docking_headings(
+    result: PlanResult, milestones: Mapping[int, Rect | None]
+) -> dict[int, tuple[float, float]]:
+    """Milestones in the visit area of a region with a ``target_heading``, mapped to
+    ``(heading, heading_tolerance)``: there the tracker turns in place before it moves on."""
+    d = result.decomposition
+    path = np.asarray(result.path, dtype=float)
+    regions = list(d.map.regions)
+    out: dict[int, tuple[float, float]] = {}
+    for i in milestones:
+        c = d.locate((float(path[i][0]), float(path[i][1])))
+        if c < 0:
+            continue
+        for r in d.cell(c).visit_indices:
+            reg = regions[int(r)]
+            if reg.target_heading is not None:
+                out[int(i)] = (float(reg.target_heading), float(reg.heading_tolerance))
+                break
+    return out
+
+
 def track_and_verify(result: PlanResult, **options: Any) -> TrackingReport:
     """Drive the robot along a solved plan's path and verify the driven trajectory.
 
@@ -1432,6 +1567,14 @@ def track_and_verify(result: PlanResult, **options: Any) -> TrackingReport:
         near = obstacle_distances(result.decomposition.map, path).clearance(robot.radius)
         tight = near < opts.precise_clearance  # per segment
         precise = [i for i in range(1, len(path) - 1) if tight[i - 1] or tight[i]]
-    sim = simulate(path, opts, milestones=stage_milestones(result), robot=robot, precise=precise)
+    milestones = stage_milestones(result)
+    sim = simulate(
+        path,
+        opts,
+        milestones=milestones,
+        robot=robot,
+        precise=precise,
+        headings=docking_headings(result, milestones),
+    )
     route_cells = [c for c, _ in result.route] if result.route else None
     return verify_trajectory(sim, result.decomposition, result.dfa, route_cells=route_cells)
