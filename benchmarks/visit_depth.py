@@ -13,7 +13,7 @@ The measurement is this file alone (geometry and the DFA given by the plan), so 
 of the planner is measured by the same code:
 
     PYTHONPATH=python .venv/bin/python benchmarks/visit_depth.py --seeds 3
-    PYTHONPATH=/work/main/python .venv/bin/python benchmarks/visit_depth.py --seeds 3   # another tree
+    PYTHONPATH=OLD_TREE/python .venv/bin/python benchmarks/visit_depth.py --seeds 3   # another version
 """
 
 from __future__ import annotations
