@@ -508,3 +508,29 @@ def test_a_docking_heading_is_reached_and_checked(heading):
         & (np.abs((sim.trajectory[:, 2] - heading + np.pi) % (2 * np.pi) - np.pi) <= 0.1)
     ):
         assert not rep.accepted and "dock?" in rep.label_trace[-1]
+
+
+def test_goal_scheduling_reaches_the_visit_area_and_avoids_the_whole_region():
+    wet = {"name": "wet", "rect": [2.0, 0.0, 3.0, 2.5]}
+    m = make_map([ROOM, wet])
+    res = ltlplan.plan(m, "F room & G !wet", high_level="none", seed=0, verify=True)
+    assert res.solved and res.tracking.passed, res.tracking.reason if res.tracking else res.message
+    assert depth_along(res.path, ROOM["rect"]).max() >= 0.3 - 1e-9
+    assert depth_along(res.path, wet["rect"]).max() <= 1e-9
+
+
+def test_a_stored_plan_is_verified_with_its_visit_depth(tmp_path):
+    import json
+
+    from ltlplan.cli import main
+
+    path = tmp_path / "m.json"
+    path.write_text(json.dumps(make_map([ROOM]).to_dict()))
+    out = tmp_path / "plan.json"
+    assert main(["plan", str(path), "--ltl", "F room", "--visit_depth", "0.8", "--json", str(out)]) == 0
+    assert main(["verify", str(path), str(out)]) == 0
+    # the same path read with a deeper rule than it was planned for is no visit
+    doc = json.loads(out.read_text())
+    doc["options"]["visit_depth"] = 1.4
+    out.write_text(json.dumps(doc))
+    assert main(["verify", str(path), str(out)]) == 1
