@@ -331,7 +331,7 @@ def _print_result(res: Any) -> None:
         print(f"route: {len(res.route)} cells in {len(res.route_stages)} stages (cost {res.route_cost:.2f})")
         for k, st in enumerate(res.route_stages):
             cells = ", ".join(
-                f"{c}{{{','.join(d.label_names(c))}}}" if d.label_names(c) else str(c) for c in st.cells
+                f"{c}{{{','.join(d.visit_label_names(c))}}}" if d.label_names(c) else str(c) for c in st.cells
             )
             tail = f" -> cell {st.target_cell}" if st.target_cell >= 0 else " (accepting)"
             print(f"  stage {k} (DFA state {st.dfa_state}): {cells}{tail}")
