@@ -534,3 +534,32 @@ def test_a_stored_plan_is_verified_with_its_visit_depth(tmp_path):
     doc["options"]["visit_depth"] = 1.4
     out.write_text(json.dumps(doc))
     assert main(["verify", str(path), str(out)]) == 1
+
+
+def test_ltlplan_run_decomposes_with_the_configs_visit_depth(ltlplan_run, tmp_path):
+    import json
+    import subprocess
+
+    from ltlplan import ltl
+
+    m = make_map([ROOM])
+    letters = [set(x) for x in m.decompose(visit_depth=0.8).letters()]
+    cfg = {
+        "map": m.to_dict(),
+        "dfa": json.loads(ltl.to_dfa(ltl.parse("F room"), letters=letters).to_json()),
+        "visit_depth": 0.8,
+    }
+    (tmp_path / "c.json").write_text(json.dumps(cfg))
+    p = subprocess.run(
+        [ltlplan_run, str(tmp_path / "c.json")], capture_output=True, text=True, timeout=120, check=False
+    )
+    assert p.returncode == 0, p.stderr
+    result = json.loads(p.stdout)
+    assert result["status"] == "solved" and result["options"]["visit_depth"] == 0.8
+    assert depth_along(np.array(result["path"]), ROOM["rect"]).max() >= 0.8 - 1e-9
+    cfg["visit_depth"] = -0.5
+    (tmp_path / "c.json").write_text(json.dumps(cfg))
+    p = subprocess.run(
+        [ltlplan_run, str(tmp_path / "c.json")], capture_output=True, text=True, timeout=120, check=False
+    )
+    assert p.returncode != 0 and "visit_depth" in p.stderr
