@@ -15,7 +15,8 @@ import pytest
 
 import ltlplan
 from ltlplan import _core
-from ltlplan.plan import resolve_task, visit_run
+from ltlplan.labels import visit_run
+from ltlplan.plan import resolve_task
 
 ROOT = Path(__file__).resolve().parents[2]
 MAPS = ROOT / "benchmarks" / "maps"

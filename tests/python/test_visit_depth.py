@@ -11,7 +11,8 @@ import pytest
 
 import ltlplan
 from ltlplan import _core
-from ltlplan.plan import label_trace, resolve_task, visit_completions, visit_run
+from ltlplan.labels import label_trace, visit_completions, visit_run
+from ltlplan.plan import resolve_task
 
 
 def make_map(regions, obstacles=(), radius=0.3, start=(0.6, 0.6), size=(10.0, 4.0)):

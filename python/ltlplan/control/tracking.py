@@ -40,6 +40,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..labels import visit_completions
 from .clearance import RectDistance, boundary_distance, segment_rect_distance
 from .diff_drive import DiffDriveRobot, wrap_angle
 from .pid import PidController
@@ -1339,8 +1340,6 @@ def verify_trajectory(
 
     # 3. the DFA on the label trace; a band letter ("name?": in the region, not in its visit
     # area) is read both ways and the run keeps every state it may lead to (ltlplan.plan.visit_run)
-    from ..plan import visit_completions
-
     qs = frozenset({int(dfa.initial)})
     state_sets = [qs]
     accepted = False
