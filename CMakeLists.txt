@@ -20,11 +20,16 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl REQUIRED)
 find_package(nlohmann_json 3.9 REQUIRED)
 find_package(nanoflann REQUIRED)
+find_package(yaml-cpp REQUIRED)
+# stb_image (Debian libstb-dev) reads the images of occupancy grid maps.
+find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+find_library(STB_LIBRARY stb REQUIRED)
 
 add_library(ltlplan_core STATIC
   cpp/src/geometry.cpp
   cpp/src/json_util.cpp
   cpp/src/map.cpp
+  cpp/src/grid.cpp
   cpp/src/decomposition.cpp
   cpp/src/collision.cpp
   cpp/src/dfa.cpp
@@ -51,7 +56,9 @@ if(LTLPLAN_WITH_OMPL)
   message(STATUS "ltlplan: OMPL ${OMPL_VERSION} backend enabled")
 endif()
 target_include_directories(ltlplan_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)
-target_link_libraries(ltlplan_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json nanoflann::nanoflann PRIVATE fcl)
+target_link_libraries(ltlplan_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json nanoflann::nanoflann
+                      PRIVATE fcl yaml-cpp ${STB_LIBRARY})
+target_include_directories(ltlplan_core SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 
 set(LTLPLAN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
     -Woverloaded-virtual -Wconversion -Wno-sign-conversion -Wno-float-conversion)
@@ -101,6 +108,7 @@ if(LTLPLAN_BUILD_TESTS)
   add_executable(ltlplan_tests
     tests/cpp/test_geometry.cpp
     tests/cpp/test_map.cpp
+    tests/cpp/test_grid.cpp
     tests/cpp/test_decomposition.cpp
     tests/cpp/test_dfa.cpp
     tests/cpp/test_product.cpp
@@ -112,7 +120,8 @@ if(LTLPLAN_BUILD_TESTS)
     tests/cpp/test_shortening.cpp
     tests/cpp/test_visibility.cpp
   )
-  target_link_libraries(ltlplan_tests PRIVATE ltlplan::core GTest::gtest GTest::gtest_main)
+  target_link_libraries(ltlplan_tests PRIVATE ltlplan::core GTest::gtest GTest::gtest_main ${STB_LIBRARY})
+  target_include_directories(ltlplan_tests SYSTEM PRIVATE ${STB_INCLUDE_DIR})
   target_compile_definitions(ltlplan_tests PRIVATE LTLPLAN_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   include(GoogleTest)
   gtest_discover_tests(ltlplan_tests DISCOVERY_TIMEOUT 60)

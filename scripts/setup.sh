@@ -6,6 +6,7 @@ cd "$(dirname "$0")/.."
 
 APT_PACKAGES=(build-essential cmake ninja-build pkg-config python3 python3-venv python3-dev
   libeigen3-dev libfcl-dev nlohmann-json3-dev libgtest-dev libnanoflann-dev graphviz
+  libyaml-cpp-dev libstb-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   clang libclang-rt-14-dev)
 missing=()

@@ -33,7 +33,16 @@ RunConfig RunConfig::fromJson(const nlohmann::json& j, const std::string& base_d
     json_util::fail("dfa", "is missing; give a DFA table (\"ltlplan.dfa\" format, e.g. from `ltlplan ltl2dfa FORMULA --json FILE`) or a path to one");
   }
   RunConfig c;
-  c.map = std::make_shared<Map>(Map::fromJson(inlineOrFile(j.at("map"), "map", base_dir)));
+  {
+    // A map file's relative paths (its "grid") are read next to it; an inline map's next to the config.
+    std::string map_dir = base_dir;
+    if (j.at("map").is_string()) {
+      fs::path p(j.at("map").get<std::string>());
+      if (p.is_relative()) p = fs::path(base_dir) / p;
+      map_dir = p.parent_path().string();
+    }
+    c.map = std::make_shared<Map>(Map::fromJson(inlineOrFile(j.at("map"), "map", base_dir), map_dir));
+  }
   c.dfa = std::make_shared<Dfa>(Dfa::fromJson(inlineOrFile(j.at("dfa"), "dfa", base_dir)));
   nlohmann::json rest = j;
   rest.erase("map");

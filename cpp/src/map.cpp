@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -84,13 +85,14 @@ bool isIdentifier(const std::string& s) {
   return std::all_of(s.begin(), s.end(), [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_'; });
 }
 
-const std::set<std::string> kRegionKeys = {"name", "rect", "description", "aliases"};
+const std::set<std::string> kRegionKeys = {"name", "rect", "description", "aliases", "kind"};
 const std::set<std::string> kObstacleKeys = {"name", "type", "rect", "polygon"};
 const std::set<std::string> kZoneKeys = {"name", "rect", "direction"};
 const std::set<std::string> kWorkspaceKeys = {"rect"};
 const std::set<std::string> kMapKeys = {"schema_version", "name", "note", "description",
                                         "workspace", "start", "regions", "obstacles",
-                                        "robot_radius", "one_way", "tasks"};
+                                        "robot_radius", "one_way", "tasks", "grid",
+                                        "unknown_is_free", "frame_id"};
 
 }  // namespace
 
@@ -117,50 +119,95 @@ bool regionFullyBlocked(const Rect& area, const std::vector<Rect>& blocks) {
   if (std::none_of(blocks.begin(), blocks.end(), [&](const Rect& b) { return b.overlapsInterior(area); })) {
     return false;
   }
-  std::vector<const Rect*> near;
+  std::vector<Rect> near;
   std::vector<double> xs = {area.xmin, area.xmax};
-  std::vector<double> ys = {area.ymin, area.ymax};
   for (const Rect& b : blocks) {
     if (!b.overlapsInterior(area)) continue;
-    near.push_back(&b);
     const Rect c = b.intersection(area);
+    near.push_back(c);
     xs.push_back(c.xmin);
     xs.push_back(c.xmax);
-    ys.push_back(c.ymin);
-    ys.push_back(c.ymax);
   }
-  if (near.empty()) return false;
   std::sort(xs.begin(), xs.end());
   xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
-  std::sort(ys.begin(), ys.end());
-  ys.erase(std::unique(ys.begin(), ys.end()), ys.end());
+  // Sweep the x-slabs: each must be covered from ymin to ymax by the blocks spanning it.
+  std::vector<std::pair<double, double>> ys;
   for (std::size_t i = 0; i + 1 < xs.size(); ++i) {
-    for (std::size_t k = 0; k + 1 < ys.size(); ++k) {
-      const Vec2 c(0.5 * (xs[i] + xs[i + 1]), 0.5 * (ys[k] + ys[k + 1]));
-      const bool covered = std::any_of(near.begin(), near.end(),
-                                       [&](const Rect* b) { return b->containsStrict(c); });
-      if (!covered) return false;
+    const double xm = 0.5 * (xs[i] + xs[i + 1]);
+    ys.clear();
+    for (const Rect& b : near) {
+      if (b.xmin < xm && xm < b.xmax) ys.emplace_back(b.ymin, b.ymax);
     }
+    std::sort(ys.begin(), ys.end());
+    double reached = area.ymin;
+    for (const auto& [lo, hi] : ys) {
+      if (lo > reached) break;
+      reached = std::max(reached, hi);
+    }
+    if (reached < area.ymax) return false;
   }
   return true;
 }
 
-Map Map::fromJson(const nlohmann::json& j) {
+namespace {
+
+Map readMap(const nlohmann::json& j, const std::string& base_dir, const OccupancyGrid* given_grid);
+
+}  // namespace
+
+Map Map::fromJson(const nlohmann::json& j, const std::string& base_dir) { return readMap(j, base_dir, nullptr); }
+
+Map Map::fromJsonWithGrid(const nlohmann::json& j, const OccupancyGrid& grid) {
+  if (j.is_object() && j.contains("grid")) {
+    json_util::fail("grid", "is given twice (as an array and in the map); remove the \"grid\" key");
+  }
+  return readMap(j, "", &grid);
+}
+
+namespace {
+
+Map readMap(const nlohmann::json& j, const std::string& base_dir, const OccupancyGrid* given_grid) {
   using json_util::fail;
+  namespace fs = std::filesystem;
   if (!j.is_object()) fail("map", "must be a JSON object");
   json_util::rejectUnknownKeys(j, kMapKeys, "map");
   Map m;
   if (!j.contains("schema_version")) {
-    fail("schema_version", "is missing; add \"schema_version\": " + std::to_string(kSchemaVersion));
+    fail("schema_version", "is missing; add \"schema_version\": " + std::to_string(Map::kSchemaVersion));
   }
   const int version = json_util::getInt(j.at("schema_version"), "schema_version");
-  if (version != kSchemaVersion) {
+  if (version != Map::kSchemaVersion) {
     fail("schema_version", "is " + std::to_string(version) + " but this version of ltlplan reads " +
-                               std::to_string(kSchemaVersion));
+                               std::to_string(Map::kSchemaVersion));
   }
   if (j.contains("name")) m.name = json_util::getString(j.at("name"), "name");
-  if (!j.contains("workspace")) fail("workspace", "is missing; add {\"rect\": [xmin, ymin, xmax, ymax]}");
-  {
+  if (j.contains("frame_id")) {
+    m.frame_id = json_util::getString(j.at("frame_id"), "frame_id");
+    if (m.frame_id.empty()) fail("frame_id", "must not be empty (the default is \"map\")");
+  }
+  bool unknown_is_free = false;
+  if (j.contains("unknown_is_free")) unknown_is_free = json_util::getBool(j.at("unknown_is_free"), "unknown_is_free");
+  OccupancyGrid file_grid;
+  const OccupancyGrid* grid = given_grid;
+  if (j.contains("grid")) {
+    fs::path p(json_util::getString(j.at("grid"), "grid"));
+    if (p.is_relative() && !base_dir.empty()) p = fs::path(base_dir) / p;
+    file_grid = readGrid(p.string());
+    grid = &file_grid;
+  }
+  if (grid == nullptr && j.contains("unknown_is_free")) {
+    fail("unknown_is_free", "applies to grid maps only; add \"grid\" or remove it");
+  }
+  if (grid != nullptr) {
+    grid->validate();
+    if (j.contains("workspace")) {
+      fail("workspace", "is taken from the grid's extent in a grid map; remove it");
+    }
+    m.workspace = grid->extent();
+  } else {
+    if (!j.contains("workspace")) fail("workspace", "is missing; add {\"rect\": [xmin, ymin, xmax, ymax]}");
+  }
+  if (grid == nullptr) {
     const auto& w = j.at("workspace");
     if (!w.is_object()) fail("workspace", "must be an object {\"rect\": [xmin, ymin, xmax, ymax]}");
     json_util::rejectUnknownKeys(w, kWorkspaceKeys, "workspace");
@@ -189,6 +236,10 @@ Map Map::fromJson(const nlohmann::json& j) {
       reg.rect = json_util::getRectLazy(r.at("rect"), [&] { return where() + ".rect"; });
       if (r.contains("description")) {
         reg.description = json_util::getStringLazy(r.at("description"), [&] { return where() + ".description"; });
+      }
+      if (r.contains("kind")) {
+        reg.kind = json_util::getStringLazy(r.at("kind"), [&] { return where() + ".kind"; });
+        if (reg.kind.empty()) fail(where() + ".kind", "must not be empty (leave it out instead)");
       }
       if (r.contains("aliases")) {
         const auto& al = r.at("aliases");
@@ -225,6 +276,16 @@ Map Map::fromJson(const nlohmann::json& j) {
       m.obstacles.push_back(std::move(ob));
     }
   }
+  if (grid != nullptr) {
+    const std::vector<Rect> rects = gridObstacleRects(*grid, unknown_is_free);
+    m.obstacles.reserve(m.obstacles.size() + rects.size());
+    for (std::size_t i = 0; i < rects.size(); ++i) {
+      Obstacle ob;
+      ob.name = "grid_" + std::to_string(i);
+      ob.rect = rects[i];
+      m.obstacles.push_back(std::move(ob));
+    }
+  }
   if (j.contains("one_way")) {
     const auto& zs = j.at("one_way");
     if (!zs.is_array()) fail("one_way", "must be an array of {\"rect\", \"direction\"} objects");
@@ -256,9 +317,16 @@ Map Map::fromJson(const nlohmann::json& j) {
   return m;
 }
 
-Map Map::fromJsonText(const std::string& text) { return fromJson(parseJson(text, "map")); }
+}  // namespace
 
-Map Map::fromFile(const std::string& path) { return fromJson(parseJson(readTextFile(path), path)); }
+Map Map::fromJsonText(const std::string& text, const std::string& base_dir) {
+  return fromJson(parseJson(text, "map"), base_dir);
+}
+
+Map Map::fromFile(const std::string& path) {
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  return fromJson(parseJson(readTextFile(path), path), dir.empty() ? "." : dir);
+}
 
 nlohmann::json Map::toJson() const {
   using nlohmann::json;
@@ -269,11 +337,13 @@ nlohmann::json Map::toJson() const {
   j["workspace"] = {{"rect", rect(workspace)}};
   j["start"] = json::array({start.x(), start.y()});
   if (robot_radius != 0.0) j["robot_radius"] = robot_radius;
+  if (frame_id != "map") j["frame_id"] = frame_id;
   j["regions"] = json::array();
   for (const auto& r : regions) {
     json jr = {{"name", r.name}, {"rect", rect(r.rect)}};
     if (!r.description.empty()) jr["description"] = r.description;
     if (!r.aliases.empty()) jr["aliases"] = r.aliases;
+    if (!r.kind.empty()) jr["kind"] = r.kind;
     j["regions"].push_back(jr);
   }
   j["obstacles"] = json::array();

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ltlplan/geometry.hpp"
+#include "ltlplan/grid.hpp"
 
 namespace ltlplan {
 
@@ -16,6 +17,9 @@ struct Region {
   Rect rect;
   std::string description;
   std::vector<std::string> aliases;
+  /// What the region is for: "goal", "unsafe", "zone", "start" or free text; empty when not
+  /// given. Figures style regions by kind; planning does not read it.
+  std::string kind;
 };
 
 /// Obstacle shapes. Only rectangles are supported; the type field keeps the format open.
@@ -55,12 +59,21 @@ struct Map {
   std::vector<OneWayZone> one_way;
   /// Example tasks shipped with the map ({"name": {"text": ..., "ltl": ...}}); not interpreted.
   nlohmann::json tasks = nlohmann::json::object();
+  /// The coordinate frame of the map's coordinates, written into exported paths (ROS
+  /// header.frame_id).
+  std::string frame_id = "map";
   /// Non-fatal findings of validate(), e.g. a region entirely covered by obstacles.
   std::vector<std::string> warnings;
 
   /// Parse and validate. Throws std::invalid_argument naming the field and the fix.
-  static Map fromJson(const nlohmann::json& j);
-  static Map fromJsonText(const std::string& text);
+  /// `base_dir`: the directory relative "grid" paths are read from (a map file's directory).
+  /// A map with "grid" (a map_server YAML file) takes its workspace from the grid's extent and
+  /// gets the grid's blocked pixels as obstacles (gridObstacleRects; unknown pixels are blocked
+  /// unless "unknown_is_free" is true), after the obstacles it lists itself.
+  static Map fromJson(const nlohmann::json& j, const std::string& base_dir = "");
+  /// The same for a map given with its grid in memory: `j` holds everything but "grid".
+  static Map fromJsonWithGrid(const nlohmann::json& j, const OccupancyGrid& grid);
+  static Map fromJsonText(const std::string& text, const std::string& base_dir = "");
   static Map fromFile(const std::string& path);
   nlohmann::json toJson() const;
 
