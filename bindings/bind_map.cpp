@@ -115,6 +115,7 @@ class FastMapReader {
         return version;
       }
       if (key == "name") return string(v, &m.name);
+      if (key == "frame_id") return string(v, &m.frame_id) && !m.frame_id.empty();
       if (key == "note" || key == "description") return static_cast<bool>(PyUnicode_CheckExact(v));
       if (key == "workspace") {
         if (!PyDict_CheckExact(v) || PyDict_Size(v) != 1) return false;
@@ -246,6 +247,7 @@ class FastMapReader {
     const bool ok = fields(o, [&](std::string_view key, PyObject* v) {
       if (key == "name" || key == "rect") return nameOrRect(key, v, out, &name, &r);
       if (key == "description") return string(v, &out->description);
+      if (key == "kind") return string(v, &out->kind) && !out->kind.empty();
       if (key != "aliases" || !PyList_CheckExact(v)) return false;
       out->aliases.resize(static_cast<std::size_t>(PyList_GET_SIZE(v)));
       for (Py_ssize_t i = 0; i < PyList_GET_SIZE(v); ++i) {
@@ -281,7 +283,8 @@ void bindMap(py::module_& m) {
       .def_readonly("name", &Region::name)
       .def_property_readonly("rect", [](const Region& r) { return rectTuple(r.rect); })
       .def_readonly("description", &Region::description)
-      .def_readonly("aliases", &Region::aliases);
+      .def_readonly("aliases", &Region::aliases)
+      .def_readonly("kind", &Region::kind);
 
   py::class_<Obstacle>(m, "Obstacle")
       .def_readonly("name", &Obstacle::name)
@@ -295,13 +298,28 @@ void bindMap(py::module_& m) {
   py::class_<Map, std::shared_ptr<Map>>(m, "Map")
       .def_static("from_json_text", [](const std::string& text) { return std::make_shared<Map>(Map::fromJsonText(text)); },
                   py::arg("text"), "Parse and validate a map from JSON text (raises ValueError).")
-      .def_static("from_dict", [](const py::dict& d, bool fast) {
+      .def_static("from_dict", [](const py::dict& d, bool fast, const std::string& base_dir) {
         auto m = std::make_shared<Map>();
-        if (!fast || !FastMapReader::read(d.ptr(), m.get())) *m = Map::fromJson(toJson(d, "map"));
+        if (!fast || !FastMapReader::read(d.ptr(), m.get())) *m = Map::fromJson(toJson(d, "map"), base_dir);
         return m;
-      }, py::arg("data"), py::arg("fast") = true,
+      }, py::arg("data"), py::arg("fast") = true, py::arg("base_dir") = "",
       "Parse and validate a map from a dict (raises ValueError). fast: read a well-formed dict "
-      "directly (False: always through a JSON document; the result is the same).")
+      "directly (False: always through a JSON document; the result is the same). base_dir: where "
+      "a relative \"grid\" path is read from.")
+      .def_static("from_grid", [](const py::array_t<int, py::array::c_style | py::array::forcecast>& values,
+                                  double resolution, const std::vector<double>& origin, const py::dict& d,
+                                  double occupied_thresh, double free_thresh) {
+        if (values.ndim() != 2) throw py::value_error("grid: must be a 2-D array (rows, columns), got " + std::to_string(values.ndim()) + "-D");
+        const auto h = static_cast<int>(values.shape(0));
+        const auto w = static_cast<int>(values.shape(1));
+        std::vector<int> v(values.data(), values.data() + values.size());
+        const OccupancyGrid g = OccupancyGrid::fromOccupancy(v, w, h, resolution, gridOrigin(origin, "origin"),
+                                                             occupied_thresh, free_thresh);
+        return std::make_shared<Map>(Map::fromJsonWithGrid(toJson(d, "map"), g));
+      }, py::arg("values"), py::arg("resolution"), py::arg("origin"), py::arg("data"),
+      py::arg("occupied_thresh") = 0.65, py::arg("free_thresh") = 0.196,
+      "A grid map from nav_msgs/OccupancyGrid values (integers, rows from the bottom; -1 unknown, 0..100) and "
+      "a dict of the other map keys (raises ValueError).")
       .def("to_json_text", [](const Map& self) { return self.toJson().dump(1); })
       .def_readonly("name", &Map::name)
       .def_property_readonly("workspace", [](const Map& self) { return rectTuple(self.workspace); })
@@ -311,6 +329,7 @@ void bindMap(py::module_& m) {
       .def_readonly("obstacles", &Map::obstacles)
       .def_readonly("one_way", &Map::one_way)
       .def_readonly("warnings", &Map::warnings)
+      .def_readonly("frame_id", &Map::frame_id)
       .def_property_readonly("tasks_json", [](const Map& self) { return self.tasks.dump(); })
       .def("region_names", &Map::regionNames);
 

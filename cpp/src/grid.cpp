@@ -58,7 +58,7 @@ std::int8_t classify(double occ, double occupied_thresh, double free_thresh) {
 
 }  // namespace
 
-OccupancyGrid OccupancyGrid::fromOccupancy(const std::vector<std::int8_t>& values, int width, int height,
+OccupancyGrid OccupancyGrid::fromOccupancy(const std::vector<int>& values, int width, int height,
                                            double resolution, const Vec2& origin, double occupied_thresh,
                                            double free_thresh) {
   checkThresholds(occupied_thresh, free_thresh, "grid.");

@@ -422,6 +422,12 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if args.json:
         write_text_atomic(args.json, json.dumps(_plan_document(res, m, args.merge), indent=1) + "\n")
         print(f"wrote {args.json}")
+    if args.export and res.solved:
+        try:
+            res.export(args.export, args.export_format, source=args.export_source, max_spacing=args.max_spacing)
+        except ValueError as e:
+            raise CliError(f"--export: {e}") from None
+        print(f"wrote {args.export}")
     if not res.solved:
         return EXIT_NOT_SOLVED
     if res.tracking is not None and not res.tracking.passed:
@@ -438,6 +444,7 @@ def cmd_decompose(args: argparse.Namespace) -> int:
 
     m = Map.from_json(args.map)
     d = m.decompose(merge=args.merge)
+    print("regions: " + ", ".join(f"{r.name} ({r.kind or 'no kind'})" for r in m.regions))
     print(f"{d.num_cells} cells, {len(d.edges)} directed edges, free area {d.free_area:.3f} m^2")
     for c in d.cells:
         labels = ",".join(d.label_names(c.id))
@@ -872,6 +879,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--verify", action="store_true", help="drive the path with the PID tracker and verify it")
     p.add_argument("--plot", metavar="FILE", help="write a figure (PNG/SVG/PDF)")
     p.add_argument("--json", metavar="FILE", help="write the result JSON (read by 'ltlplan verify')")
+    p.add_argument("--export", metavar="FILE", help="write the path for a robot (CSV, JSON or nav_msgs/Path YAML)")
+    p.add_argument("--export_format", choices=("csv", "json", "nav_path"), help="default: from FILE's suffix")
+    p.add_argument("--export_source", choices=("path", "trajectory"), default="path",
+                   help="the planned path (default) or the driven trajectory (needs --verify)")
+    p.add_argument("--max_spacing", type=float, metavar="M", help="exported waypoints at most M metres apart")
     p.set_defaults(func=cmd_plan)
 
     p = sub.add_parser("decompose", help="decompose a map into labelled cells")

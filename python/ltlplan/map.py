@@ -32,6 +32,8 @@ class RegionSpec:
     rect: Rect
     description: str = ""
     aliases: tuple[str, ...] = field(default_factory=tuple)
+    #: What the region is for: "goal", "unsafe", "zone", "start" or free text; "" when not given.
+    kind: str = ""
 
 
 @dataclass(frozen=True)
@@ -62,8 +64,13 @@ class Map:
 
     # construction -------------------------------------------------------------------------
     @classmethod
-    def from_dict(cls, data: dict[str, Any], source: str | None = None) -> Map:
+    def from_dict(
+        cls, data: dict[str, Any], source: str | None = None, base_dir: str | os.PathLike[str] | None = None
+    ) -> Map:
         """Validate a map given as a dict with the JSON format's keys.
+
+        ``base_dir``: the directory a relative ``"grid"`` path is read from (default: the
+        current directory; :meth:`from_json` passes the map file's directory).
 
         Raises
         ------
@@ -72,7 +79,71 @@ class Map:
         """
         if not isinstance(data, dict):
             raise ValueError("map: must be a JSON object (a dict), got " + type(data).__name__)
-        return cls(_core.Map.from_dict(data), source)
+        return cls(_core.Map.from_dict(data, True, "" if base_dir is None else os.fspath(base_dir)), source)
+
+    @classmethod
+    def from_grid(
+        cls,
+        grid: Any,
+        *,
+        resolution: float,
+        origin: tuple[float, ...] = (0.0, 0.0),
+        start: tuple[float, float],
+        regions: list[dict[str, Any]] | None = None,
+        obstacles: list[dict[str, Any]] | None = None,
+        robot_radius: float = 0.0,
+        unknown_is_free: bool = False,
+        frame_id: str = "map",
+        name: str | None = None,
+        occupied_thresh: float = 0.65,
+        free_thresh: float = 0.196,
+        **keys: Any,
+    ) -> Map:
+        """A map from an occupancy grid held in a numpy array, read by the same C++ code as a
+        map file's ``"grid"``.
+
+        ``grid``: a 2-D array, ``grid[row, col]`` with row 0 at the bottom (``y = origin[1]``),
+        as in ``nav_msgs/OccupancyGrid`` (an image read top row first needs ``np.flipud``).
+        A bool array marks occupied pixels True; an integer array holds occupancies in percent
+        (0..100) or -1 for unknown, classified with ``occupied_thresh`` / ``free_thresh``.
+        ``resolution``: metres per pixel; ``origin``: ``(x, y)`` or ``(x, y, yaw)`` of the
+        lower-left corner, yaw 0. The workspace is the grid's extent; blocked pixels (occupied,
+        and unknown unless ``unknown_is_free``) become obstacle rectangles. ``regions``,
+        ``obstacles``, ``start`` and the other keys (``**keys``: ``one_way``, ``tasks``,
+        ``description``) are those of the map format, in world coordinates.
+        """
+        import numpy as np
+
+        a = np.asarray(grid)
+        if a.dtype == np.bool_:
+            values = np.where(a, 100, 0).astype(np.int32)
+        elif np.issubdtype(a.dtype, np.integer):
+            lo, hi = (int(a.min()), int(a.max())) if a.size else (0, 0)
+            if lo < -1 or hi > 100:
+                raise ValueError(f"grid: values must be -1 (unknown) or occupancies 0..100, got {lo}..{hi}")
+            values = a.astype(np.int32)
+        else:
+            raise ValueError(f"grid: must be a bool or integer array, got dtype {a.dtype}")
+        data: dict[str, Any] = {"schema_version": 1, "start": list(start), **keys}
+        if regions is not None:
+            data["regions"] = list(regions)
+        if obstacles is not None:
+            data["obstacles"] = list(obstacles)
+        if robot_radius:
+            data["robot_radius"] = robot_radius
+        if unknown_is_free:
+            data["unknown_is_free"] = True
+        if frame_id != "map":
+            data["frame_id"] = frame_id
+        if name is not None:
+            data["name"] = name
+        try:
+            org = [float(v) for v in origin]
+        except (TypeError, ValueError):
+            raise ValueError(f"origin: must be (x, y) or (x, y, yaw), got {origin!r}") from None
+        return cls(
+            _core.Map.from_grid(values, float(resolution), org, data, float(occupied_thresh), float(free_thresh))
+        )
 
     @classmethod
     def from_json(cls, path: str | os.PathLike[str]) -> Map:
@@ -87,7 +158,7 @@ class Map:
         except json.JSONDecodeError as e:
             raise ValueError(f"{p}: invalid JSON at line {e.lineno}, column {e.colno} ({e.msg})") from None
         try:
-            return cls.from_dict(data, source=str(p))
+            return cls.from_dict(data, source=str(p), base_dir=p.parent)
         except ValueError as e:
             raise ValueError(f"{p}: {e}") from None
 
@@ -134,7 +205,7 @@ class Map:
     @property
     def regions(self) -> tuple[RegionSpec, ...]:
         return tuple(
-            RegionSpec(r.name, tuple(r.rect), r.description, tuple(r.aliases))  # type: ignore[arg-type]
+            RegionSpec(r.name, tuple(r.rect), r.description, tuple(r.aliases), r.kind)  # type: ignore[arg-type]
             for r in self._core.regions
         )
 
@@ -160,6 +231,11 @@ class Map:
     def tasks(self) -> dict[str, Any]:
         """Example tasks shipped with the map: ``{name: {"text": ..., "ltl": ...}}``."""
         return json.loads(self._core.tasks_json)
+
+    @property
+    def frame_id(self) -> str:
+        """The frame of the map's coordinates (default "map"), written into exported paths."""
+        return self._core.frame_id
 
     @property
     def warnings(self) -> list[str]:

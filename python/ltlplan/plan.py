@@ -10,11 +10,13 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from enum import Enum
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from . import _core
+from . import export as _export
 from .map import Map
 
 if TYPE_CHECKING:
@@ -162,6 +164,21 @@ class PlanResult:
         if self.tracking is not None:
             d["tracking"] = self.tracking.to_dict()
         return d
+
+    def export(
+        self,
+        path: str | os.PathLike[str],
+        format: str | None = None,
+        *,
+        source: str = "path",
+        max_spacing: float | None = None,
+        stamp_s: float = 0.0,
+    ) -> Path:
+        """Write the path (``source="path"``) or the driven trajectory (``"trajectory"``,
+        after ``verify=True``) as ``"csv"``, ``"json"`` or ``"nav_path"`` (a ROS
+        ``nav_msgs/Path`` in YAML); the format defaults from the file's suffix. See
+        :mod:`ltlplan.export`."""
+        return _export.export(self, path, format, source=source, max_spacing=max_spacing, stamp_s=stamp_s)
 
     def to_json(self, indent: int | None = 1) -> str:
         return json.dumps(self.to_dict(), indent=indent)

@@ -18,7 +18,7 @@ Artists carry a ``gid`` naming what they show (``"obstacle:o1"``, ``"region:g1"`
 tests and scripts can find them with ``artist.get_gid()``.
 
 Colours follow the paper: obstacles black, goal regions blue, unsafe regions outlined in red,
-the start red; the planned path is red and the driven trajectory green (dashed). Route stages
+the start red (a region's style comes from its ``kind``, see :func:`region_kind`); the planned path is red and the driven trajectory green (dashed). Route stages
 use :data:`STAGE_COLORS`, one colour per stage, chosen to differ from those.
 """
 
@@ -74,11 +74,32 @@ def _rect_patch(rect: Sequence[float], **kw: Any) -> Any:
     return Rectangle((x0, y0), x1 - x0, y1 - y0, **kw)
 
 
+#: The kind a region without one is drawn as.
+DEFAULT_REGION_KIND = "goal"
+
+#: How each kind is drawn: "goal" filled blue, "unsafe" outlined red (dashed), "start" filled
+#: light red, "zone" outlined grey (dotted); any other kind (free text) as a goal.
+REGION_STYLES: dict[str, dict[str, Any]] = {
+    "goal": {"facecolor": GOAL_COLOR, "alpha": 0.35, "edgecolor": GOAL_COLOR, "label_color": "navy"},
+    "unsafe": {"fill": False, "edgecolor": UNSAFE_COLOR, "linewidth": 2.0, "linestyle": "--", "label_color": "darkred"},
+    "start": {"facecolor": "red", "alpha": 0.25, "edgecolor": "red", "label_color": "navy"},
+    "zone": {"fill": False, "edgecolor": "dimgray", "linewidth": 1.2, "linestyle": ":", "label_color": "dimgray"},
+}
+
+
+def region_kind(region: Any) -> str:
+    """The kind a region is drawn as: its ``kind`` from the map, or
+    :data:`DEFAULT_REGION_KIND` ("goal") when it has none. Names and descriptions play no part."""
+    return getattr(region, "kind", "") or DEFAULT_REGION_KIND
+
+
 def is_unsafe(region: Any) -> bool:
-    """Whether a region is drawn as unsafe (red outline): its name is ``us``/``unsafe`` or its
-    name or description says "unsafe", "avoid" or "danger"."""
-    text = f"{region.name} {region.description}".lower()
-    return region.name in ("us", "unsafe") or any(w in text for w in ("unsafe", "avoid", "danger"))
+    """Whether a region is drawn as unsafe (red outline): its kind is ``"unsafe"``."""
+    return region_kind(region) == "unsafe"
+
+
+def _region_style(region: Any) -> dict[str, Any]:
+    return REGION_STYLES.get(region_kind(region), REGION_STYLES["goal"])
 
 
 # ---------------------------------------------------------------------------------------------
@@ -88,8 +109,10 @@ def is_unsafe(region: Any) -> bool:
 def plot_map(ax: Axes, m: Map, *, labels: bool = True, title: str | None = None) -> Axes:
     """The map as in the paper.
 
-    Obstacles are filled black, goal regions blue, unsafe regions red-outlined (dashed), the
-    start region light red with the start point as a red dot; one-way zones are hatched green.
+    Obstacles are filled black; regions are drawn by kind (:data:`REGION_STYLES`; no kind:
+    :data:`DEFAULT_REGION_KIND`): goals blue, unsafe regions red-outlined (dashed), the start
+    region light red, zones grey-outlined (dotted); the start point is a red dot; one-way
+    zones are hatched green.
 
     Parameters
     ----------
@@ -111,22 +134,9 @@ def plot_map(ax: Axes, m: Map, *, labels: bool = True, title: str | None = None)
     for o in m.obstacles:
         ax.add_patch(_rect_patch(o.rect, facecolor="black", edgecolor="black", gid=f"obstacle:{o.name}"))
     for r in m.regions:
-        if is_unsafe(r):
-            patch = _rect_patch(
-                r.rect,
-                fill=False,
-                edgecolor=UNSAFE_COLOR,
-                linewidth=2.0,
-                linestyle="--",
-                gid=f"region:{r.name}",
-            )
-        elif r.name == "start":
-            patch = _rect_patch(r.rect, facecolor="red", alpha=0.25, edgecolor="red", gid=f"region:{r.name}")
-        else:
-            patch = _rect_patch(
-                r.rect, facecolor=GOAL_COLOR, alpha=0.35, edgecolor=GOAL_COLOR, gid=f"region:{r.name}"
-            )
-        ax.add_patch(patch)
+        style = dict(_region_style(r))
+        label_color = style.pop("label_color")
+        ax.add_patch(_rect_patch(r.rect, gid=f"region:{r.name}", **style))
         if labels:
             cx, cy = (r.rect[0] + r.rect[2]) / 2, (r.rect[1] + r.rect[3]) / 2
             if r.rect[0] <= m.start[0] <= r.rect[2] and r.rect[1] <= m.start[1] <= r.rect[3]:
@@ -138,7 +148,7 @@ def plot_map(ax: Axes, m: Map, *, labels: bool = True, title: str | None = None)
                 ha="center",
                 va="center",
                 fontsize=9,
-                color="darkred" if is_unsafe(r) else "navy",
+                color=label_color,
                 gid=f"region-label:{r.name}",
             )
     for z in m.one_way:

@@ -157,7 +157,7 @@ TEST(Grid, InflatedCornersAreRound) {
 }
 
 TEST(Grid, FromOccupancyThresholds) {
-  const std::vector<std::int8_t> v = {-1, 0, 19, 20, 50, 65, 66, 100};
+  const std::vector<int> v = {-1, 0, 19, 20, 50, 65, 66, 100};
   const OccupancyGrid g = OccupancyGrid::fromOccupancy(v, 8, 1, 0.05, Vec2(0, 0), 0.65, 0.196);
   const std::vector<std::int8_t> want = {-1, 0, 0, -1, -1, -1, 100, 100};
   EXPECT_EQ(g.cells, want);

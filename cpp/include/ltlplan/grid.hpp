@@ -40,7 +40,7 @@ struct OccupancyGrid {
   /// A grid from nav_msgs/OccupancyGrid values (row-major from the bottom row; -1 unknown,
   /// 0..100 occupancy in percent): a value above occupied_thresh * 100 is occupied, one below
   /// free_thresh * 100 is free, anything else unknown. Throws std::invalid_argument.
-  static OccupancyGrid fromOccupancy(const std::vector<std::int8_t>& values, int width, int height,
+  static OccupancyGrid fromOccupancy(const std::vector<int>& values, int width, int height,
                                      double resolution, const Vec2& origin, double occupied_thresh = 0.65,
                                      double free_thresh = 0.196);
 };
