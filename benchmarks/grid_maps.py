@@ -25,13 +25,16 @@ def office(
     room_m: float = 4.0,
     noise: float = 2e-4,
     seed: int = 0,
+    rough: float = 0.0,
 ) -> tuple[np.ndarray, dict]:
     """An office floor: ``(image, map_keys)``.
 
     ``image``: ``(height_px, width_px)`` uint8, top row first (the PGM's order), map_saver's
     values (254 free, 0 occupied, 205 unknown). ``map_keys``: the map keys other than the grid
     (``start``, ``regions``, ``robot_radius``, ``tasks``) in world coordinates with the origin
-    at the lower-left corner.
+    at the lower-left corner. ``noise``: share of inside pixels turned into single occupied
+    specks; ``rough``: probability that a free pixel next to a wall is occupied (ragged walls,
+    as a SLAM map draws them).
     """
     rng = np.random.default_rng(seed)
     res = resolution
@@ -74,6 +77,15 @@ def office(
         for j in range(ny):
             if j != corridor and (i * ny + j) % 5 == 3:
                 g[ys[j + 1] - patch : ys[j + 1], xs[i + 1] - patch : xs[i + 1]] = UNKNOWN
+    if rough > 0.0:
+        wall = g == OCCUPIED
+        near = np.zeros_like(wall)
+        near[1:, :] |= wall[:-1, :]
+        near[:-1, :] |= wall[1:, :]
+        near[:, 1:] |= wall[:, :-1]
+        near[:, :-1] |= wall[:, 1:]
+        near &= g == FREE
+        g[near & (rng.random(g.shape) < rough)] = OCCUPIED
     # Noise pixels everywhere inside.
     inside = g[y0:y1, x0:x1]
     speck = rng.random(inside.shape) < noise

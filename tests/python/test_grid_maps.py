@@ -254,3 +254,27 @@ def test_plot_styles_regions_by_kind_not_name() -> None:
     assert not patches["region:g1"].get_fill() and patches["region:g1"].get_linestyle() == "--"
     assert patches["region:us"].get_fill()
     plt.close(fig)
+
+
+def test_ltlplan_run_reads_grid_maps(ltlplan_run, tmp_path: Path) -> None:
+    import shutil
+    import subprocess
+
+    from ltlplan.cli import main
+
+    for suffix in (".pgm", ".yaml", ".json"):
+        shutil.copy(EXAMPLE.with_suffix(suffix), tmp_path / f"office{suffix}")
+    m = ltlplan.Map.from_json(EXAMPLE)
+    task = m.tasks["patrol"]["ltl"]
+    assert main(["ltl2dfa", task, "--map", str(EXAMPLE), "--json", str(tmp_path / "task.dfa.json")]) == 0
+    (tmp_path / "cfg.json").write_text(json.dumps({"map": "office.json", "dfa": "task.dfa.json", "seed": 2}))
+    out = tmp_path / "result.json"
+    exe = str(Path(ltlplan_run).resolve()) if "/" in ltlplan_run else ltlplan_run
+    p = subprocess.run([exe, str(tmp_path / "cfg.json"), "-o", str(out)], capture_output=True, text=True,
+                       cwd="/", timeout=120)
+    assert p.returncode == 0, p.stderr
+    result = json.loads(out.read_text())
+    assert result["status"] == "solved"
+    path = np.array(result["path"])
+    assert tuple(path[0]) == m.start
+    assert m.decompose().first_collision(path, 0.0) is None
