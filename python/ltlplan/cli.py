@@ -383,7 +383,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
     from .map import Map
     from .plan import check_planner, plan
 
-    m = Map.from_json(args.map)
+    m = Map.from_json(args.map, unknown_is_free=args.unknown_is_free or None)
     check_planner(args.planner)
     tracking = _parse_assignments(args.tracking, "--tracking")
     if tracking and not args.verify:
@@ -879,6 +879,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--verify", action="store_true", help="drive the path with the PID tracker and verify it")
     p.add_argument("--plot", metavar="FILE", help="write a figure (PNG/SVG/PDF)")
     p.add_argument("--json", metavar="FILE", help="write the result JSON (read by 'ltlplan verify')")
+    p.add_argument("--unknown_is_free", action="store_true", help="grid maps: unknown pixels are free, not obstacles")
     p.add_argument("--export", metavar="FILE", help="write the path for a robot (CSV, JSON or nav_msgs/Path YAML)")
     p.add_argument("--export_format", choices=("csv", "json", "nav_path"), help="default: from FILE's suffix")
     p.add_argument("--export_source", choices=("path", "trajectory"), default="path",

@@ -146,8 +146,9 @@ class Map:
         )
 
     @classmethod
-    def from_json(cls, path: str | os.PathLike[str]) -> Map:
-        """Load and validate a map file."""
+    def from_json(cls, path: str | os.PathLike[str], *, unknown_is_free: bool | None = None) -> Map:
+        """Load and validate a map file. ``unknown_is_free``: for a grid map, overrides the
+        file's ``"unknown_is_free"`` (unknown pixels free instead of obstacles)."""
         p = Path(path)
         try:
             text = p.read_text(encoding="utf-8")
@@ -157,6 +158,8 @@ class Map:
             data = json.loads(text)
         except json.JSONDecodeError as e:
             raise ValueError(f"{p}: invalid JSON at line {e.lineno}, column {e.colno} ({e.msg})") from None
+        if unknown_is_free is not None and isinstance(data, dict):
+            data["unknown_is_free"] = bool(unknown_is_free)
         try:
             return cls.from_dict(data, source=str(p), base_dir=p.parent)
         except ValueError as e:

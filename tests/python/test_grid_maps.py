@@ -278,3 +278,16 @@ def test_ltlplan_run_reads_grid_maps(ltlplan_run, tmp_path: Path) -> None:
     path = np.array(result["path"])
     assert tuple(path[0]) == m.start
     assert m.decompose().first_collision(path, 0.0) is None
+
+
+def test_cli_unknown_is_free(capsys) -> None:
+    from ltlplan.cli import main
+
+    task = "F office_a"
+    assert main(["plan", str(EXAMPLE), "--ltl", task, "--seed", "1"]) == 0
+    assert main(["plan", str(EXAMPLE), "--ltl", task, "--seed", "1", "--unknown_is_free"]) == 0
+    strict = ltlplan.Map.from_json(EXAMPLE)
+    opened = ltlplan.Map.from_json(EXAMPLE, unknown_is_free=True)
+    assert len(opened.obstacles) < len(strict.obstacles)
+    assert main(["plan", str(ROOT / "examples" / "paper.json"), "--ltl", "F g1", "--unknown_is_free"]) == 2
+    assert "unknown_is_free: applies to grid maps only" in capsys.readouterr().err
