@@ -444,8 +444,8 @@ def cmd_decompose(args: argparse.Namespace) -> int:
 
     m = Map.from_json(args.map)
     d = m.decompose(merge=args.merge)
-    print("regions: " + ", ".join(f"{r.name} ({r.kind or 'no kind'})" for r in m.regions))
     print(f"{d.num_cells} cells, {len(d.edges)} directed edges, free area {d.free_area:.3f} m^2")
+    print("regions: " + ", ".join(f"{r.name} ({r.kind or 'no kind'})" for r in m.regions))
     for c in d.cells:
         labels = ",".join(d.label_names(c.id))
         print(f"  cell {c.id}: [{', '.join(f'{v:g}' for v in c.rect)}] {{{labels}}} -> {d.neighbors(c.id)}")

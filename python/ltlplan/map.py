@@ -1,7 +1,7 @@
 """The map model: a validated workspace with regions, obstacles and a start.
 
-The C++ core parses and validates the JSON (one implementation for Python, the CLI and the
-standalone executable); this module reads files, finds non-finite numbers with the field that
+The C++ core parses and validates the JSON and reads occupancy grids (one implementation for
+Python, the CLI and the standalone executable); this module reads files, finds non-finite numbers with the field that
 holds them, and gives Python-friendly views of the result.
 """
 

@@ -291,3 +291,11 @@ def test_cli_unknown_is_free(capsys) -> None:
     assert len(opened.obstacles) < len(strict.obstacles)
     assert main(["plan", str(ROOT / "examples" / "paper.json"), "--ltl", "F g1", "--unknown_is_free"]) == 2
     assert "unknown_is_free: applies to grid maps only" in capsys.readouterr().err
+
+
+def test_cli_decompose_lists_region_kinds(capsys) -> None:
+    from ltlplan.cli import main
+
+    assert main(["decompose", str(EXAMPLE)]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[1] == "regions: office_a (goal), office_b (goal), lab (unsafe), corridor (zone), home (start)"
