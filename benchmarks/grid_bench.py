@@ -10,6 +10,7 @@ Each size runs in its own process so that the peak memory (max RSS) is that size
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib.util
 import json
 import resource
@@ -37,10 +38,8 @@ def _status_mb(key: str) -> float:
 
 def _reset_peak() -> float:
     """Reset the process's peak RSS (Linux: /proc/self/clear_refs) to the current RSS; returns it (MB)."""
-    try:
+    with contextlib.suppress(OSError):
         Path("/proc/self/clear_refs").write_text("5")
-    except OSError:
-        pass
     return _status_mb("VmRSS")
 
 
@@ -104,7 +103,9 @@ def main() -> None:
     ap.add_argument("--planners", nargs="*", default=["rrt"])
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--verify", action="store_true", help="drive each path with the tracker and verify it")
-    ap.add_argument("--noise", type=float, default=2e-4, help="share of pixels that are single occupied specks")
+    ap.add_argument(
+        "--noise", type=float, default=2e-4, help="share of pixels that are single occupied specks"
+    )
     ap.add_argument("--rough", type=float, default=0.0, help="probability of a ragged pixel beside a wall")
     ap.add_argument("--one", type=int, help=argparse.SUPPRESS)
     ap.add_argument("--json", help="write the rows to this file")
@@ -114,21 +115,36 @@ def main() -> None:
         return
     rows = []
     for n in a.sizes:
-        cmd = [sys.executable, __file__, "--one", str(n), "--seed", str(a.seed), "--noise", str(a.noise),
-               "--rough", str(a.rough), "--planners", *a.planners]
+        cmd = [
+            sys.executable,
+            __file__,
+            "--one",
+            str(n),
+            "--seed",
+            str(a.seed),
+            "--noise",
+            str(a.noise),
+            "--rough",
+            str(a.rough),
+            "--planners",
+            *a.planners,
+        ]
         if a.verify:
             cmd.append("--verify")
         out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
         rows.append(json.loads(out.strip().splitlines()[-1]))
         r = rows[-1]
         plans = ", ".join(
-            f"{p} {v['status']} {v['wall_s']:.2f} s" + ("" if v["verified"] is None else f" verified={v['verified']}")
+            f"{p} {v['status']} {v['wall_s']:.2f} s"
+            + ("" if v["verified"] is None else f" verified={v['verified']}")
             for p, v in r["plans"].items()
         )
         print(
-            f"{r['pixels']:>10} ({r['metres']:.0f} m): {r['obstacles']} obstacle rects, read {r['read_s']:.3f} s, "
+            f"{r['pixels']:>10} ({r['metres']:.0f} m): {r['obstacles']} obstacle rects, "
+            f"read {r['read_s']:.3f} s, "
             f"decompose {r['decompose_s']:.3f} s, {r['cells']} cells, {r['edges']} edges, "
-            f"peak RSS {r['peak_rss_mb']:.0f} MB (+{r['peak_added_mb']:.0f} MB over {r['rss_before_mb']:.0f} MB before reading); {plans}; "
+            f"peak RSS {r['peak_rss_mb']:.0f} MB (+{r['peak_added_mb']:.0f} MB over "
+            f"{r['rss_before_mb']:.0f} MB before reading); {plans}; "
             f"peak RSS after planning {r['peak_rss_after_planning_mb']:.0f} MB",
             flush=True,
         )

@@ -38,7 +38,7 @@ def office(
     """
     rng = np.random.default_rng(seed)
     res = resolution
-    px = lambda m: max(1, int(round(m / res)))  # noqa: E731
+    px = lambda m: max(1, round(m / res))  # noqa: E731
     g = np.full((height_px, width_px), FREE, dtype=np.uint8)  # row 0 = bottom while building
     border = px(0.4)  # unknown band outside the outer wall
     t = px(0.15)  # wall thickness
@@ -109,21 +109,39 @@ def office(
     g[r - clear : r + clear, c - clear : c + clear] = FREE
     far_row = ny - 1 if ny - 1 != corridor else 0
     regions = [
-        {"name": "office_a", "rect": room_rect(nx - 1, far_row, 0.6), "kind": "goal", "description": "far office"},
+        {
+            "name": "office_a",
+            "rect": room_rect(nx - 1, far_row, 0.6),
+            "kind": "goal",
+            "description": "far office",
+        },
         {"name": "office_b", "rect": room_rect(nx - 1, 0 if far_row != 0 else ny - 1, 0.6), "kind": "goal"},
         {"name": "lab", "rect": room_rect(0, far_row, 0.6), "kind": "unsafe", "description": "keep out"},
-        {"name": "corridor", "kind": "zone", "rect": [round((xs[0] + t) * res, 4), round((ys[corridor] + t) * res, 4),
-                                                      round(xs[-1] * res, 4), round(ys[corridor + 1] * res, 4)]},
-        {"name": "home", "rect": [round(sx - 0.4, 4), round(sy - 0.4, 4), round(sx + 0.4, 4), round(sy + 0.4, 4)],
-         "kind": "start"},
+        {
+            "name": "corridor",
+            "kind": "zone",
+            "rect": [
+                round((xs[0] + t) * res, 4),
+                round((ys[corridor] + t) * res, 4),
+                round(xs[-1] * res, 4),
+                round(ys[corridor + 1] * res, 4),
+            ],
+        },
+        {
+            "name": "home",
+            "rect": [round(sx - 0.4, 4), round(sy - 0.4, 4), round(sx + 0.4, 4), round(sy + 0.4, 4)],
+            "kind": "start",
+        },
     ]
     keys = {
         "start": [round(sx, 4), round(sy, 4)],
         "robot_radius": 0.2,
         "regions": regions,
         "tasks": {
-            "patrol": {"text": "Visit office_a and office_b, never enter the lab, and come back home.",
-                       "ltl": "F(office_a) & F(office_b) & G(!lab) & F(office_a & F(home))"},
+            "patrol": {
+                "text": "Visit office_a and office_b, never enter the lab, and come back home.",
+                "ltl": "F(office_a) & F(office_b) & G(!lab) & F(office_a & F(home))",
+            },
         },
     }
     return np.flipud(g).copy(), keys

@@ -34,7 +34,7 @@ def keepout_regions(plain: Path, mask: Path, resolution: float) -> list[dict]:
     seen = np.zeros_like(added)
     h, w = added.shape
     out = []
-    for r0, c0 in zip(*np.nonzero(added)):
+    for r0, c0 in zip(*np.nonzero(added), strict=True):
         if seen[r0, c0]:
             continue
         q = deque([(r0, c0)])
@@ -51,9 +51,12 @@ def keepout_regions(plain: Path, mask: Path, resolution: float) -> list[dict]:
                     seen[rr, cc] = True
                     q.append((rr, cc))
         if n >= 50:  # a zone, not a stray pixel of the painting
-            out.append([cmin * resolution, rmin * resolution, (cmax + 1) * resolution, (rmax + 1) * resolution])
+            out.append(
+                [cmin * resolution, rmin * resolution, (cmax + 1) * resolution, (rmax + 1) * resolution]
+            )
     return [
-        {"name": f"keepout_{k}", "rect": [round(v, 4) for v in rect], "kind": "unsafe"} for k, rect in enumerate(out)
+        {"name": f"keepout_{k}", "rect": [round(v, 4) for v in rect], "kind": "unsafe"}
+        for k, rect in enumerate(out)
     ]
 
 
@@ -110,7 +113,10 @@ def main() -> None:
             m = ltlplan.Map.from_json(path)
             read_s = time.perf_counter() - t
         d = m.decompose()
-        print(f"{title}: {len(m.obstacles)} obstacle rects (read {read_s * 1e3:.0f} ms), {d.num_cells} cells; task {task}")
+        print(
+            f"{title}: {len(m.obstacles)} obstacle rects (read {read_s * 1e3:.0f} ms), "
+            f"{d.num_cells} cells; task {task}"
+        )
         for planner in ltlplan.PLANNERS:
             for seed in range(1, a.seeds + 1):
                 t = time.perf_counter()

@@ -244,6 +244,9 @@ namespace {
 void checkNetpbmLength(const std::string& data, const std::string& image) {
   if (data.size() < 2 || data[0] != 'P' || (data[1] != '5' && data[1] != '6')) return;
   std::size_t i = 2;
+  // Fields of 2^24 and more are left to stb_image, which refuses such sizes (the product below
+  // then cannot overflow).
+  constexpr long long kCap = 1LL << 24;
   long long fields[3] = {0, 0, 0};
   for (long long& f : fields) {
     while (i < data.size()) {  // whitespace and comments
@@ -256,9 +259,11 @@ void checkNetpbmLength(const std::string& data, const std::string& image) {
       }
     }
     if (i >= data.size() || std::isdigit(static_cast<unsigned char>(data[i])) == 0) return;  // stb reports it
-    while (i < data.size() && std::isdigit(static_cast<unsigned char>(data[i])) != 0 && f < (1LL << 40)) {
+    while (i < data.size() && std::isdigit(static_cast<unsigned char>(data[i])) != 0) {
+      if (f >= kCap) return;
       f = 10 * f + (data[i++] - '0');
     }
+    if (f >= kCap) return;
   }
   ++i;  // the single whitespace character before the pixels
   const long long bytes = fields[0] * fields[1] * (data[1] == '6' ? 3 : 1) * (fields[2] > 255 ? 2 : 1);

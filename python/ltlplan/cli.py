@@ -424,7 +424,9 @@ def cmd_plan(args: argparse.Namespace) -> int:
         print(f"wrote {args.json}")
     if args.export and res.solved:
         try:
-            res.export(args.export, args.export_format, source=args.export_source, max_spacing=args.max_spacing)
+            res.export(
+                args.export, args.export_format, source=args.export_source, max_spacing=args.max_spacing
+            )
         except ValueError as e:
             raise CliError(f"--export: {e}") from None
         print(f"wrote {args.export}")
@@ -879,8 +881,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--verify", action="store_true", help="drive the path with the PID tracker and verify it")
     p.add_argument("--plot", metavar="FILE", help="write a figure (PNG/SVG/PDF)")
     p.add_argument("--json", metavar="FILE", help="write the result JSON (read by 'ltlplan verify')")
-    p.add_argument("--unknown_is_free", action="store_true", help="grid maps: unknown pixels are free, not obstacles")
-    p.add_argument("--export", metavar="FILE", help="write the path for a robot (CSV, JSON or nav_msgs/Path YAML)")
+    p.add_argument(
+        "--unknown_is_free", action="store_true", help="grid maps: unknown pixels are free, not obstacles"
+    )
+    p.add_argument("--export", metavar="FILE", help="write the path (CSV, JSON, nav_msgs/Path YAML)")
     p.add_argument("--export_format", choices=("csv", "json", "nav_path"), help="default: from FILE's suffix")
     p.add_argument("--export_source", choices=("path", "trajectory"), default="path",
                    help="the planned path (default) or the driven trajectory (needs --verify)")

@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import csv
 import io
+import itertools
 import json
 import math
 import os
@@ -96,7 +97,7 @@ def densify(path: np.ndarray, max_spacing: float) -> np.ndarray:
     """The polyline with its corners kept and every segment longer than ``max_spacing`` split
     into equal pieces no longer than it."""
     pts = [path[0]]
-    for a, b in zip(path[:-1], path[1:]):
+    for a, b in itertools.pairwise(path):
         n = max(1, math.ceil(float(np.linalg.norm(b - a)) / max_spacing - 1e-12))
         for k in range(1, n):
             pts.append(a + (b - a) * (k / n))
@@ -132,7 +133,9 @@ def poses(result: Any, source: str = "path", max_spacing: float | None = None) -
         return {"x": xy[:, 0], "y": xy[:, 1], "heading": _segment_headings(xy), "s": _arc_length(xy)}
     tr = result.tracking
     if tr is None:
-        raise ValueError("source: 'trajectory' needs the driven trajectory: plan with verify=True (ltlplan plan --verify)")
+        raise ValueError(
+            "source: 'trajectory' needs the driven trajectory: plan with verify=True (ltlplan plan --verify)"
+        )
     traj = np.asarray(tr.trajectory, dtype=float)
     t = np.asarray(tr.times, dtype=float)
     s = _arc_length(traj[:, :2])
@@ -177,7 +180,12 @@ def export_text(
     """The exported text of a plan (see the module docstring for the formats)."""
     if format not in FORMATS:
         raise ValueError(f"format: '{format}' is not one of {', '.join(FORMATS)}")
-    if not (isinstance(stamp_s, (int, float)) and not isinstance(stamp_s, bool) and math.isfinite(stamp_s) and stamp_s >= 0):
+    if not (
+        isinstance(stamp_s, (int, float))
+        and not isinstance(stamp_s, bool)
+        and math.isfinite(stamp_s)
+        and stamp_s >= 0
+    ):
         raise ValueError(f"stamp_s: must be a finite number >= 0 (seconds), got {stamp_s!r}")
     p = poses(result, source, max_spacing)
     columns = ["x", "y", "heading", "s"] + (["t"] if "t" in p else [])
@@ -201,7 +209,7 @@ def export_text(
             "poses": [{c: float(p[c][i]) for c in columns} for i in range(len(p["x"]))],
         }
         return json.dumps(doc, indent=1) + "\n"
-    import yaml
+    import yaml  # type: ignore[import-untyped]
 
     return yaml.safe_dump(nav_path(p, frame_id, float(stamp_s)), sort_keys=False, default_flow_style=None)
 

@@ -1,8 +1,8 @@
 """The map model: a validated workspace with regions, obstacles and a start.
 
 The C++ core parses and validates the JSON and reads occupancy grids (one implementation for
-Python, the CLI and the standalone executable); this module reads files, finds non-finite numbers with the field that
-holds them, and gives Python-friendly views of the result.
+Python, the CLI and the standalone executable); this module reads files, finds non-finite
+numbers with the field that holds them, and gives Python-friendly views of the result.
 """
 
 from __future__ import annotations
@@ -142,7 +142,9 @@ class Map:
         except (TypeError, ValueError):
             raise ValueError(f"origin: must be (x, y) or (x, y, yaw), got {origin!r}") from None
         return cls(
-            _core.Map.from_grid(values, float(resolution), org, data, float(occupied_thresh), float(free_thresh))
+            _core.Map.from_grid(
+                values, float(resolution), org, data, float(occupied_thresh), float(free_thresh)
+            )
         )
 
     @classmethod

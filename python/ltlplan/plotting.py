@@ -18,8 +18,9 @@ Artists carry a ``gid`` naming what they show (``"obstacle:o1"``, ``"region:g1"`
 tests and scripts can find them with ``artist.get_gid()``.
 
 Colours follow the paper: obstacles black, goal regions blue, unsafe regions outlined in red,
-the start red (a region's style comes from its ``kind``, see :func:`region_kind`); the planned path is red and the driven trajectory green (dashed). Route stages
-use :data:`STAGE_COLORS`, one colour per stage, chosen to differ from those.
+the start red (a region's style comes from its ``kind``, see :func:`region_kind`); the planned
+path is red and the driven trajectory green (dashed). Route stages use :data:`STAGE_COLORS`,
+one colour per stage, chosen to differ from those.
 """
 
 from __future__ import annotations
@@ -81,9 +82,17 @@ DEFAULT_REGION_KIND = "goal"
 #: light red, "zone" outlined grey (dotted); any other kind (free text) as a goal.
 REGION_STYLES: dict[str, dict[str, Any]] = {
     "goal": {"facecolor": GOAL_COLOR, "alpha": 0.35, "edgecolor": GOAL_COLOR, "label_color": "navy"},
-    "unsafe": {"fill": False, "edgecolor": UNSAFE_COLOR, "linewidth": 2.0, "linestyle": "--", "label_color": "darkred"},
+    "unsafe": {
+        "fill": False,
+        "edgecolor": UNSAFE_COLOR,
+        "linewidth": 2.0,
+        "linestyle": "--",
+        "label_color": "darkred",
+    },
     "start": {"facecolor": "red", "alpha": 0.25, "edgecolor": "red", "label_color": "navy"},
-    "zone": {"fill": False, "edgecolor": "dimgray", "linewidth": 1.2, "linestyle": ":", "label_color": "dimgray"},
+    "zone": {
+        "fill": False, "edgecolor": "dimgray", "linewidth": 1.2, "linestyle": ":", "label_color": "dimgray"
+    },
 }
 
 

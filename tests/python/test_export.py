@@ -3,6 +3,7 @@ read back and compared."""
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 from pathlib import Path
@@ -40,7 +41,7 @@ def _headings(xy: np.ndarray) -> np.ndarray:
 
 def _arc(xy: np.ndarray) -> np.ndarray:
     s = [0.0]
-    for a, b in zip(xy[:-1], xy[1:]):
+    for a, b in itertools.pairwise(xy):
         s.append(s[-1] + math.dist(a, b))
     return np.array(s)
 
@@ -107,7 +108,7 @@ def test_nav_path_trajectory_stamps(result, tmp_path: Path) -> None:
     assert msg["header"]["stamp"] == {"sec": 100, "nanosec": 500000000}
     assert times[0] == pytest.approx(100.5 + result.tracking.times[0])
     assert times[-1] == pytest.approx(100.5 + result.tracking.times[-1], abs=1e-6)
-    assert all(b > a for a, b in zip(times, times[1:]))
+    assert all(b > a for a, b in itertools.pairwise(times))
     for p in msg["poses"]:
         assert 0 <= p["header"]["stamp"]["nanosec"] < 1_000_000_000
     xy = np.array([[p["pose"]["position"]["x"], p["pose"]["position"]["y"]] for p in msg["poses"]])
@@ -127,7 +128,8 @@ def test_max_spacing_on_the_path(result, tmp_path: Path) -> None:
     # The corners are kept, in order, and every new point lies on the original path.
     path = np.asarray(result.path)
     idx = [int(np.argmin(np.linalg.norm(xy - c, axis=1))) for c in path]
-    assert all(np.linalg.norm(xy[i] - c) < 1e-12 for i, c in zip(idx, path)) and idx == sorted(idx)
+    assert idx == sorted(idx)
+    assert all(np.linalg.norm(xy[i] - c) < 1e-12 for i, c in zip(idx, path, strict=True))
     assert back["s"][-1] == pytest.approx(result.path_length)
 
 
@@ -171,20 +173,53 @@ def test_trajectory_needs_tracking(tmp_path: Path) -> None:
 
 def test_cli_export(tmp_path: Path, capsys) -> None:
     out = tmp_path / "plan.yaml"
-    assert main(["plan", str(PAPER), "--ltl", TASK, "--seed", "2", "--export", str(out), "--max_spacing", "0.5"]) == 0
+    assert (
+        main(["plan", str(PAPER), "--ltl", TASK, "--seed", "2", "--export", str(out), "--max_spacing", "0.5"])
+        == 0
+    )
     msg = yaml.safe_load(out.read_text())
     assert msg["header"]["frame_id"] == "map" and len(msg["poses"]) >= 2
     gaps = [
         math.dist(
-            (a["pose"]["position"]["x"], a["pose"]["position"]["y"]), (b["pose"]["position"]["x"], b["pose"]["position"]["y"])
+            (a["pose"]["position"]["x"], a["pose"]["position"]["y"]),
+            (b["pose"]["position"]["x"], b["pose"]["position"]["y"]),
         )
-        for a, b in zip(msg["poses"], msg["poses"][1:])
+        for a, b in itertools.pairwise(msg["poses"])
     ]
     assert max(gaps) <= 0.5 + 1e-12
     csv_out = tmp_path / "traj.txt"
-    assert main(["plan", str(PAPER), "--ltl", TASK, "--verify", "--export", str(csv_out), "--export_format", "csv",
-                 "--export_source", "trajectory"]) == 0
+    assert (
+        main(
+            [
+                "plan",
+                str(PAPER),
+                "--ltl",
+                TASK,
+                "--verify",
+                "--export",
+                str(csv_out),
+                "--export_format",
+                "csv",
+                "--export_source",
+                "trajectory",
+            ]
+        )
+        == 0
+    )
     assert list(read_csv(csv_out)) == ["x", "y", "heading", "s", "t"]
-    assert main(["plan", str(PAPER), "--ltl", TASK, "--export", str(tmp_path / "t.csv"), "--export_source",
-                 "trajectory"]) == 2
+    assert (
+        main(
+            [
+                "plan",
+                str(PAPER),
+                "--ltl",
+                TASK,
+                "--export",
+                str(tmp_path / "t.csv"),
+                "--export_source",
+                "trajectory",
+            ]
+        )
+        == 2
+    )
     assert "verify=True" in capsys.readouterr().err

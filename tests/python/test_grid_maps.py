@@ -73,14 +73,14 @@ def test_from_grid_is_the_file_reader() -> None:
     from_file = ltlplan.Map.from_json(EXAMPLE)
     occ = np.where(image == GM.OCCUPIED, 100, np.where(image == GM.FREE, 0, -1))
     keys = {k: v for k, v in doc.items() if k not in ("schema_version", "grid", "name")}
-    from_array = ltlplan.Map.from_grid(np.flipud(occ), resolution=0.05, origin=(0.0, 0.0, 0.0), name="office", **keys)
+    from_array = ltlplan.Map.from_grid(
+        np.flipud(occ), resolution=0.05, origin=(0.0, 0.0, 0.0), name="office", **keys
+    )
     assert [o.rect for o in from_array.obstacles] == [o.rect for o in from_file.obstacles]
     assert from_array.regions == from_file.regions
     # A bool array: True occupied (no unknown pixels: fewer blocked pixels).
     as_bool = ltlplan.Map.from_grid(np.flipud(image == GM.OCCUPIED), resolution=0.05, **keys)
-    assert np.array_equal(
-        _raster(as_bool, image.shape, 0.05), np.flipud(image == GM.OCCUPIED).astype(int)
-    )
+    assert np.array_equal(_raster(as_bool, image.shape, 0.05), np.flipud(image == GM.OCCUPIED).astype(int))
     free_unknown = ltlplan.Map.from_grid(np.flipud(occ), resolution=0.05, unknown_is_free=True, **keys)
     assert np.array_equal(_raster(free_unknown, image.shape, 0.05), _blocked(image, True).astype(int))
 
@@ -125,7 +125,10 @@ def _write(tmp_path: Path, yaml_text: str, image: np.ndarray | None = None, regi
     [
         ("image: none.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n", "grid.image: cannot read"),
         ("resolution: 0.1\norigin: [0, 0, 0]\n", "grid.image: is missing"),
-        ("image: g.pgm\nresolution: 0.1\norigin: [0, 0, 0]\noccupied_thresh: 0.1\nfree_thresh: 0.3\n", "grid.free_thresh"),
+        (
+            "image: g.pgm\nresolution: 0.1\norigin: [0, 0, 0]\noccupied_thresh: 0.1\nfree_thresh: 0.3\n",
+            "grid.free_thresh",
+        ),
         ("image: g.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nfree_thresh: -0.3\n", "grid.free_thresh"),
         ("image: g.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nmode: binary\n", "grid.mode: is 'binary'"),
         ("image: g.pgm\nresolution: 0.1\norigin: [0, 0, 1.57]\n", r"grid.origin\[2\]"),
@@ -142,7 +145,9 @@ def test_bad_grid_files_name_the_field(tmp_path: Path, yaml_text: str, field: st
 def test_grid_path_is_relative_to_the_map_file(tmp_path: Path, monkeypatch) -> None:
     sub = tmp_path / "maps"
     sub.mkdir()
-    path = _write(sub, "image: g.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n", np.full((10, 10), 254, dtype=np.uint8))
+    path = _write(
+        sub, "image: g.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n", np.full((10, 10), 254, dtype=np.uint8)
+    )
     monkeypatch.chdir(tmp_path)
     m = ltlplan.Map.from_json(Path("maps") / path.name)
     assert m.workspace == pytest.approx((0.0, 0.0, 1.0, 1.0))
@@ -173,17 +178,22 @@ def test_collision_check_is_the_euclidean_inflation(seed: int) -> None:
     blocked[0:3, 0:3] = False
     m = ltlplan.Map.from_grid(blocked, resolution=res, start=[0.05, 0.05], robot_radius=0.0)
     dec = m.decompose()
-    pts = np.concatenate([
-        np.stack(np.meshgrid((np.arange(30) + 0.5) * res, (np.arange(24) + 0.5) * res), axis=-1).reshape(-1, 2),
-        rng.uniform([0.0, 0.0], [3.0, 2.4], size=(400, 2)),
-    ])
+    pts = np.concatenate(
+        [
+            np.stack(np.meshgrid((np.arange(30) + 0.5) * res, (np.arange(24) + 0.5) * res), axis=-1).reshape(
+                -1, 2
+            ),
+            rng.uniform([0.0, 0.0], [3.0, 2.4], size=(400, 2)),
+        ]
+    )
     square_rejects = 0
     for p in pts:
         want = _disc_free_brute(blocked, res, p, radius)
         assert dec.segment_valid(tuple(p), tuple(p), radius) == want, p
         # Square inflation (the rectangle grown by the radius) rejects some of these: corners.
         in_square = any(
-            o.rect[0] - radius <= p[0] <= o.rect[2] + radius and o.rect[1] - radius <= p[1] <= o.rect[3] + radius
+            o.rect[0] - radius <= p[0] <= o.rect[2] + radius
+            and o.rect[1] - radius <= p[1] <= o.rect[3] + radius
             for o in m.obstacles
         )
         square_rejects += int(in_square and want)
@@ -219,9 +229,11 @@ def test_region_kinds_read_by_both_readers() -> None:
     doc = json.loads((ROOT / "examples" / "paper.json").read_text())
     fast = ltlplan.Map.from_dict(doc)
     slow = ltlplan.Map(ltlplan._core.Map.from_dict(doc, False))
-    assert [r.kind for r in fast.regions] == [r.kind for r in slow.regions] == [
-        "start", "goal", "goal", "goal", "goal", "unsafe"
-    ]
+    assert (
+        [r.kind for r in fast.regions]
+        == [r.kind for r in slow.regions]
+        == ["start", "goal", "goal", "goal", "goal", "unsafe"]
+    )
     assert region_kind(fast.region("us")) == "unsafe"
     doc["regions"][1].pop("kind")
     assert region_kind(ltlplan.Map.from_dict(doc).region("g1")) == "goal"  # the documented default
@@ -270,8 +282,13 @@ def test_ltlplan_run_reads_grid_maps(ltlplan_run, tmp_path: Path) -> None:
     (tmp_path / "cfg.json").write_text(json.dumps({"map": "office.json", "dfa": "task.dfa.json", "seed": 2}))
     out = tmp_path / "result.json"
     exe = str(Path(ltlplan_run).resolve()) if "/" in ltlplan_run else ltlplan_run
-    p = subprocess.run([exe, str(tmp_path / "cfg.json"), "-o", str(out)], capture_output=True, text=True,
-                       cwd="/", timeout=120)
+    p = subprocess.run(
+        [exe, str(tmp_path / "cfg.json"), "-o", str(out)],
+        capture_output=True,
+        text=True,
+        cwd="/",
+        timeout=120,
+    )
     assert p.returncode == 0, p.stderr
     result = json.loads(out.read_text())
     assert result["status"] == "solved"
@@ -298,4 +315,6 @@ def test_cli_decompose_lists_region_kinds(capsys) -> None:
 
     assert main(["decompose", str(EXAMPLE)]) == 0
     lines = capsys.readouterr().out.splitlines()
-    assert lines[1] == "regions: office_a (goal), office_b (goal), lab (unsafe), corridor (zone), home (start)"
+    assert (
+        lines[1] == "regions: office_a (goal), office_b (goal), lab (unsafe), corridor (zone), home (start)"
+    )
