@@ -472,7 +472,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
     from .map import Map
     from .plan import check_planner, plan
 
-    m = Map.from_json(args.map)
+    m = Map.from_json(args.map, unknown_is_free=args.unknown_is_free or None)
     check_planner(args.planner)
     tracking = _parse_assignments(args.tracking, "--tracking")
     if tracking and not args.verify:
@@ -516,6 +516,14 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
         data = view_data(doc, m)
         _write_output(args.html, render_html(data), "viewer")
+    if args.export and res.solved:
+        try:
+            res.export(
+                args.export, args.export_format, source=args.export_source, max_spacing=args.max_spacing
+            )
+        except ValueError as e:
+            raise CliError(f"--export: {e}") from None
+        say(f"wrote {args.export}")
     if not res.solved:
         return EXIT_NOT_SOLVED
     if res.tracking is not None and not res.tracking.passed:
@@ -543,6 +551,7 @@ def cmd_decompose(args: argparse.Namespace) -> int:
             progress.close()
     say(f"{d.num_cells} cells, {len(d.edges)} directed edges, free area {d.free_area:.3f} m^2")
     say(f"start cell {d.start_cell}")
+    say("regions: " + ", ".join(f"{r.name} ({r.kind or 'no kind'})" for r in m.regions))
     counts: dict[str, int] = {}
     for c in range(d.num_cells):
         for name in d.label_names(c):
@@ -1014,6 +1023,18 @@ def build_parser() -> argparse.ArgumentParser:
         help="write the result JSON (read by 'ltlplan verify' and 'ltlplan view'; '-' for stdout)",
     )
     p.add_argument("--html", metavar="FILE", help="write the interactive viewer page ('-' for stdout)")
+    p.add_argument(
+        "--unknown_is_free", action="store_true", help="grid maps: unknown pixels are free, not obstacles"
+    )
+    p.add_argument("--export", metavar="FILE", help="write the path (CSV, JSON, nav_msgs/Path YAML)")
+    p.add_argument("--export_format", choices=("csv", "json", "nav_path"), help="default: from FILE's suffix")
+    p.add_argument(
+        "--export_source",
+        choices=("path", "trajectory"),
+        default="path",
+        help="the planned path (default) or the driven trajectory (needs --verify)",
+    )
+    p.add_argument("--max_spacing", type=float, metavar="M", help="exported waypoints at most M metres apart")
     p.set_defaults(func=cmd_plan)
 
     p = sub.add_parser(
