@@ -40,6 +40,7 @@ add_library(ltlplan_core STATIC
   cpp/src/planner.cpp
   cpp/src/json_io.cpp
   cpp/src/visibility.cpp
+  cpp/src/task_optimum.cpp
 )
 add_library(ltlplan::core ALIAS ltlplan_core)
 if(LTLPLAN_WITH_OMPL)
@@ -111,6 +112,7 @@ if(LTLPLAN_BUILD_TESTS)
     tests/cpp/test_channel.cpp
     tests/cpp/test_shortening.cpp
     tests/cpp/test_visibility.cpp
+    tests/cpp/test_task_optimum.cpp
   )
   target_link_libraries(ltlplan_tests PRIVATE ltlplan::core GTest::gtest GTest::gtest_main)
   target_compile_definitions(ltlplan_tests PRIVATE LTLPLAN_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -6,6 +6,7 @@
 #include "ltlplan/json_io.hpp"
 #include "ltlplan/planner.hpp"
 #include "ltlplan/product.hpp"
+#include "ltlplan/task_optimum.hpp"
 
 namespace ltlplan::bindings {
 
@@ -254,6 +255,35 @@ void bindPlanning(py::module_& m) {
     return r;
   }, py::arg("options"), py::arg("message"), py::arg("decomposition_s") = 0.0, py::arg("total_s") = 0.0,
      "A result with status \"timeout\", no route and no path (options given as for plan, validated).");
+
+  m.def("task_optimum", [](const Map& map, const Dfa& dfa, double spacing, int corner_steps, double timeout_s) {
+    TaskOptimumOptions o;
+    o.spacing = spacing;
+    o.corner_steps = corner_steps;
+    o.timeout_s = timeout_s;
+    TaskOptimum r;
+    {
+      py::gil_scoped_release release;
+      r = taskOptimum(map, dfa, o);
+    }
+    py::dict out;
+    out["found"] = r.found;
+    out["timed_out"] = r.timed_out;
+    out["lower"] = r.lower;
+    out["upper"] = r.upper;
+    out["lower_certified"] = r.lower_certified;
+    out["path"] = pointsToArray(r.path);
+    out["spacing"] = r.spacing;
+    out["events"] = r.events;
+    out["vertices"] = r.vertices;
+    out["expanded"] = r.expanded;
+    out["time_s"] = r.time_s;
+    out["message"] = r.message;
+    return out;
+  }, py::arg("map"), py::arg("dfa"), py::arg("spacing") = 0.0, py::arg("corner_steps") = 8, py::arg("timeout_s") = 120.0,
+     "The whole task's optimum on a rectangle map as a certified interval (visibility graph x DFA): a dict with "
+     "found, lower, upper (lower <= optimum <= upper), path (of length upper), spacing, events, vertices, "
+     "expanded, time_s, timed_out, lower_certified, message.");
 
   m.def("planner_names", &samplingPlannerNames, "Low-level planners this build offers.");
   m.def("has_ompl", &hasOmpl, "Whether the OMPL backend (planner=\"ompl:<Name>\") was built in.");

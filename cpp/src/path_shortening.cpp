@@ -121,6 +121,7 @@ struct Sleeve {
   std::vector<Portal> portals;  // raw portals shrunk
   Vec2 inward;
   double depth = 0.0;  // how far past the goal portal the stage ends
+  double extent = 0.0;  // the goal cell's extent in the inward direction
 
   void update() {
     portals.resize(raw.size());
@@ -170,6 +171,7 @@ bool makeSleeveFromCells(const Decomposition& d, const std::vector<int>& simple,
   // keeps the same room for a tracking controller as a pass by an obstacle does.
   const Rect& goal = d.cell(simple.back()).rect;
   const double extent = out->inward.x() != 0.0 ? goal.width() : goal.height();
+  out->extent = extent;
   out->depth = std::max(kInside, std::min(shrink, 0.45 * extent));
   return true;
 }
@@ -581,6 +583,202 @@ std::vector<Vec2> channelPath(const Decomposition& d, const ProblemFactory& stag
   return std::move(pulled.front());
 }
 
+namespace {
+
+/// The point of the closed rectangle r minimising |a - p| + |p - b| (a convex function: on the
+/// segment a-b where it meets r, else on r's boundary, found edge by edge by golden-section search).
+Vec2 bestMeetingPoint(const Rect& r, const Vec2& a, const Vec2& b) {
+  double t0 = 0.0;
+  double t1 = 0.0;
+  if (clipSegment(a, b, r, &t0, &t1)) return a + t0 * (b - a);
+  auto f = [&](const Vec2& p) { return (p - a).norm() + (b - p).norm(); };
+  Vec2 best = r.closestPoint(a);
+  double fb = f(best);
+  const auto c = r.corners();
+  constexpr double kPhi = 0.6180339887498949;
+  for (int e = 0; e < 4; ++e) {
+    const Vec2 u = c[static_cast<std::size_t>(e)];
+    const Vec2 v = c[static_cast<std::size_t>((e + 1) % 4)];
+    double lo = 0.0;
+    double hi = 1.0;
+    double x1 = hi - kPhi * (hi - lo);
+    double x2 = lo + kPhi * (hi - lo);
+    double f1 = f(u + x1 * (v - u));
+    double f2 = f(u + x2 * (v - u));
+    for (int it = 0; it < 60 && hi - lo > 1e-10; ++it) {
+      if (f1 <= f2) {
+        hi = x2;
+        x2 = x1;
+        f2 = f1;
+        x1 = hi - kPhi * (hi - lo);
+        f1 = f(u + x1 * (v - u));
+      } else {
+        lo = x1;
+        x1 = x2;
+        f1 = f2;
+        x2 = lo + kPhi * (hi - lo);
+        f2 = f(u + x2 * (v - u));
+      }
+    }
+    for (double x : {0.0, 0.5 * (lo + hi), 1.0}) {
+      const Vec2 p = u + x * (v - u);
+      if (f(p) < fb) {
+        fb = f(p);
+        best = p;
+      }
+    }
+  }
+  return best;
+}
+
+/// The goal cell a stage point lies in, shrunk to where a stage point may be (kStageDepth inside).
+bool stageBox(const Decomposition& d, const Vec2& p, Rect* out) {
+  const int c = d.locate(p);
+  if (c < 0) return false;
+  const Rect& r = d.cell(c).rect;
+  const double in = std::max(kInside, std::min(kStageDepth, 0.45 * std::min(r.width(), r.height())));
+  *out = r.inflated(-in);
+  return out->xmin <= out->xmax && out->ymin <= out->ymax;
+}
+
+}  // namespace
+
+std::vector<std::vector<Vec2>> shortenTask(const Decomposition& d, const std::vector<ProblemFactory>& stages,
+                                           std::vector<std::vector<Vec2>> pieces, std::size_t iterations, Rng& rng,
+                                           std::size_t* motion_checks) {
+  const std::size_t n = pieces.size();
+  if (n < 2 || stages.size() != n) return pieces;
+  for (const auto& p : pieces) {
+    if (p.size() < 2) return pieces;
+  }
+  std::size_t checks = 0;
+  std::vector<std::unique_ptr<PlanningProblem>> problems(n);
+  auto problem = [&](std::size_t k) -> const PlanningProblem& {
+    if (!problems[k] || problems[k]->start() != pieces[k].front()) {
+      if (problems[k]) checks += problems[k]->motionChecks();
+      problems[k] = stages[k](pieces[k].front());
+    }
+    return *problems[k];
+  };
+  // Would p do as the point between stage k and stage k + 1, with a before it and b after it?
+  // (a_is_start: a is stage k's start; after_b: the vertex after b, if any.)
+  auto stagePointValid = [&](std::size_t k, const Vec2& p, bool a_is_start, const Vec2& a, const Vec2& b,
+                             const Vec2* after_b, std::unique_ptr<PlanningProblem>* next_out) {
+    const PlanningProblem& pk = problem(k);
+    if (!pk.isGoal(p) || pk.isGoal(a) || p == a || p == b) return false;
+    if (!pk.motionValid(a, p, a_is_start)) return false;
+    auto next = stages[k + 1](p);
+    const bool ok = next->motionValid(p, b, true) && (after_b == nullptr || next->motionValid(b, *after_b, false));
+    checks += next->motionChecks();
+    if (ok) *next_out = std::move(next);
+    return ok;
+  };
+  auto total = [&]() {
+    double len = 0.0;
+    for (const auto& p : pieces) len += pathLength(p);
+    return len;
+  };
+  // 1. Slide each stage point to where its two legs are shortest (bisecting back towards where it
+  //    was while that is not valid), sweeping until nothing moves.
+  auto slide = [&]() {
+    bool moved_any = false;
+    for (int sweep = 0; sweep < 8; ++sweep) {
+      bool moved = false;
+      for (std::size_t k = 0; k + 1 < n; ++k) {
+        std::vector<Vec2>& pk = pieces[k];
+        std::vector<Vec2>& pn = pieces[k + 1];
+        const Vec2 e = pk.back();
+        const Vec2 a = pk[pk.size() - 2];
+        const Vec2 b = pn[1];
+        Rect box;
+        if (!stageBox(d, e, &box)) continue;
+        const Vec2 target = bestMeetingPoint(box, a, b);
+        const double before = (e - a).norm() + (b - e).norm();
+        for (double lambda = 1.0; lambda > 1e-3; lambda *= 0.5) {
+          const Vec2 p = e + lambda * (target - e);
+          if ((p - a).norm() + (b - p).norm() >= before - 1e-9) break;
+          std::unique_ptr<PlanningProblem> next;
+          if (!stagePointValid(k, p, pk.size() == 2, a, b, nullptr, &next)) continue;
+          pk.back() = p;
+          pn.front() = p;
+          checks += next->motionChecks();
+          if (problems[k + 1]) checks += problems[k + 1]->motionChecks();
+          problems[k + 1] = std::move(next);
+          moved = true;
+          break;
+        }
+      }
+      moved_any = moved_any || moved;
+      if (!moved) break;
+    }
+    return moved_any;
+  };
+  slide();
+  // 2. Random shortcuts across a stage boundary: from a point on stage k's piece to a point on
+  //    stage k + 1's, the new stage point where the shortcut enters the goal cell.
+  for (std::size_t it = 0; it < iterations * (n - 1); ++it) {
+    const std::size_t k = static_cast<std::size_t>(rng.index(n - 1));
+    std::vector<Vec2>& pk = pieces[k];
+    std::vector<Vec2>& pn = pieces[k + 1];
+    std::vector<double> ck(pk.size(), 0.0);
+    std::vector<double> cn(pn.size(), 0.0);
+    for (std::size_t i = 1; i < pk.size(); ++i) ck[i] = ck[i - 1] + (pk[i] - pk[i - 1]).norm();
+    for (std::size_t i = 1; i < pn.size(); ++i) cn[i] = cn[i - 1] + (pn[i] - pn[i - 1]).norm();
+    if (ck.back() <= 0.0 || cn.back() <= 0.0) continue;
+    std::size_t ia = 0;
+    std::size_t ib = 0;
+    const Vec2 a = pointAt(pk, ck, rng.uniform() * ck.back(), &ia);
+    const Vec2 b = pointAt(pn, cn, rng.uniform() * cn.back(), &ib);
+    Rect box;
+    if (!stageBox(d, pk.back(), &box)) continue;
+    double t0 = 0.0;
+    double t1 = 0.0;
+    if (!clipSegment(a, b, box, &t0, &t1)) continue;
+    const Vec2 e = a + t0 * (b - a);
+    const double old_len = (ck.back() - (ck[ia] + (a - pk[ia]).norm())) + (cn[ib] + (b - pn[ib]).norm());
+    if ((e - a).norm() + (b - e).norm() >= old_len - 1e-9) continue;
+    const PlanningProblem& prob = problem(k);
+    if (a != pk[ia] && !prob.motionValid(pk[ia], a, ia == 0)) continue;
+    std::unique_ptr<PlanningProblem> next;
+    const Vec2* after_b = ib + 1 < pn.size() && b != pn[ib + 1] ? &pn[ib + 1] : nullptr;
+    if (!stagePointValid(k, e, a == pk.front(), a, b, after_b, &next)) continue;
+    std::vector<Vec2> nk(pk.begin(), pk.begin() + static_cast<std::ptrdiff_t>(ia + 1));
+    if (nk.back() != a) nk.push_back(a);
+    nk.push_back(e);
+    std::vector<Vec2> nn = {e};
+    if (b != e) nn.push_back(b);
+    for (std::size_t i = ib + 1; i < pn.size(); ++i) {
+      if (nn.back() != pn[i]) nn.push_back(pn[i]);
+    }
+    if (nn.size() < 2) continue;
+    pk.swap(nk);
+    pn.swap(nn);
+    checks += next->motionChecks();
+    if (problems[k + 1]) checks += problems[k + 1]->motionChecks();
+    problems[k + 1] = std::move(next);
+  }
+  // 3. Each stage shortened again from its new start, and the stage points slid once more.
+  const double before = total();
+  std::vector<std::vector<Vec2>> saved = pieces;
+  for (std::size_t k = 0; k < n; ++k) {
+    auto p = stages[k](pieces[k].front());
+    shortcutStage(*p, &pieces[k], rng, 0);
+    checks += p->motionChecks();
+    if (k + 1 < n) pieces[k + 1].front() = pieces[k].back();
+  }
+  for (auto& p : problems) {
+    if (p) checks += p->motionChecks();
+    p.reset();
+  }
+  slide();
+  if (total() > before) pieces = std::move(saved);
+  for (const auto& p : problems) {
+    if (p) checks += p->motionChecks();
+  }
+  if (motion_checks != nullptr) *motion_checks += checks;
+  return pieces;
+}
+
 std::vector<std::vector<Vec2>> shortenStages(const Decomposition& d, const std::vector<ProblemFactory>& stages,
                                              std::vector<std::vector<Vec2>> pieces, const ShortenOptions& o,
                                              Rng& rng, ShortenStats* stats) {
@@ -630,6 +828,14 @@ std::vector<std::vector<Vec2>> shortenStages(const Decomposition& d, const std::
     }
     if (route.size() == pieces.size()) candidates.push_back(std::move(route));
   }
+  if (o.task) {  // the same channels with the stage points just inside their goals
+    const std::size_t n = candidates.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      std::vector<Sleeve> shallow = candidates[i];
+      for (Sleeve& sl : shallow) sl.depth = std::max(kInside, std::min(kStageDepth, 0.45 * sl.extent));
+      candidates.push_back(std::move(shallow));
+    }
+  }
   std::vector<std::vector<Vec2>> best;
   for (auto& sleeves : candidates) {
     auto pulled = pullAndRepair(d, stages, sleeves, pieces.front().front(), o.clearance, &stats->motion_checks);
@@ -640,6 +846,7 @@ std::vector<std::vector<Vec2>> shortenStages(const Decomposition& d, const std::
     stats->funnel_applied = true;
     shortcutAll(&pieces);
   }
+  if (o.task && pieces.size() > 1) pieces = shortenTask(d, stages, std::move(pieces), o.iterations, rng, &stats->motion_checks);
   stats->length_after = total(pieces);
   stats->time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return pieces;

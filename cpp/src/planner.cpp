@@ -80,13 +80,13 @@ PlanOptions PlanOptions::fromJson(const nlohmann::json& j) {
   enum Key {
     kPlanner, kHighLevel, kSeed, kStepSize, kGoalBias, kMaxIterations, kNumSamples, kKNeighbors,
     kNearestNeighbors, kRecordGraph, kAnytimeIterations, kClearance, kLowLevel, kCorridor, kTimeout, kPortalStep,
-    kMaxExpansions, kShorten, kShortenIterations, kMaxReplans, kNumKeys
+    kMaxExpansions, kShorten, kShortenIterations, kShortenTask, kMaxReplans, kNumKeys
   };
   static constexpr std::array<std::string_view, kNumKeys> kNames = {
       "planner", "high_level", "seed", "step_size", "goal_bias", "max_iterations",
       "num_samples", "k_neighbors", "nearest_neighbors", "record_graph", "anytime_iterations", "clearance",
       "low_level", "corridor", "timeout_s", "portal_step", "max_expansions", "shorten", "shorten_iterations",
-      "max_replans"};
+      "shorten_task", "max_replans"};
   // One pass over the given keys (an options object has a handful of them).
   std::array<const nlohmann::json*, kNumKeys> given{};
   for (auto it = j.begin(); it != j.end(); ++it) {
@@ -124,6 +124,7 @@ PlanOptions PlanOptions::fromJson(const nlohmann::json& j) {
   if (at(kMaxExpansions)) o.max_expansions = getUInt64(*at(kMaxExpansions), name(kMaxExpansions));
   if (at(kShorten)) o.shorten = json_util::getBool(*at(kShorten), name(kShorten));
   if (at(kShortenIterations)) o.shorten_iterations = getUInt64(*at(kShortenIterations), name(kShortenIterations));
+  if (at(kShortenTask)) o.shorten_task = json_util::getBool(*at(kShortenTask), name(kShortenTask));
   if (at(kMaxReplans)) o.max_replans = json_util::getInt(*at(kMaxReplans), name(kMaxReplans));
   o.validate();
   return o;
@@ -149,6 +150,7 @@ nlohmann::json PlanOptions::toJson() const {
           {"max_expansions", max_expansions},
           {"shorten", shorten},
           {"shorten_iterations", shorten_iterations},
+          {"shorten_task", shorten_task},
           {"max_replans", max_replans}};
 }
 
@@ -399,6 +401,7 @@ void finishPath(const Decomposition& d, const std::vector<ProblemFactory>& facto
     so.iterations = o.shorten_iterations;
     so.clearance = o.clearance;
     so.channels = channels;
+    so.task = o.shorten_task;
     ShortenStats stats;
     pieces = shortenStages(d, factories, std::move(pieces), so, rng, &stats);
     r->timings.shorten_s = stats.time_s;

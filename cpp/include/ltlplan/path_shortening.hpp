@@ -65,7 +65,26 @@ struct ShortenOptions {
   /// Optional: per stage, a channel of cells (ending in the stage's goal cell) to pull the
   /// string through besides the one the path itself passes, e.g. the high-level route's.
   const std::vector<std::vector<int>>* channels = nullptr;
+  /// Shorten the whole task, not leg by leg: the stage points (where one stage enters its goal and
+  /// the next begins) slide inside their goal cells to where the two legs meeting there are
+  /// shortest, shortcuts cross stage boundaries, and strings are pulled with the stage points just
+  /// inside the goal (kStageDepth) instead of the clearance deep. Every change is validated by the
+  /// stages' own problems, so the label trace stays accepted and the robot radius and the soft
+  /// clearance are kept as before.
+  bool task = false;
 };
+
+/// How far inside its goal cell a stage point lies when the whole task is shortened (m; at most
+/// 0.45 of the cell's extent).
+constexpr double kStageDepth = 1e-3;
+
+/// The whole-task pass on its own (what shortenStages does after its legs when options.task is
+/// set): slide every stage point inside its goal cell and take `iterations` random shortcuts that
+/// cross a stage boundary (the new stage point where the shortcut enters the goal cell), then
+/// shortcut each stage again. Pieces as for shortenStages; each stays valid for its stage.
+std::vector<std::vector<Vec2>> shortenTask(const Decomposition& d, const std::vector<ProblemFactory>& stages,
+                                           std::vector<std::vector<Vec2>> pieces, std::size_t iterations, Rng& rng,
+                                           std::size_t* motion_checks = nullptr);
 
 struct ShortenStats {
   double length_before = 0.0;

@@ -71,6 +71,10 @@ struct PlanOptions {
   bool shorten = true;
   /// Random shortcut attempts per stage.
   std::size_t shorten_iterations = 100;
+  /// Shorten the whole task, not leg by leg (with shorten): the stage points, where one stage's
+  /// visit ends and the next stage begins, slide inside their goal cells and shortcuts cross stage
+  /// boundaries, every change validated by the stages' own rules (ShortenOptions::task).
+  bool shorten_task = true;
   /// High-level feedback: how often a failed stage may send the route search around it.
   int max_replans = 3;
   /// Raise to stop planning from another thread or a signal handler (not part of the JSON).
@@ -78,7 +82,8 @@ struct PlanOptions {
 
   /// Keys: planner, high_level, seed, step_size, goal_bias, max_iterations, num_samples,
   /// k_neighbors, nearest_neighbors, record_graph, anytime_iterations, clearance, low_level,
-  /// corridor, timeout_s, portal_step, max_expansions, shorten, shorten_iterations, max_replans.
+  /// corridor, timeout_s, portal_step, max_expansions, shorten, shorten_iterations, shorten_task,
+  /// max_replans.
   /// Unknown keys are errors.
   static PlanOptions fromJson(const nlohmann::json& j);
   nlohmann::json toJson() const;
