@@ -583,6 +583,20 @@ std::vector<Vec2> channelPath(const Decomposition& d, const ProblemFactory& stag
   return std::move(pulled.front());
 }
 
+std::vector<std::vector<Vec2>> taskChannelPaths(const Decomposition& d, const std::vector<ProblemFactory>& stages,
+                                                const std::vector<std::vector<int>>& channels, const Vec2& start,
+                                                double clearance, std::size_t* motion_checks) {
+  if (stages.size() != channels.size() || stages.empty()) return {};
+  std::vector<Sleeve> sleeves(channels.size());
+  for (std::size_t k = 0; k < channels.size(); ++k) {
+    if (!makeSleeveFromCells(d, withoutLoops(channels[k]), clearance + 1e-6, &sleeves[k])) return {};
+  }
+  std::size_t checks = 0;
+  auto pulled = pullAndRepair(d, stages, sleeves, start, clearance, &checks);
+  if (motion_checks != nullptr) *motion_checks += checks;
+  return pulled;
+}
+
 namespace {
 
 /// The point of the closed rectangle r minimising |a - p| + |p - b| (a convex function: on the

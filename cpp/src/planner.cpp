@@ -520,6 +520,29 @@ void planHierarchical(const TransitionSystem& ts, const SamplingPlanner& planner
   const auto t_cl = Clock::now();
   const CellClearances clearances = std::make_shared<const std::vector<double>>(cellClearances(d, o.clearance));
   r->timings.low_level_s += std::chrono::duration<double>(Clock::now() - t_cl).count();
+  // The route-channel paths of the whole route, their meeting points placed together; a stage
+  // that starts where its joint piece starts takes it, any other builds its own from where it is.
+  std::vector<std::vector<Vec2>> joint;
+  auto jointChannels = [&]() {
+    joint.clear();
+    if (o.low_level != LowLevel::Channel || route.stages.size() < 3) return;
+    const auto t_joint = Clock::now();
+    std::vector<ProblemFactory> fs;
+    std::vector<std::vector<int>> cells;
+    for (std::size_t i = 0; i + 1 < route.stages.size(); ++i) {
+      const Stage st = route.stages[i];
+      fs.push_back([&ts, st, &o, &clearances](const Vec2& s) -> std::unique_ptr<PlanningProblem> {
+        return makeStageProblem(ts, st, s, o.corridor, o.clearance, clearances);
+      });
+      cells.push_back(st.cells);
+      cells.back().push_back(st.target_cell);
+    }
+    std::size_t checks = 0;
+    joint = taskChannelPaths(d, fs, cells, p, o.clearance, &checks);
+    r->motion_checks += checks;
+    r->timings.low_level_s += std::chrono::duration<double>(Clock::now() - t_joint).count();
+  };
+  jointChannels();
   while (k + 1 < route.stages.size()) {
     const Stage st = route.stages[k];
     StageResult sr;
@@ -534,7 +557,9 @@ void planHierarchical(const TransitionSystem& ts, const SamplingPlanner& planner
     CellClearances stage_clearances = clearances;
     std::size_t channel_checks = 0;
     const auto t_channel = Clock::now();
-    if (o.low_level == LowLevel::Channel) {
+    if (o.low_level == LowLevel::Channel && k < joint.size() && joint[k].front() == p) {
+      sr.channel_path = joint[k];
+    } else if (o.low_level == LowLevel::Channel) {
       std::vector<int> channel = st.cells;
       channel.push_back(st.target_cell);
       sr.channel_path = channelPath(d, [&](const Vec2& s) -> std::unique_ptr<PlanningProblem> {
@@ -629,6 +654,7 @@ void planHierarchical(const TransitionSystem& ts, const SamplingPlanner& planner
       return;
     }
     k = 0;
+    jointChannels();
   }
   for (int c : route.stages.back().cells) executed.push_back({c, route.stages.back().dfa_state});
   r->route.steps = executed;

@@ -328,6 +328,28 @@ TEST(TaskOptimum, PaperTasksPlannedNearTheOptimumAndNeverBelowIt) {
   }
 }
 
+TEST(TaskOptimum, PaperTasksRouteChannelPathAloneWithinFivePercent) {
+  // The sampler gets one iteration, so every stage takes its route-channel path; unshortened, the
+  // whole path is within 5% of the optimum (the stages' meeting points are placed together).
+  const auto map = testing::paperMap();
+  const auto d = Decomposition::build(map, DecompositionOptions());
+  for (const Dfa& dfa : {testing::sequentialDfa(), testing::choiceDfa()}) {
+    TaskOptimumOptions to;
+    to.spacing = 0.02;
+    const TaskOptimum opt = taskOptimum(*map, dfa, to);
+    ASSERT_TRUE(opt.found);
+    PlanOptions o;
+    o.sampling.max_iterations = 1;
+    o.shorten = false;
+    const PlanResult r = plan(*d, dfa, o);
+    ASSERT_EQ(r.status, PlanStatus::Solved) << r.message;
+    for (const StageResult& s : r.stages) ASSERT_EQ(s.source, "channel");
+    EXPECT_TRUE(dfa.accepts(labelTrace(*d, r.path)));
+    EXPECT_GE(r.path_length, opt.lower - 1e-6);
+    EXPECT_LE(r.path_length / opt.lower, 1.05);
+  }
+}
+
 TEST(TaskOptimum, WholeTaskShorteningKeepsTheTaskOnRobotSizeMaps) {
   // Random maps with a robot radius and a sequence with a rule from its second stage: with and
   // without whole-task shortening the path is accepted, collision-free for the radius, and never

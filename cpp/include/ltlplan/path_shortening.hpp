@@ -58,6 +58,14 @@ using ProblemFactory = std::function<std::unique_ptr<PlanningProblem>(const Vec2
 std::vector<Vec2> channelPath(const Decomposition& d, const ProblemFactory& stage, const std::vector<int>& cells,
                               const Vec2& start, double clearance, std::size_t* motion_checks = nullptr);
 
+/// The route-channel paths of a whole route at once: piece k runs from where piece k - 1 ends
+/// through `channels[k]` (stage k's route cells followed by its target cell), the points where the
+/// stages meet placed together (coordinate descent over all of them) instead of stage by stage.
+/// Each piece is valid for its stage's problem; empty when no valid set was found.
+std::vector<std::vector<Vec2>> taskChannelPaths(const Decomposition& d, const std::vector<ProblemFactory>& stages,
+                                                const std::vector<std::vector<int>>& channels, const Vec2& start,
+                                                double clearance, std::size_t* motion_checks = nullptr);
+
 struct ShortenOptions {
   std::size_t iterations = 100;
   /// Clearance the stages keep; portals are shrunk by it before string pulling.
