@@ -661,7 +661,7 @@ std::vector<std::vector<Vec2>> shortenTask(const Decomposition& d, const std::ve
                                            std::vector<std::vector<Vec2>> pieces, std::size_t iterations, Rng& rng,
                                            std::size_t* motion_checks) {
   const std::size_t n = pieces.size();
-  if (n < 2 || stages.size() != n) return pieces;
+  if (n < 1 || stages.size() != n) return pieces;
   for (const auto& p : pieces) {
     if (p.size() < 2) return pieces;
   }
@@ -722,6 +722,23 @@ std::vector<std::vector<Vec2>> shortenTask(const Decomposition& d, const std::ve
           break;
         }
       }
+      // The end of the last stage: as close to the vertex before it as its goal cell allows.
+      std::vector<Vec2>& last = pieces[n - 1];
+      Rect box;
+      if (stageBox(d, last.back(), &box)) {
+        const Vec2 e = last.back();
+        const Vec2 a = last[last.size() - 2];
+        const Vec2 target = box.closestPoint(a);
+        const PlanningProblem& pl = problem(n - 1);
+        for (double lambda = 1.0; lambda > 1e-3; lambda *= 0.5) {
+          const Vec2 p = e + lambda * (target - e);
+          if ((p - a).norm() >= (e - a).norm() - 1e-9) break;
+          if (p == a || !pl.isGoal(p) || !pl.motionValid(a, p, last.size() == 2)) continue;
+          last.back() = p;
+          moved = true;
+          break;
+        }
+      }
       moved_any = moved_any || moved;
       if (!moved) break;
     }
@@ -730,7 +747,7 @@ std::vector<std::vector<Vec2>> shortenTask(const Decomposition& d, const std::ve
   slide();
   // 2. Random shortcuts across a stage boundary: from a point on stage k's piece to a point on
   //    stage k + 1's, the new stage point where the shortcut enters the goal cell.
-  for (std::size_t it = 0; it < iterations * (n - 1); ++it) {
+  for (std::size_t it = 0; n > 1 && it < iterations * (n - 1); ++it) {
     const std::size_t k = static_cast<std::size_t>(rng.index(n - 1));
     std::vector<Vec2>& pk = pieces[k];
     std::vector<Vec2>& pn = pieces[k + 1];
@@ -860,7 +877,7 @@ std::vector<std::vector<Vec2>> shortenStages(const Decomposition& d, const std::
     stats->funnel_applied = true;
     shortcutAll(&pieces);
   }
-  if (o.task && pieces.size() > 1) pieces = shortenTask(d, stages, std::move(pieces), o.iterations, rng, &stats->motion_checks);
+  if (o.task) pieces = shortenTask(d, stages, std::move(pieces), o.iterations, rng, &stats->motion_checks);
   stats->length_after = total(pieces);
   stats->time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return pieces;
