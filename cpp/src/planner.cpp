@@ -539,6 +539,24 @@ void planHierarchical(const TransitionSystem& ts, const SamplingPlanner& planner
     }
     std::size_t checks = 0;
     joint = taskChannelPaths(d, fs, cells, p, o.clearance, &checks);
+    // Stage by stage, each from where the one before ends: the shorter of the two is taken (the
+    // joint placement's repairs may need a wider berth than one stage's).
+    std::vector<std::vector<Vec2>> chain;
+    Vec2 at = p;
+    for (std::size_t i = 0; i < fs.size(); ++i) {
+      chain.push_back(channelPath(d, fs[i], cells[i], at, o.clearance, &checks));
+      if (chain.back().empty()) {
+        chain.clear();
+        break;
+      }
+      at = chain.back().back();
+    }
+    auto total = [](const std::vector<std::vector<Vec2>>& ps) {
+      double len = 0.0;
+      for (const auto& x : ps) len += pathLength(x);
+      return len;
+    };
+    if (!chain.empty() && (joint.empty() || total(chain) < total(joint))) joint = std::move(chain);
     r->motion_checks += checks;
     r->timings.low_level_s += std::chrono::duration<double>(Clock::now() - t_joint).count();
   };
