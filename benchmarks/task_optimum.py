@@ -11,9 +11,9 @@ planner (``rrt``, ``rrtconnect``, ``prm``, ``rrtstar``, ``prmstar``, ``ompl:RRTC
 core has OMPL, ``channel``: the route-channel path alone, before any
 shortening (the sampler gets one iteration, so every stage takes its channel path), and
 ``channel+shorten``: the same path shortened), it plans with default options for each seed and
-prints the median and the worst of length / optimum. The optimum is ``ltlplan._core.task_optimum`` (visibility graph x DFA), a
-certified interval [lower, upper]; the ratios divide by ``lower``, so they are upper bounds on
-the true ratios.
+prints the median and the worst of length / optimum. The optimum is
+``ltlplan._core.task_optimum`` (visibility graph x DFA), a certified interval [lower, upper]; the
+ratios divide by ``lower``, so they are upper bounds on the true ratios.
 
 ``--before DIR`` also plans with the ``ltlplan`` package found in DIR (e.g. a released version,
 ``/work/main/python``), in a subprocess, and prints its ratios next to these ("before" and
@@ -137,8 +137,10 @@ def main() -> None:
                 print(f"{name} / {key}: no optimum ({opt['message']})")
                 continue
             lo, hi = opt["lower"], opt["upper"]
-            print(f"\n{name} / {key}: optimum in [{lo:.4f}, {hi:.4f}] m (spacing {opt['spacing']:.4g} m, "
-                  f"{opt['vertices']} points, {opt['time_s']:.2f} s); length / {lo:.4f}, {args.seeds} seeds")
+            print(
+                f"\n{name} / {key}: optimum in [{lo:.4f}, {hi:.4f}] m (spacing {opt['spacing']:.4g} m, "
+                f"{opt['vertices']} points, {opt['time_s']:.2f} s); length / {lo:.4f}, {args.seeds} seeds"
+            )
             head = "| planner | median | worst |" + (" median before | worst before |" if before else "")
             print(head)
             print("|" + "---|" * (head.count("|") - 1))

@@ -84,7 +84,8 @@ def test_robot_radius_interval_holds_the_round_corner_optimum():
     r = optimum(m, "F a", spacing=0.05)
     assert r["found"]
     # The grown obstacle with square corners gives a path no shorter than the round-corner optimum.
-    square, _ = _core.shortest_path([(3.5, -1.0, 5.5, 6.5)], (0.5, 0.5, 9.5, 9.5), m.start, (8.0, 1.0, 9.0, 2.0))
+    grown = [(3.5, -1.0, 5.5, 6.5)]
+    square, _ = _core.shortest_path(grown, (0.5, 0.5, 9.5, 9.5), m.start, (8.0, 1.0, 9.0, 2.0))
     assert r["lower"] <= r["upper"] <= square + 1e-9
     assert r["upper"] - r["lower"] < 0.02 * r["upper"]
 
