@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 from conftest import CHOICE_LTL, EXAMPLES, SEQUENTIAL_LTL
@@ -126,3 +128,17 @@ def test_paper_sequential_task_near_its_optimum(paper_map, planner, sequential_o
     assert length(on.path) < length(off.path)
     tracked = ltlplan.plan(paper_map, SEQUENTIAL_LTL, planner=planner, seed=4, verify=True)
     assert tracked.tracking.passed, tracked.tracking.summary()
+
+
+def test_cli_and_config_spell_shorten_task(tmp_path, paper_map_path):
+    from ltlplan.cli import main
+
+    out = tmp_path / "r.json"
+    task = "F(g1 & F g2)"
+    assert main(["plan", str(paper_map_path), "--ltl", task, "--no-shorten_task", "--json", str(out)]) == 0
+    doc = json.loads(out.read_text())
+    assert doc["options"]["shorten_task"] is False
+    assert main(["plan", str(paper_map_path), "--ltl", task, "--json", str(out)]) == 0
+    on = json.loads(out.read_text())
+    assert on["options"]["shorten_task"] is True
+    assert on["path_length"] < doc["path_length"]  # the visit to g1 is 1 mm deep, not the clearance
