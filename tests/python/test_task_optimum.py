@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import json
 
 import numpy as np
@@ -126,6 +127,14 @@ def test_paper_sequential_task_near_its_optimum(paper_map, planner, sequential_o
     bound = 1.01 if planner.endswith("star") else 1.02
     assert length(on.path) / opt["lower"] <= bound
     assert length(on.path) < length(off.path)
+    # The soft clearance (0.1 m) is kept from every obstacle: the paper's map has room for it.
+    path = np.asarray(on.path)
+    near = min(
+        _core.segment_rect_distance(tuple(a), tuple(b), o.rect)
+        for a, b in itertools.pairwise(path)
+        for o in paper_map.obstacles
+    )
+    assert near >= 0.1 - 1e-6
     tracked = ltlplan.plan(paper_map, SEQUENTIAL_LTL, planner=planner, seed=4, verify=True)
     assert tracked.tracking.passed, tracked.tracking.summary()
 
