@@ -12,7 +12,8 @@
 // obstacle and region corners and at the points where the DFA changes state; the latter are the
 // only ones the graph has to approximate, so with edge points at most `spacing` apart the graph's
 // shortest path is at most events * spacing longer than the optimum (events: the most DFA state
-// changes an accepting run can make).
+// changes an accepting run can make). One-way zones are not modelled: on a map with them `lower`
+// stays a lower bound, `upper` may be below what a path that obeys them needs.
 
 #include <cstddef>
 #include <string>
