@@ -45,6 +45,7 @@ add_library(ltlplan_core STATIC
   cpp/src/planner.cpp
   cpp/src/json_io.cpp
   cpp/src/visibility.cpp
+  cpp/src/task_optimum.cpp
 )
 add_library(ltlplan::core ALIAS ltlplan_core)
 if(LTLPLAN_WITH_OMPL)
@@ -120,6 +121,7 @@ if(LTLPLAN_BUILD_TESTS)
     tests/cpp/test_visit.cpp
     tests/cpp/test_shortening.cpp
     tests/cpp/test_visibility.cpp
+    tests/cpp/test_task_optimum.cpp
   )
   target_link_libraries(ltlplan_tests PRIVATE ltlplan::core GTest::gtest GTest::gtest_main ${STB_LIBRARY})
   target_include_directories(ltlplan_tests SYSTEM PRIVATE ${STB_INCLUDE_DIR})

@@ -84,13 +84,13 @@ PlanOptions PlanOptions::fromJson(const nlohmann::json& j) {
   enum Key {
     kPlanner, kHighLevel, kSeed, kStepSize, kGoalBias, kMaxIterations, kNumSamples, kKNeighbors,
     kNearestNeighbors, kRecordGraph, kAnytimeIterations, kClearance, kLowLevel, kCorridor, kTimeout, kPortalStep,
-    kMaxExpansions, kShorten, kShortenIterations, kMaxReplans, kVisitDepth, kNumKeys
+    kMaxExpansions, kShorten, kShortenIterations, kShortenTask, kMaxReplans, kVisitDepth, kNumKeys
   };
   static constexpr std::array<std::string_view, kNumKeys> kNames = {
       "planner", "high_level", "seed", "step_size", "goal_bias", "max_iterations",
       "num_samples", "k_neighbors", "nearest_neighbors", "record_graph", "anytime_iterations", "clearance",
       "low_level", "corridor", "timeout_s", "portal_step", "max_expansions", "shorten", "shorten_iterations",
-      "max_replans", "visit_depth"};
+      "shorten_task", "max_replans", "visit_depth"};
   // One pass over the given keys (an options object has a handful of them).
   std::array<const nlohmann::json*, kNumKeys> given{};
   for (auto it = j.begin(); it != j.end(); ++it) {
@@ -128,6 +128,7 @@ PlanOptions PlanOptions::fromJson(const nlohmann::json& j) {
   if (at(kMaxExpansions)) o.max_expansions = getUInt64(*at(kMaxExpansions), name(kMaxExpansions));
   if (at(kShorten)) o.shorten = json_util::getBool(*at(kShorten), name(kShorten));
   if (at(kShortenIterations)) o.shorten_iterations = getUInt64(*at(kShortenIterations), name(kShortenIterations));
+  if (at(kShortenTask)) o.shorten_task = json_util::getBool(*at(kShortenTask), name(kShortenTask));
   if (at(kMaxReplans)) o.max_replans = json_util::getInt(*at(kMaxReplans), name(kMaxReplans));
   if (at(kVisitDepth) && !at(kVisitDepth)->is_null()) o.visit_depth = getDouble(*at(kVisitDepth), name(kVisitDepth));
   o.validate();
@@ -154,6 +155,7 @@ nlohmann::json PlanOptions::toJson() const {
           {"max_expansions", max_expansions},
           {"shorten", shorten},
           {"shorten_iterations", shorten_iterations},
+          {"shorten_task", shorten_task},
           {"max_replans", max_replans},
           {"visit_depth", visit_depth ? nlohmann::json(*visit_depth) : nlohmann::json(nullptr)}};
 }
@@ -417,6 +419,7 @@ void finishPath(const Decomposition& d, const std::vector<ProblemFactory>& facto
     so.iterations = o.shorten_iterations;
     so.clearance = o.clearance;
     so.channels = channels;
+    so.task = o.shorten_task;
     ShortenStats stats;
     pieces = shortenStages(d, factories, std::move(pieces), so, rng, &stats);
     r->timings.shorten_s = stats.time_s;
@@ -535,6 +538,47 @@ void planHierarchical(const TransitionSystem& ts, const SamplingPlanner& planner
   const auto t_cl = Clock::now();
   const CellClearances clearances = std::make_shared<const std::vector<double>>(cellClearances(d, o.clearance));
   r->timings.low_level_s += std::chrono::duration<double>(Clock::now() - t_cl).count();
+  // The route-channel paths of the whole route, their meeting points placed together; a stage
+  // that starts where its joint piece starts takes it, any other builds its own from where it is.
+  std::vector<std::vector<Vec2>> joint;
+  auto jointChannels = [&]() {
+    joint.clear();
+    if (o.low_level != LowLevel::Channel || route.stages.size() < 3) return;
+    const auto t_joint = Clock::now();
+    std::vector<ProblemFactory> fs;
+    std::vector<std::vector<int>> cells;
+    for (std::size_t i = 0; i + 1 < route.stages.size(); ++i) {
+      const Stage st = route.stages[i];
+      fs.push_back([&ts, st, &o, &clearances](const Vec2& s) -> std::unique_ptr<PlanningProblem> {
+        return makeStageProblem(ts, st, s, o.corridor, o.clearance, clearances);
+      });
+      cells.push_back(st.cells);
+      cells.back().push_back(st.target_cell);
+    }
+    std::size_t checks = 0;
+    joint = taskChannelPaths(d, fs, cells, p, o.clearance, &checks);
+    // Stage by stage, each from where the one before ends: the shorter of the two is taken (the
+    // joint placement's repairs may need a wider berth than one stage's).
+    std::vector<std::vector<Vec2>> chain;
+    Vec2 at = p;
+    for (std::size_t i = 0; i < fs.size(); ++i) {
+      chain.push_back(channelPath(d, fs[i], cells[i], at, o.clearance, &checks));
+      if (chain.back().empty()) {
+        chain.clear();
+        break;
+      }
+      at = chain.back().back();
+    }
+    auto total = [](const std::vector<std::vector<Vec2>>& ps) {
+      double len = 0.0;
+      for (const auto& x : ps) len += pathLength(x);
+      return len;
+    };
+    if (!chain.empty() && (joint.empty() || total(chain) < total(joint))) joint = std::move(chain);
+    r->motion_checks += checks;
+    r->timings.low_level_s += std::chrono::duration<double>(Clock::now() - t_joint).count();
+  };
+  jointChannels();
   while (k + 1 < route.stages.size()) {
     const Stage st = route.stages[k];
     StageResult sr;
@@ -549,7 +593,9 @@ void planHierarchical(const TransitionSystem& ts, const SamplingPlanner& planner
     CellClearances stage_clearances = clearances;
     std::size_t channel_checks = 0;
     const auto t_channel = Clock::now();
-    if (o.low_level == LowLevel::Channel) {
+    if (o.low_level == LowLevel::Channel && k < joint.size() && joint[k].front() == p) {
+      sr.channel_path = joint[k];
+    } else if (o.low_level == LowLevel::Channel) {
       std::vector<int> channel = st.cells;
       channel.push_back(st.target_cell);
       sr.channel_path = channelPath(d, [&](const Vec2& s) -> std::unique_ptr<PlanningProblem> {
@@ -644,6 +690,7 @@ void planHierarchical(const TransitionSystem& ts, const SamplingPlanner& planner
       return;
     }
     k = 0;
+    jointChannels();
   }
   for (int c : route.stages.back().cells) executed.push_back({c, route.stages.back().dfa_state});
   r->route.steps = executed;
