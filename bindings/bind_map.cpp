@@ -6,6 +6,7 @@
 
 #include "common.hpp"
 #include "ltlplan/decomposition.hpp"
+#include "ltlplan/errors.hpp"
 #include "ltlplan/map.hpp"
 #include "ltlplan/product.hpp"
 #include "ltlplan/visibility.hpp"
@@ -423,6 +424,7 @@ void bindMap(py::module_& m) {
       }, py::arg("a"), py::arg("b"));
 
   py::register_exception<DeadlineExceeded>(m, "DeadlineExceeded", PyExc_TimeoutError);
+  py::register_exception<IoError>(m, "IoError", PyExc_OSError);
   m.attr("DEFAULT_MAX_CELLS") = DecompositionOptions::kDefaultMaxCells;
   m.def("decompose", [](const std::shared_ptr<Map>& map, bool merge, double timeout_s, std::size_t max_cells,
                         const py::object& progress) {

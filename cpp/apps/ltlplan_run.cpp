@@ -7,6 +7,7 @@
 #include <iostream>
 #include <string>
 
+#include "ltlplan/errors.hpp"
 #include "ltlplan/json_io.hpp"
 
 namespace {
@@ -21,7 +22,8 @@ void usage(std::ostream& os) {
         "  optional \"merge\" and plan options (planner, high_level, seed, step_size, ...).\n"
         "  The result JSON goes to RESULT.json (written atomically) or to stdout.\n"
         "  Exit status: 0 solved, 1 not solved (status in the result), 2 bad input,\n"
-        "  3 internal error, 130 interrupted (Ctrl-C; the result says \"cancelled\").\n";
+        "  3 internal error, 4 I/O error (a file that cannot be read or written, a full disk),\n"
+        "  130 interrupted (Ctrl-C; the result says \"cancelled\").\n";
 }
 
 }  // namespace
@@ -62,6 +64,8 @@ int main(int argc, char** argv) {
     const std::string text = result.dump(2) + "\n";
     if (out_path.empty()) {
       std::cout << text;
+      std::cout.flush();
+      if (!std::cout) throw ltlplan::IoError("<stdout>", "cannot write the result to", "write error");
     } else {
       ltlplan::writeFileAtomic(out_path, text);
     }
@@ -75,6 +79,9 @@ int main(int argc, char** argv) {
       return 1;
     }
     return 0;
+  } catch (const ltlplan::IoError& e) {
+    std::cerr << "ltlplan-run: I/O error: " << e.what() << "\n";
+    return 4;
   } catch (const std::invalid_argument& e) {
     std::cerr << "ltlplan-run: error: " << e.what() << "\n";
     return 2;

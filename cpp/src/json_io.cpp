@@ -1,11 +1,14 @@
 #include "ltlplan/json_io.hpp"
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
+#include "ltlplan/errors.hpp"
 #include "ltlplan/json_util.hpp"
 
 namespace ltlplan {
@@ -99,22 +102,32 @@ void writeFileAtomic(const std::string& path, const std::string& text) {
   fs::path tmp = target;
   tmp += ".tmp-" + std::to_string(std::chrono::steady_clock::now().time_since_epoch().count());
   {
+    errno = 0;
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::invalid_argument("cannot write '" + path + "'");
+    if (!out) throw IoError(path, "cannot write", errno != 0 ? std::strerror(errno) : "");
     out << text;
     out.flush();
+    const int err = errno;
     if (!out) {
       out.close();
       std::error_code ec;
       fs::remove(tmp, ec);
-      throw std::invalid_argument("cannot write '" + path + "'");
+      throw IoError(path, "cannot write", err != 0 ? std::strerror(err) : "write error");
+    }
+    out.close();
+    if (!out) {
+      const int close_err = errno;
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw IoError(path, "cannot write", close_err != 0 ? std::strerror(close_err) : "write error");
     }
   }
   std::error_code ec;
   fs::rename(tmp, target, ec);
   if (ec) {
-    fs::remove(tmp, ec);
-    throw std::invalid_argument("cannot write '" + path + "': " + ec.message());
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw IoError(path, "cannot write", ec.message());
   }
 }
 

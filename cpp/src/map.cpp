@@ -1,12 +1,16 @@
 #include "ltlplan/map.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
+#include "ltlplan/errors.hpp"
 #include "ltlplan/json_util.hpp"
 
 namespace ltlplan {
@@ -40,10 +44,14 @@ Vec2 unitVector(Direction d) {
 }
 
 std::string readTextFile(const std::string& path) {
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument("cannot read file '" + path + "'");
+  if (!in) throw IoError(path, "cannot read file", errno != 0 ? std::strerror(errno) : "");
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw IoError(path, "cannot read file", "it is a directory");
   std::ostringstream s;
   s << in.rdbuf();
+  if (in.bad()) throw IoError(path, "cannot read file", errno != 0 ? std::strerror(errno) : "read error");
   return s.str();
 }
 

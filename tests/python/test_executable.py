@@ -45,22 +45,19 @@ def test_stdout_and_unsupported_task(ltlplan_run, tmp_path, paper_map_path):
 
 def test_bad_input_exits_2_without_output(ltlplan_run, tmp_path, paper_map_path):
     cases = {
-        "missing.json": None,
         "notjson.json": "{ not json",
         "nodfa.json": json.dumps({"map": str(paper_map_path)}),
         "badkey.json": json.dumps({"map": str(paper_map_path), "dfa": SEQUENTIAL_DFA, "stepsize": 1}),
         "badmap.json": json.dumps({"map": {"schema_version": 1}, "dfa": SEQUENTIAL_DFA}),
     }
     expect = {
-        "missing.json": "cannot read file",
         "notjson.json": "invalid JSON at line 1",
         "nodfa.json": "dfa: is missing",
         "badkey.json": "did you mean 'step_size'",
         "badmap.json": "workspace: is missing",
     }
     for name, text in cases.items():
-        if text is not None:
-            (tmp_path / name).write_text(text)
+        (tmp_path / name).write_text(text)
         out = tmp_path / (name + ".out")
         p = run(ltlplan_run, tmp_path / name, "-o", out)
         assert p.returncode == 2, (name, p.stderr)
@@ -68,3 +65,22 @@ def test_bad_input_exits_2_without_output(ltlplan_run, tmp_path, paper_map_path)
         assert not out.exists()
     assert run(ltlplan_run).returncode == 2
     assert run(ltlplan_run, "--help").returncode == 0
+
+
+def test_io_errors_exit_4_not_bad_input(ltlplan_run, tmp_path, paper_map_path):
+    # a file that cannot be read or written is an I/O error (exit status 4), not bad input
+    p = run(ltlplan_run, tmp_path / "missing.json", "-o", tmp_path / "out.json")
+    assert p.returncode == 4, p.stderr
+    assert "I/O error: cannot read file" in p.stderr and "No such file or directory" in p.stderr
+    assert not (tmp_path / "out.json").exists()
+    cfg = tmp_path / "c.json"
+    cfg.write_text(json.dumps({"map": "no_map.json", "dfa": SEQUENTIAL_DFA}))
+    p = run(ltlplan_run, cfg)
+    assert p.returncode == 4 and "no_map.json" in p.stderr, p.stderr
+    cfg.write_text(json.dumps({"map": str(paper_map_path), "dfa": SEQUENTIAL_DFA, "seed": 1}))
+    p = run(ltlplan_run, cfg, "-o", tmp_path / "no_such_dir" / "r.json")
+    assert p.returncode == 4 and "I/O error: cannot write" in p.stderr, p.stderr
+    # a full disk: stdout is /dev/full
+    with open("/dev/full", "w") as full:
+        p = subprocess.run([ltlplan_run, str(cfg)], stdout=full, stderr=subprocess.PIPE, text=True, timeout=120)
+    assert p.returncode == 4 and "I/O error" in p.stderr, p.stderr

@@ -31,7 +31,8 @@ struct RunConfig {
 /// Decompose, plan, and return the result JSON (with "decomposition" statistics).
 nlohmann::json runConfig(const RunConfig& config);
 
-/// Write text to `path` atomically (a temporary file renamed over the target).
+/// Write text to `path` atomically (a temporary file renamed over the target); throws IoError
+/// (ltlplan/errors.hpp) when it cannot be written, e.g. on a full disk.
 void writeFileAtomic(const std::string& path, const std::string& text);
 
 }  // namespace ltlplan

@@ -58,7 +58,8 @@ struct Map {
   /// Non-fatal findings of validate(), e.g. a region entirely covered by obstacles.
   std::vector<std::string> warnings;
 
-  /// Parse and validate. Throws std::invalid_argument naming the field and the fix.
+  /// Parse and validate. Throws std::invalid_argument naming the field and the fix (fromFile:
+  /// IoError when the file cannot be read).
   static Map fromJson(const nlohmann::json& j);
   static Map fromJsonText(const std::string& text);
   static Map fromFile(const std::string& path);
@@ -79,7 +80,7 @@ struct Map {
 /// True when the rectangles `blocks` together cover all of `area` (up to measure zero).
 bool regionFullyBlocked(const Rect& area, const std::vector<Rect>& blocks);
 
-/// Read a whole file; throws std::invalid_argument if it cannot be read.
+/// Read a whole file; throws IoError (ltlplan/errors.hpp) if it cannot be opened or read.
 std::string readTextFile(const std::string& path);
 /// Parse JSON text; throws std::invalid_argument with line/column context on syntax errors.
 nlohmann::json parseJson(const std::string& text, const std::string& what);
