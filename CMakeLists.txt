@@ -111,6 +111,7 @@ if(LTLPLAN_BUILD_TESTS)
     tests/cpp/test_channel.cpp
     tests/cpp/test_shortening.cpp
     tests/cpp/test_visibility.cpp
+    tests/cpp/test_library.cpp
   )
   target_link_libraries(ltlplan_tests PRIVATE ltlplan::core GTest::gtest GTest::gtest_main)
   target_compile_definitions(ltlplan_tests PRIVATE LTLPLAN_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -31,7 +31,20 @@ std::string toString(SearchStatus s) {
 }
 
 TransitionSystem::TransitionSystem(const Decomposition& decomposition, const Dfa& dfa)
-    : decomposition_(&decomposition), dfa_(&dfa) {
+    : decomposition_(decomposition.shared_from_this()), dfa_(std::make_shared<const Dfa>(dfa)) {
+  bind();
+}
+
+TransitionSystem::TransitionSystem(std::shared_ptr<const Decomposition> decomposition, std::shared_ptr<const Dfa> dfa)
+    : decomposition_(std::move(decomposition)), dfa_(std::move(dfa)) {
+  if (!decomposition_) throw std::invalid_argument("transition system: decomposition is null");
+  if (!dfa_) throw std::invalid_argument("transition system: dfa is null");
+  bind();
+}
+
+void TransitionSystem::bind() {
+  const Decomposition& decomposition = *decomposition_;
+  const Dfa& dfa = *dfa_;
   const Map& m = decomposition.map();
   std::vector<int> region_to_prop(m.regions.size(), -1);
   for (const auto& p : dfa.propositions()) {

@@ -120,7 +120,7 @@ bool respectsOneWay(const std::vector<OneWayZone>& zones, const Vec2& a, const V
 CellStageProblem::CellStageProblem(const Decomposition& decomposition, std::vector<CellRole> roles,
                                    std::vector<int> sample_cells, std::vector<int> target_cells,
                                    const Vec2& start, double clearance, CellClearances clearances)
-    : d_(decomposition), roles_(std::move(roles)), sample_cells_(std::move(sample_cells)),
+    : keep_(decomposition.shared_from_this()), d_(decomposition), roles_(std::move(roles)), sample_cells_(std::move(sample_cells)),
       target_cells_(std::move(target_cells)), start_(start), clearance_(clearance),
       clearances_(std::move(clearances)), bounds_(decomposition.map().configurationBounds()) {
   if (roles_.size() != static_cast<std::size_t>(d_.numCells())) {
@@ -151,8 +151,9 @@ CellStageProblem::CellStageProblem(const Decomposition& decomposition, std::vect
 
 double CellStageProblem::marginAt(const Vec2& p) const {
   if (!clearances_) return clearance_;
-  d_.cellsIntersecting(segmentBox(p, p, 0.0), &touch_);
-  return smallestOf(*clearances_, touch_, clearance_);
+  thread_local std::vector<int> touch;  // per-thread scratch: const methods are thread-safe
+  d_.cellsIntersecting(segmentBox(p, p, 0.0), &touch);
+  return smallestOf(*clearances_, touch, clearance_);
 }
 
 Vec2 CellStageProblem::sampleIn(const std::vector<int>& cells, const std::vector<double>& cumulative, Rng& rng) const {
@@ -190,8 +191,9 @@ bool CellStageProblem::isGoal(const Vec2& p) const {
 
 bool CellStageProblem::clearOf(const Vec2& a, const Vec2& b, double margin, int leaving, int entering) const {
   if (margin <= 0.0) return true;
-  d_.cellsIntersecting(segmentBox(a, b, margin), &scratch_);
-  for (int c : scratch_) {
+  thread_local std::vector<int> near;  // per-thread scratch
+  d_.cellsIntersecting(segmentBox(a, b, margin), &near);
+  for (int c : near) {
     const CellRole role = roles_[static_cast<std::size_t>(c)];
     if (role == CellRole::Allowed || role == CellRole::Outside || c == entering || c == leaving) continue;
     if (segmentRectDistance(a, b, d_.cell(c).rect) < margin) return false;
@@ -211,11 +213,12 @@ bool CellStageProblem::isValid(const Vec2& p) const {
 }
 
 bool CellStageProblem::motionValid(const Vec2& a, const Vec2& b, bool from_start) const {
-  ++motion_checks_;
+  countMotionCheck();
   if (!bounds_.contains(a) || !bounds_.contains(b)) return false;
   // The segment must be covered by the cells its roles allow, in the allowed order.
-  d_.traceSegment(a, b, &crossings_);
-  const auto& crossings = crossings_;
+  // Per-thread scratch; marginAt and clearOf below use buffers of their own.
+  thread_local std::vector<CellCrossing> crossings;
+  d_.traceSegment(a, b, &crossings);
   constexpr double kGap = 1e-9;
   double reached = 0.0;
   int entering = -1;
@@ -267,7 +270,7 @@ bool CellStageProblem::motionValid(const Vec2& a, const Vec2& b, bool from_start
 RegionStageProblem::RegionStageProblem(const Decomposition& decomposition, const Rect& goal,
                                        std::vector<Rect> excluded, const Vec2& start, double clearance,
                                        CellClearances clearances)
-    : d_(decomposition), goal_(goal), excluded_(std::move(excluded)), start_(start), clearance_(clearance),
+    : keep_(decomposition.shared_from_this()), d_(decomposition), goal_(goal), excluded_(std::move(excluded)), start_(start), clearance_(clearance),
       clearances_(std::move(clearances)), bounds_(decomposition.map().configurationBounds()) {
   if (!(clearance_ >= 0.0) || !std::isfinite(clearance_)) throw std::invalid_argument("clearance must be >= 0");
   if (clearances_ && clearances_->size() != static_cast<std::size_t>(d_.numCells())) {
@@ -317,7 +320,7 @@ bool RegionStageProblem::isValid(const Vec2& p) const {
 }
 
 bool RegionStageProblem::motionValid(const Vec2& a, const Vec2& b, bool from_start) const {
-  ++motion_checks_;
+  countMotionCheck();
   if (!bounds_.contains(a) || !bounds_.contains(b)) return false;
   const double local = marginAlong(a, b);
   const double margin = from_start ? std::min(local, start_clearance_) : local;

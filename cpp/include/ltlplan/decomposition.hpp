@@ -72,7 +72,11 @@ struct DecompositionOptions {
   static constexpr std::size_t kBytesPerCell = 360;
 };
 
-class Decomposition {
+/// Immutable once built, so every const method may be called from several threads at once. Always
+/// held by a std::shared_ptr (build() is the only way to make one); objects that refer to it
+/// (TransitionSystem, the stage problems) take a share of its ownership, so they may outlive the
+/// caller's pointer. It shares the ownership of its Map.
+class Decomposition : public std::enable_shared_from_this<Decomposition> {
  public:
   /// Decompose the free space of `map`. Obstacles are grown by the map's robot_radius into
   /// rectangles and the workspace is shrunk by it, so every cell is free for the robot's centre.
@@ -124,7 +128,6 @@ class Decomposition {
     int cell;
   };
   Decomposition() = default;
-  void buildGrid();
   void buildMerged();
   void buildAdjacency();
   void finish();

@@ -2,6 +2,7 @@
 // Transition system (cells) x DFA product, explored on the fly by BFS or Dijkstra.
 
 #include <atomic>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -13,11 +14,22 @@ namespace ltlplan {
 /// The transition system of a decomposition: states = cells, transitions = directed
 /// adjacency, labels = the cells' region sets, initial state = the cell containing the start.
 /// Binding it to a DFA maps every cell to the index of its letter in the DFA's alphabet.
+///
+/// It owns what it refers to: a share of the decomposition (which is always held by a
+/// std::shared_ptr, see Decomposition) and a DFA (copied, or shared). So this is safe, nothing
+/// dangles:
+/// \code
+/// TransitionSystem ts(*Decomposition::build(map), Dfa::fromJson(j));
+/// \endcode
+/// Immutable: const methods may be called from several threads at once.
 class TransitionSystem {
  public:
   /// Throws std::invalid_argument when a DFA proposition is not a region of the map or when a
   /// cell's letter (its labels projected on the DFA's propositions) is not in the alphabet.
+  /// Takes a share of `decomposition`'s ownership and a copy of `dfa`.
   TransitionSystem(const Decomposition& decomposition, const Dfa& dfa);
+  /// The same, sharing both (no copy of the DFA). Throws std::invalid_argument for null pointers.
+  TransitionSystem(std::shared_ptr<const Decomposition> decomposition, std::shared_ptr<const Dfa> dfa);
 
   const Decomposition& decomposition() const { return *decomposition_; }
   const Dfa& dfa() const { return *dfa_; }
@@ -28,8 +40,9 @@ class TransitionSystem {
   std::vector<std::string> propositionsWithoutCells() const;
 
  private:
-  const Decomposition* decomposition_;
-  const Dfa* dfa_;
+  void bind();
+  std::shared_ptr<const Decomposition> decomposition_;
+  std::shared_ptr<const Dfa> dfa_;
   std::vector<int> cell_letter_;
 };
 

@@ -40,6 +40,9 @@ enum class CellRole : std::uint8_t {
 /// clearance (`clearances`, see cellClearances) of the cells the motion passes or touches at its
 /// ends; without `clearances` every cell has `clearance`. A motion from the start may come as close
 /// as the start itself is, and must end where its own clearance holds.
+///
+/// Takes a share of the decomposition's ownership. Its const methods may be called from several
+/// threads at once (scratch buffers are per thread; motionChecks() is an atomic count).
 class CellStageProblem final : public PlanningProblem {
  public:
   CellStageProblem(const Decomposition& decomposition, std::vector<CellRole> roles,
@@ -61,6 +64,7 @@ class CellStageProblem final : public PlanningProblem {
   double marginAt(const Vec2& p) const;
   Vec2 sampleIn(const std::vector<int>& cells, const std::vector<double>& cumulative, Rng& rng) const;
 
+  std::shared_ptr<const Decomposition> keep_;  // keeps d_ alive
   const Decomposition& d_;
   std::vector<CellRole> roles_;
   std::vector<int> sample_cells_;
@@ -73,14 +77,12 @@ class CellStageProblem final : public PlanningProblem {
   double start_clearance_;
   double sample_area_ = 0.0;
   Rect bounds_;
-  mutable std::vector<int> scratch_;
-  mutable std::vector<int> touch_;
-  mutable std::vector<CellCrossing> crossings_;
 };
 
 /// One leg of the goal-scheduling baseline: reach region `goal` anywhere in the free space while
 /// avoiding the `excluded` rectangles (hard), keeping the soft clearance (as CellStageProblem)
-/// from them and from obstacles.
+/// from them and from obstacles. Shares the decomposition's ownership; const methods are
+/// thread-safe, as for CellStageProblem.
 class RegionStageProblem final : public PlanningProblem {
  public:
   RegionStageProblem(const Decomposition& decomposition, const Rect& goal, std::vector<Rect> excluded,
@@ -96,6 +98,7 @@ class RegionStageProblem final : public PlanningProblem {
   double samplingMeasure() const override { return bounds_.area(); }
 
  private:
+  std::shared_ptr<const Decomposition> keep_;  // keeps d_ alive
   const Decomposition& d_;
   Rect goal_;
   std::vector<Rect> excluded_;

@@ -1,6 +1,7 @@
 #pragma once
 // What a sampling-based planner sees of the world (OMPL's SpaceInformation + goal, in 2D).
 
+#include <atomic>
 #include <cstddef>
 
 #include "ltlplan/geometry.hpp"
@@ -11,6 +12,8 @@ namespace ltlplan {
 /// A single-query problem: get from start() into the goal set through valid motions.
 /// Motions are directed: motionValid(a, b, from_start) may differ from motionValid(b, a, ...),
 /// because a stage may leave its start cell only once and may enter its target only at the end.
+/// Implementations keep their const methods thread-safe (no shared mutable scratch), so one
+/// problem may be shared by planners on several threads.
 class PlanningProblem {
  public:
   virtual ~PlanningProblem() = default;
@@ -29,10 +32,19 @@ class PlanningProblem {
   /// Area of the sampling region (for the RRT*/PRM* connection radius).
   virtual double samplingMeasure() const = 0;
 
-  std::size_t motionChecks() const { return motion_checks_; }
+  PlanningProblem() = default;
+  PlanningProblem(const PlanningProblem&) = delete;
+  PlanningProblem& operator=(const PlanningProblem&) = delete;
+
+  /// motionValid calls so far (over all threads).
+  std::size_t motionChecks() const { return motion_checks_.load(std::memory_order_relaxed); }
 
  protected:
-  mutable std::size_t motion_checks_ = 0;
+  /// Implementations count each motionValid call with countMotionCheck().
+  void countMotionCheck() const { motion_checks_.fetch_add(1, std::memory_order_relaxed); }
+
+ private:
+  mutable std::atomic<std::size_t> motion_checks_{0};
 };
 
 }  // namespace ltlplan
