@@ -28,6 +28,7 @@ add_library(ltlplan_core STATIC
   cpp/src/decomposition.cpp
   cpp/src/collision.cpp
   cpp/src/dfa.cpp
+  cpp/src/hoa.cpp
   cpp/src/product.cpp
   cpp/src/nearest.cpp
   cpp/src/stage_problem.cpp
@@ -111,6 +112,7 @@ if(LTLPLAN_BUILD_TESTS)
     tests/cpp/test_channel.cpp
     tests/cpp/test_shortening.cpp
     tests/cpp/test_visibility.cpp
+    tests/cpp/test_hoa.cpp
     tests/cpp/test_library.cpp
   )
   target_link_libraries(ltlplan_tests PRIVATE ltlplan::core GTest::gtest GTest::gtest_main)

@@ -266,4 +266,135 @@ bool Dfa::isEmpty() const {
   return true;
 }
 
+namespace {
+
+/// A DFA table during minimisation; members[k]: the original states state k stands for.
+struct Table {
+  std::vector<std::vector<int>> rows;
+  std::vector<bool> acc;
+  std::vector<std::vector<int>> members;
+};
+
+/// The quotient of `t` by the classes `cls` (states of a class have successors in the same
+/// classes), numbered in breadth-first order from the class of `initial` (letters in column
+/// order); unreachable classes are dropped. A class's acceptance is its first state's.
+Table quotient(const Table& t, int initial, const std::vector<int>& cls) {
+  const int ncls = cls.empty() ? 0 : *std::max_element(cls.begin(), cls.end()) + 1;
+  std::vector<int> rep(static_cast<std::size_t>(ncls), -1);
+  for (std::size_t q = 0; q < cls.size(); ++q) {
+    if (rep[static_cast<std::size_t>(cls[q])] < 0) rep[static_cast<std::size_t>(cls[q])] = static_cast<int>(q);
+  }
+  auto classOf = [&](int q) { return static_cast<std::size_t>(cls[static_cast<std::size_t>(q)]); };
+  std::vector<int> number(static_cast<std::size_t>(ncls), -1);
+  std::vector<std::size_t> order{classOf(initial)};
+  number[classOf(initial)] = 0;
+  for (std::size_t h = 0; h < order.size(); ++h) {
+    for (int s : t.rows[static_cast<std::size_t>(rep[order[h]])]) {
+      if (number[classOf(s)] < 0) {
+        number[classOf(s)] = static_cast<int>(order.size());
+        order.push_back(classOf(s));
+      }
+    }
+  }
+  Table out;
+  out.rows.resize(order.size());
+  out.acc.resize(order.size());
+  out.members.resize(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const auto q = static_cast<std::size_t>(rep[order[k]]);
+    for (int s : t.rows[q]) out.rows[k].push_back(number[classOf(s)]);
+    out.acc[k] = t.acc[q];
+  }
+  for (std::size_t q = 0; q < cls.size(); ++q) {
+    const int k = number[static_cast<std::size_t>(cls[q])];
+    if (k < 0) continue;
+    auto& m = out.members[static_cast<std::size_t>(k)];
+    m.insert(m.end(), t.members[q].begin(), t.members[q].end());
+  }
+  return out;
+}
+
+}  // namespace
+
+Dfa Dfa::minimized() const {
+  const int nl = numLetters();
+  Table t;
+  for (int q = 0; q < num_states_; ++q) {
+    std::vector<int> row;
+    for (int l = 0; l < nl; ++l) row.push_back(step(q, l));
+    t.rows.push_back(std::move(row));
+    t.acc.push_back(isAccepting(q));
+    t.members.push_back({q});
+  }
+  // Moore: refine the accepting / non-accepting partition until it is stable.
+  const auto n = static_cast<std::size_t>(num_states_);
+  std::vector<int> cls(n);
+  for (std::size_t q = 0; q < n; ++q) cls[q] = t.acc[q] ? 1 : 0;
+  std::size_t classes = 0;
+  for (;;) {
+    std::map<std::vector<int>, int> ids;
+    std::vector<int> next(n);
+    for (std::size_t q = 0; q < n; ++q) {
+      std::vector<int> sig{cls[q]};
+      for (int s : t.rows[q]) sig.push_back(cls[static_cast<std::size_t>(s)]);
+      next[q] = ids.emplace(std::move(sig), static_cast<int>(ids.size())).first->second;
+    }
+    const bool stable = ids.size() == classes;
+    classes = ids.size();
+    cls = std::move(next);
+    if (stable) break;
+  }
+  Table m = quotient(t, initial_, cls);
+  // Traces are never empty, so when nothing leads back to the initial state its acceptance does
+  // not matter: it may merge with a state that has the same successors.
+  bool incoming = false;
+  for (const auto& row : t.rows) incoming = incoming || std::find(row.begin(), row.end(), initial_) != row.end();
+  if (!incoming && m.members[0].size() == 1) {
+    for (std::size_t q = 1; q < m.rows.size(); ++q) {
+      if (m.rows[q] != m.rows[0]) continue;
+      std::vector<int> merged(m.rows.size());
+      for (std::size_t k = 0; k < merged.size(); ++k) merged[k] = static_cast<int>(k);
+      merged[0] = static_cast<int>(q);
+      m.acc[0] = m.acc[q];
+      m = quotient(m, static_cast<int>(q), merged);
+      break;
+    }
+  }
+  // The trap (a non-accepting sink), if any, is numbered last.
+  const int k = static_cast<int>(m.rows.size());
+  int trap = -1;
+  for (int q = 0; q < k && trap < 0; ++q) {
+    const auto& row = m.rows[static_cast<std::size_t>(q)];
+    if (!m.acc[static_cast<std::size_t>(q)] && std::all_of(row.begin(), row.end(), [q](int s) { return s == q; })) trap = q;
+  }
+  std::vector<int> perm(static_cast<std::size_t>(k));  // old -> new
+  for (int q = 0; q < k; ++q) perm[static_cast<std::size_t>(q)] = q;
+  if (trap > 0 && trap < k - 1) {
+    for (int q = trap + 1; q < k; ++q) perm[static_cast<std::size_t>(q)] = q - 1;
+    perm[static_cast<std::size_t>(trap)] = k - 1;
+  }
+  std::vector<std::vector<int>> rows(static_cast<std::size_t>(k));
+  std::vector<int> acc;
+  std::vector<std::string> formulas(state_formulas_.empty() ? 0 : static_cast<std::size_t>(k));
+  for (int q = 0; q < k; ++q) {
+    const auto nq = static_cast<std::size_t>(perm[static_cast<std::size_t>(q)]);
+    for (int s : m.rows[static_cast<std::size_t>(q)]) rows[nq].push_back(perm[static_cast<std::size_t>(s)]);
+    if (m.acc[static_cast<std::size_t>(q)]) acc.push_back(static_cast<int>(nq));
+    if (!formulas.empty()) {
+      // The class's formula: "false" / "true" if a member has it, else the shortest.
+      const std::string* best = nullptr;
+      for (int member : m.members[static_cast<std::size_t>(q)]) {
+        const std::string& f = state_formulas_[static_cast<std::size_t>(member)];
+        if (f == "false" || f == "true") {
+          best = &f;
+          break;
+        }
+        if (best == nullptr || f.size() < best->size()) best = &f;
+      }
+      formulas[nq] = *best;
+    }
+  }
+  return Dfa(propositions_, letters(), k, 0, acc, rows, -2, formulas);
+}
+
 }  // namespace ltlplan

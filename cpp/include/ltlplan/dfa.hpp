@@ -56,6 +56,14 @@ class Dfa {
   /// True when no accepting state is reachable from the initial state.
   bool isEmpty() const;
 
+  /// The minimal DFA of the same language of non-empty traces over the same alphabet (Moore's
+  /// partition refinement; an initial state without incoming transitions may merge with a state
+  /// of the same successors, its acceptance only concerning the empty trace), as
+  /// ltlplan.ltl.Dfa.minimize does: states numbered in breadth-first order from the initial
+  /// state, the trap last; a state's formula is "false" / "true" if one of its class has it,
+  /// else the shortest of its class.
+  Dfa minimized() const;
+
  private:
   std::vector<std::string> propositions_;
   std::vector<std::vector<int>> letters_;  // sorted proposition indices

@@ -1,0 +1,285 @@
+// The HOA reader: against the Python reader's output on the same files (tests/data/hoa/*.hoa and
+// their *.dfa.json, written by ltlplan.ltl.from_hoa), against languages stated independently
+// (a predicate on traces, checked on every trace up to a length), and on malformed input.
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "ltlplan/errors.hpp"
+#include "ltlplan/hoa.hpp"
+#include "ltlplan/map.hpp"
+#include "ltlplan/planner.hpp"
+#include "ltlplan/product.hpp"
+#include "test_util.hpp"
+
+namespace ltlplan {
+namespace {
+
+using Letter = std::vector<std::string>;
+using Trace = std::vector<Letter>;
+
+std::string hoaPath(const std::string& name) { return testing::sourcePath("tests/data/hoa/" + name); }
+
+/// Equality of the languages of non-empty traces (the only traces there are) of two DFAs over
+/// the same set of letters (possibly listed in another order): search of the product for a pair
+/// reached by at least one letter that disagrees on acceptance.
+bool sameLanguage(const Dfa& x, const Dfa& y, std::string* why) {
+  const auto lx = x.letters();
+  const auto ly = y.letters();
+  if (std::set<Letter>(lx.begin(), lx.end()) != std::set<Letter>(ly.begin(), ly.end())) {
+    *why = "different alphabets";
+    return false;
+  }
+  std::vector<int> to_y;
+  for (const auto& l : lx) to_y.push_back(y.letterIndex(l));
+  auto stepBoth = [&](std::pair<int, int> pq, int l) {
+    return std::pair<int, int>{x.step(pq.first, l), y.step(pq.second, to_y[static_cast<std::size_t>(l)])};
+  };
+  std::set<std::pair<int, int>> seen;
+  std::vector<std::pair<int, int>> todo;
+  for (int l = 0; l < x.numLetters(); ++l) {  // the pairs after one letter
+    const auto next = stepBoth({x.initial(), y.initial()}, l);
+    if (seen.insert(next).second) todo.push_back(next);
+  }
+  while (!todo.empty()) {
+    const auto pq = todo.back();
+    todo.pop_back();
+    if (x.isAccepting(pq.first) != y.isAccepting(pq.second)) {
+      *why = "states " + std::to_string(pq.first) + " / " + std::to_string(pq.second) + " disagree";
+      return false;
+    }
+    for (int l = 0; l < x.numLetters(); ++l) {
+      const auto next = stepBoth(pq, l);
+      if (seen.insert(next).second) todo.push_back(next);
+    }
+  }
+  return true;
+}
+
+/// Every trace over `letters` of length 1..max_len: dfa.accepts(t) == oracle(t).
+void expectLanguage(const Dfa& dfa, const std::vector<Letter>& letters, int max_len,
+                    const std::function<bool(const Trace&)>& oracle) {
+  std::vector<std::size_t> idx;
+  for (int len = 1; len <= max_len; ++len) {
+    idx.assign(static_cast<std::size_t>(len), 0);
+    for (;;) {
+      Trace t;
+      for (std::size_t i : idx) t.push_back(letters[i]);
+      ASSERT_EQ(dfa.accepts(t), oracle(t)) << "trace of length " << len;
+      std::size_t k = 0;
+      while (k < idx.size() && ++idx[k] == letters.size()) idx[k++] = 0;
+      if (k == idx.size()) break;
+    }
+  }
+}
+
+bool has(const Letter& l, const std::string& p) { return std::find(l.begin(), l.end(), p) != l.end(); }
+
+const std::vector<Letter> kA = {{}, {"a"}};
+const std::vector<Letter> kAB = {{}, {"a"}, {"b"}, {"a", "b"}};
+
+TEST(Hoa, AgreesWithThePythonReaderOnEveryFixture) {
+  const std::vector<std::string> names = {"implicit_aliases",         "spot_ltlf_alive_sequence",
+                                          "spot_monitor_never_a",     "spot_state_based_fa",
+                                          "spot_transition_based_gfa", "spot_transition_based_response"};
+  for (const auto& name : names) {
+    SCOPED_TRACE(name);
+    const Dfa cpp = dfaFromHoaFile(hoaPath(name + ".hoa"));
+    const Dfa py = Dfa::fromJsonText(readTextFile(hoaPath(name + ".dfa.json")));
+    EXPECT_EQ(cpp.propositions(), py.propositions());
+    EXPECT_EQ(cpp.numStates(), py.numStates());  // both minimal
+    std::string why;
+    EXPECT_TRUE(sameLanguage(cpp, py, &why)) << why;
+    EXPECT_EQ(cpp.trap() >= 0, py.trap() >= 0);
+  }
+}
+
+TEST(Hoa, SpotStateBasedFinitelyEventually) {
+  const Dfa d = dfaFromHoaFile(hoaPath("spot_state_based_fa.hoa"));
+  expectLanguage(d, kA, 6, [](const Trace& t) {
+    for (const auto& l : t) if (has(l, "a")) return true;
+    return false;
+  });
+}
+
+TEST(Hoa, TransitionBasedMarksMeanTheLastTransition) {
+  // G F a read on finite words: the last letter holds a.
+  const Dfa d = dfaFromHoaFile(hoaPath("spot_transition_based_gfa.hoa"));
+  EXPECT_EQ(d.numStates(), 2);
+  expectLanguage(d, kA, 6, [](const Trace& t) { return has(t.back(), "a"); });
+  // G(a -> F b): every a is answered by a b at the same or a later step.
+  const Dfa r = dfaFromHoaFile(hoaPath("spot_transition_based_response.hoa"));
+  expectLanguage(r, kAB, 5, [](const Trace& t) {
+    bool open = false;
+    for (const auto& l : t) {
+      if (has(l, "b")) open = false;
+      else if (has(l, "a")) open = true;
+    }
+    return !open;
+  });
+}
+
+TEST(Hoa, MonitorWithAcceptanceTRejectsMissingEdges) {
+  const Dfa d = dfaFromHoaFile(hoaPath("spot_monitor_never_a.hoa"));
+  expectLanguage(d, kA, 6, [](const Trace& t) {
+    for (const auto& l : t) if (has(l, "a")) return false;
+    return true;
+  });
+  EXPECT_GE(d.trap(), 0);
+}
+
+TEST(Hoa, SpotLtlfAliveEncoding) {
+  // from_ltlf(F(a & F b)): alive is dropped from the propositions.
+  const Dfa d = dfaFromHoaFile(hoaPath("spot_ltlf_alive_sequence.hoa"));
+  EXPECT_EQ(d.propositions(), (std::vector<std::string>{"a", "b"}));
+  expectLanguage(d, kAB, 5, [](const Trace& t) {
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      if (!has(t[i], "a")) continue;
+      for (std::size_t j = i; j < t.size(); ++j) if (has(t[j], "b")) return true;
+    }
+    return false;
+  });
+  // Read as it is, alive is an ordinary proposition.
+  HoaOptions plain;
+  plain.alive = "";
+  EXPECT_EQ(dfaFromHoaFile(hoaPath("spot_ltlf_alive_sequence.hoa"), plain).propositions(),
+            (std::vector<std::string>{"a", "alive", "b"}));
+  HoaOptions wrong;
+  wrong.alive = "running";
+  EXPECT_THROW(dfaFromHoaFile(hoaPath("spot_ltlf_alive_sequence.hoa"), wrong), HoaError);
+}
+
+TEST(Hoa, ImplicitLabelsAliasesCommentsAndStateNames) {
+  const Dfa d = dfaFromHoaFile(hoaPath("implicit_aliases.hoa"));
+  expectLanguage(d, kAB, 5, [](const Trace& t) {
+    for (const auto& l : t) if (has(l, "a") && has(l, "b")) return true;
+    return false;
+  });
+  HoaOptions raw;
+  raw.minimize = false;
+  const Dfa unmin = dfaFromHoaFile(hoaPath("implicit_aliases.hoa"), raw);
+  EXPECT_EQ(unmin.numStates(), 3);
+  EXPECT_EQ(unmin.stateFormulas().at(0), "waiting");
+  EXPECT_EQ(d.numStates(), 2);  // states 0 and 1 accept the same words
+}
+
+TEST(Hoa, ReadsTheProjectsOwnHoaOverTheMapsLetters) {
+  // examples/paper_sequential.hoa is `ltlplan ltl2dfa --hoa` of examples/paper_sequential.dfa.json.
+  const Dfa hoa = dfaFromHoaFile(testing::sourcePath("examples/paper_sequential.hoa"));
+  const Dfa json = Dfa::fromJsonText(readTextFile(testing::sourcePath("examples/paper_sequential.dfa.json")));
+  EXPECT_EQ(hoa.numLetters(), 6);  // the ltlplan-letters header restores the alphabet
+  std::string why;
+  EXPECT_TRUE(sameLanguage(hoa, json, &why)) << why;
+  EXPECT_EQ(hoa.numStates(), json.numStates());
+  // Explicit letters: the map's, projected onto the automaton's propositions.
+  const auto d = Decomposition::build(testing::paperMap());
+  HoaOptions opt;
+  opt.letters = mapLetters(*d);
+  const Dfa over_map = dfaFromHoaFile(testing::sourcePath("examples/paper_sequential.hoa"), opt);
+  EXPECT_TRUE(sameLanguage(over_map, json, &why)) << why;
+  // ... and it plans.
+  PlanOptions po;
+  po.seed = 1;
+  const PlanResult r = plan(*d, over_map, po);
+  ASSERT_EQ(r.status, PlanStatus::Solved) << r.message;
+  EXPECT_TRUE(d->map().regions[static_cast<std::size_t>(d->map().regionIndex("g4"))].rect.contains(r.path.back()));
+}
+
+TEST(Hoa, LettersOptionProjectsAndAddsTheEmptyLetter) {
+  HoaOptions opt;
+  opt.letters = std::vector<Letter>{{"a", "zz"}};
+  const Dfa d = dfaFromHoaFile(hoaPath("spot_state_based_fa.hoa"), opt);
+  EXPECT_EQ(d.letters(), (std::vector<Letter>{{}, {"a"}}));
+}
+
+TEST(Hoa, MinimizedKeepsTheLanguage) {
+  // An unminimised DFA with two equivalent accepting sinks and an unreachable state.
+  const Dfa d({"a"}, {{}, {"a"}}, 4, 0, {1, 2}, {{0, 1}, {2, 2}, {1, 1}, {3, 3}}, -1);
+  const Dfa m = d.minimized();
+  EXPECT_EQ(m.numStates(), 2);
+  std::string why;
+  EXPECT_TRUE(sameLanguage(d, m, &why)) << why;
+}
+
+const char* kGood = R"(HOA: v1
+name: "F a"
+States: 2
+Start: 0
+AP: 1 "a"
+acc-name: Buchi
+Acceptance: 1 Inf(0)
+properties: trans-labels explicit-labels state-acc deterministic
+--BODY--
+State: 0
+[!0] 0
+[0] 1
+State: 1 {0}
+[t] 1
+--END--
+)";
+
+std::string replaced(std::string s, const std::string& from, const std::string& to) {
+  const auto pos = s.find(from);
+  if (pos == std::string::npos) throw std::logic_error("test text lacks '" + from + "'");
+  return s.replace(pos, from.size(), to);
+}
+
+TEST(Hoa, MalformedInputNamesTheProblem) {
+  const std::string g = kGood;
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"States: 1\n--BODY--\n--END--", "missing header"},
+      {"HOA: v2\nStates: 1\n--BODY--\n--END--", "version"},
+      {replaced(g, "[0] 1", "[2] 1"), "AP index 2"},
+      {replaced(g, "[0] 1", "[@x] 1"), "undefined alias"},
+      {replaced(g, "[!0] 0", "[t] 0"), "nondeterministic"},
+      {replaced(g, "Acceptance: 1 Inf(0)", "Acceptance: 1 Fin(0)"), "unsupported acceptance"},
+      {replaced(g, "Acceptance: 1 Inf(0)", "Acceptance: 2 Inf(0)&Inf(1)"), "unsupported acceptance"},
+      {replaced(g, "Acceptance: 1 Inf(0)\n", ""), "Acceptance"},
+      {replaced(g, "Start: 0", "Start: 0&1"), "alternating"},
+      {replaced(g, "Start: 0", "Start: 0\nStart: 1"), "initial states"},
+      {replaced(g, "Start: 0\n", ""), "Start"},
+      {replaced(g, "[0] 1", "[0] 5"), "out of range"},
+      {replaced(g, "[0] 1", "[0] 1&0"), "alternating"},
+      {replaced(g, "--END--", "--ABORT--"), "aborted"},
+      {replaced(g, "--END--", ""), "--END--"},
+      {g + g, "several automata"},
+      {replaced(g, "State: 1 {0}", "State: 0 {0}"), "defined twice"},
+      {replaced(g, "AP: 1 \"a\"", "AP: 2 \"a\""), "exactly 2 quoted names"},
+      {replaced(g, "[!0] 0\n[0] 1", "0 1 0"), "implicit labels"},
+      {replaced(g, "[!0] 0", "0"), "mixes labelled"},
+      {"HOA: v1 /* never closed", "unterminated comment"},
+      {replaced(g, "[!0] 0", "[!0 0"), "expected ']'"},
+      {replaced(g, "name: \"F a\"", "name: \"F a"), "unterminated string"},
+      {replaced(g, "[!0] 0", "[!0] 0 $"), "unexpected character"},
+  };
+  for (const auto& [text, message] : cases) {
+    try {
+      dfaFromHoa(text);
+      ADD_FAILURE() << "no error for text expecting '" << message << "':\n" << text;
+    } catch (const HoaError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what() << " (expected " << message << ")";
+    }
+  }
+}
+
+TEST(Hoa, ErrorsGiveTheLineAndAreBadInput) {
+  try {
+    dfaFromHoa(replaced(kGood, "[0] 1", "[2] 1"));
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("HOA line 12, column 2"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Hoa, MissingFileIsAnIoError) {
+  EXPECT_THROW(dfaFromHoaFile(hoaPath("no_such_file.hoa")), IoError);
+}
+
+}  // namespace
+}  // namespace ltlplan
