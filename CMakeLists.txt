@@ -7,6 +7,16 @@ option(LTLPLAN_WITH_OMPL "Build the OMPL planner backend (Debian libompl-dev)" O
 option(LTLPLAN_WERROR "Treat compiler warnings as errors" OFF)
 option(LTLPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LTLPLAN_BUILD_FUZZERS "Build the libFuzzer targets (needs clang; implies the sanitizers)" OFF)
+# The C++ package (shared + static library, headers, CMake config, ltlplan-run). Off in the Python
+# wheel, which ships only the extension and ltlplan-run.
+if(SKBUILD)
+  set(_ltlplan_install_default OFF)
+else()
+  set(_ltlplan_install_default ON)
+endif()
+option(LTLPLAN_INSTALL "Build the shared library and install the C++ package (find_package(ltlplan))"
+       ${_ltlplan_install_default})
+option(LTLPLAN_BUILD_DOCS "Add the 'docs' target: the C++ API reference (Doxygen)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -20,6 +30,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl REQUIRED)
 find_package(nlohmann_json 3.9 REQUIRED)
 find_package(nanoflann REQUIRED)
+include(GNUInstallDirs)
 
 add_library(ltlplan_core STATIC
   cpp/src/geometry.cpp
@@ -42,7 +53,11 @@ add_library(ltlplan_core STATIC
   cpp/src/json_io.cpp
   cpp/src/visibility.cpp
 )
+# In-tree names: ltlplan::core (the static library, which the tests, ltlplan-run and the extension
+# link) and ltlplan::ltlplan / ltlplan::ltlplan_static as an installed package names them.
 add_library(ltlplan::core ALIAS ltlplan_core)
+add_library(ltlplan::ltlplan_static ALIAS ltlplan_core)
+set_target_properties(ltlplan_core PROPERTIES OUTPUT_NAME ltlplan EXPORT_NAME ltlplan_static)
 if(LTLPLAN_WITH_OMPL)
   find_package(ompl REQUIRED)
   target_sources(ltlplan_core PRIVATE cpp/src/ompl_backend.cpp)
@@ -51,8 +66,11 @@ if(LTLPLAN_WITH_OMPL)
   target_compile_definitions(ltlplan_core PRIVATE LTLPLAN_WITH_OMPL)
   message(STATUS "ltlplan: OMPL ${OMPL_VERSION} backend enabled")
 endif()
-target_include_directories(ltlplan_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)
-target_link_libraries(ltlplan_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json nanoflann::nanoflann PRIVATE fcl)
+target_include_directories(ltlplan_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# nanoflann is used by the sources only (header-only, behind a pointer in sampling/nearest.hpp).
+target_link_libraries(ltlplan_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+                      PRIVATE fcl $<BUILD_INTERFACE:nanoflann::nanoflann>)
 
 set(LTLPLAN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
     -Woverloaded-virtual -Wconversion -Wno-sign-conversion -Wno-float-conversion)
@@ -63,14 +81,14 @@ target_compile_options(ltlplan_core PRIVATE ${LTLPLAN_WARNINGS})
 
 if(LTLPLAN_SANITIZE OR LTLPLAN_BUILD_FUZZERS)
   set(LTLPLAN_SAN_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  target_compile_options(ltlplan_core PUBLIC ${LTLPLAN_SAN_FLAGS})
-  target_link_options(ltlplan_core PUBLIC ${LTLPLAN_SAN_FLAGS})
+  target_compile_options(ltlplan_core PUBLIC $<BUILD_INTERFACE:${LTLPLAN_SAN_FLAGS}>)
+  target_link_options(ltlplan_core PUBLIC $<BUILD_INTERFACE:${LTLPLAN_SAN_FLAGS}>)
 endif()
 if(LTLPLAN_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "LTLPLAN_BUILD_FUZZERS needs clang (libFuzzer): configure with CXX=clang++")
   endif()
-  target_compile_options(ltlplan_core PUBLIC -fsanitize=fuzzer-no-link)
+  target_compile_options(ltlplan_core PUBLIC $<BUILD_INTERFACE:-fsanitize=fuzzer-no-link>)
   add_executable(fuzz_config cpp/fuzz/fuzz_config.cpp)
   target_link_libraries(fuzz_config PRIVATE ltlplan::core)
   target_compile_options(fuzz_config PRIVATE -fsanitize=fuzzer)
@@ -80,6 +98,13 @@ endif()
 add_executable(ltlplan-run cpp/apps/ltlplan_run.cpp)
 target_link_libraries(ltlplan-run PRIVATE ltlplan::core)
 target_compile_options(ltlplan-run PRIVATE ${LTLPLAN_WARNINGS})
+
+if(LTLPLAN_INSTALL)
+  include(cmake/ltlplanPackage.cmake)
+endif()
+if(LTLPLAN_BUILD_DOCS)
+  include(cmake/ltlplanDocs.cmake)
+endif()
 
 if(LTLPLAN_BUILD_PYTHON OR SKBUILD)
   find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)

@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 APT_PACKAGES=(build-essential cmake ninja-build pkg-config python3 python3-venv python3-dev
   libeigen3-dev libfcl-dev nlohmann-json3-dev libgtest-dev libnanoflann-dev graphviz
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
-  clang libclang-rt-14-dev chromium chromium-driver)
+  clang libclang-rt-14-dev chromium chromium-driver doxygen)
 missing=()
 for p in "${APT_PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

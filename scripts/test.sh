@@ -8,6 +8,10 @@ JOBS=$(nproc 2>/dev/null || echo 2)
 cmake -S . -B build/tests -DCMAKE_BUILD_TYPE=Release -DLTLPLAN_BUILD_TESTS=ON -DLTLPLAN_WERROR=ON -DLTLPLAN_WITH_OMPL=ON
 cmake --build build/tests -j"$JOBS"
 ctest --test-dir build/tests --output-on-failure -j"$JOBS"
+# The C++ package: installed into a temporary prefix, examples/cpp built against it and run.
+bash scripts/test_cpp_package.sh build/tests
+# The C++ API reference (docs/Doxyfile: warnings are errors).
+mkdir -p build/docs/cpp && doxygen docs/Doxyfile
 # The C++ suite again under AddressSanitizer + UndefinedBehaviorSanitizer (leaks included).
 cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLTLPLAN_BUILD_TESTS=ON -DLTLPLAN_SANITIZE=ON
 cmake --build build/asan -j"$JOBS"

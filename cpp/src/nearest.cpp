@@ -1,10 +1,37 @@
 #include "ltlplan/sampling/nearest.hpp"
 
+#include <nanoflann.hpp>
+
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
 
 namespace ltlplan {
+
+namespace {
+
+/// nanoflann's dataset adaptor over the kd-tree's points.
+struct Cloud {
+  const std::vector<Vec2>* pts = nullptr;
+  std::size_t kdtree_get_point_count() const { return pts->size(); }
+  double kdtree_get_pt(std::size_t i, std::size_t dim) const { return (*pts)[i][static_cast<Eigen::Index>(dim)]; }
+  template <class BBox>
+  bool kdtree_get_bbox(BBox& /*bb*/) const {
+    return false;
+  }
+};
+
+using DynamicIndex =
+    nanoflann::KDTreeSingleIndexDynamicAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 2>;
+
+}  // namespace
+
+struct KdTreeNearestNeighbors::Index {
+  Cloud cloud;
+  DynamicIndex tree;
+  explicit Index(const std::vector<Vec2>* pts)
+      : cloud{pts}, tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10)) {}
+};
 
 NearestNeighborsType nearestNeighborsTypeFromString(const std::string& s) {
   if (s == "kdtree") return NearestNeighborsType::KdTree;
@@ -71,56 +98,56 @@ KdTreeNearestNeighbors::KdTreeNearestNeighbors() = default;
 KdTreeNearestNeighbors::~KdTreeNearestNeighbors() = default;
 
 int KdTreeNearestNeighbors::add(const Vec2& p) {
-  cloud_.pts.push_back(p);
-  const auto i = static_cast<std::uint32_t>(cloud_.pts.size() - 1);
+  pts_.push_back(p);
+  const auto i = static_cast<std::uint32_t>(pts_.size() - 1);
   if (index_) {
-    index_->addPoints(i, i);
-  } else if (cloud_.pts.size() >= kLinearBelow) {
+    index_->tree.addPoints(i, i);
+  } else if (pts_.size() >= kLinearBelow) {
     // The constructor indexes every point already in the cloud.
-    index_ = std::make_unique<Index>(2, cloud_, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+    index_ = std::make_unique<Index>(&pts_);
   }
   return static_cast<int>(i);
 }
 
 int KdTreeNearestNeighbors::nearest(const Vec2& q) const {
-  if (!index_) return linearNearest(cloud_.pts, q);
+  if (!index_) return linearNearest(pts_, q);
   std::uint32_t idx = 0;
   double d2 = 0.0;
   nanoflann::KNNResultSet<double, std::uint32_t> rs(1);
   rs.init(&idx, &d2);
   const double qp[2] = {q.x(), q.y()};
-  index_->findNeighbors(rs, qp, nanoflann::SearchParams());
+  index_->tree.findNeighbors(rs, qp, nanoflann::SearchParams());
   return static_cast<int>(idx);
 }
 
 void KdTreeNearestNeighbors::kNearest(const Vec2& q, int k, std::vector<int>* out) const {
   if (!index_) {
-    linearKNearest(cloud_.pts, q, k, out);
+    linearKNearest(pts_, q, k, out);
     return;
   }
   out->clear();
-  const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(std::max(k, 0)), cloud_.pts.size());
+  const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(std::max(k, 0)), pts_.size());
   if (n == 0) return;
   std::vector<std::uint32_t> idx(n);
   std::vector<double> d2(n);
   nanoflann::KNNResultSet<double, std::uint32_t> rs(n);
   rs.init(idx.data(), d2.data());
   const double qp[2] = {q.x(), q.y()};
-  index_->findNeighbors(rs, qp, nanoflann::SearchParams());
+  index_->tree.findNeighbors(rs, qp, nanoflann::SearchParams());
   // KNNResultSet keeps its entries sorted by distance.
   for (std::size_t i = 0; i < rs.size(); ++i) out->push_back(static_cast<int>(idx[i]));
 }
 
 void KdTreeNearestNeighbors::withinRadius(const Vec2& q, double r, std::vector<int>* out) const {
   if (!index_) {
-    linearWithinRadius(cloud_.pts, q, r, out);
+    linearWithinRadius(pts_, q, r, out);
     return;
   }
   out->clear();
   std::vector<std::pair<std::uint32_t, double>> hits;
   nanoflann::RadiusResultSet<double, std::uint32_t> rs(r * r, hits);
   const double qp[2] = {q.x(), q.y()};
-  index_->findNeighbors(rs, qp, nanoflann::SearchParams());
+  index_->tree.findNeighbors(rs, qp, nanoflann::SearchParams());
   std::sort(hits.begin(), hits.end(), [](const auto& a, const auto& b) {
     return a.second < b.second || (a.second == b.second && a.first < b.first);
   });

@@ -1,8 +1,8 @@
 #pragma once
 // Nearest-neighbour structures over 2D points: a nanoflann kd-tree and a linear-scan oracle.
+// nanoflann stays an implementation detail: the kd-tree's index lives behind a pointer.
 
-#include <nanoflann.hpp>
-
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -60,28 +60,21 @@ class KdTreeNearestNeighbors final : public NearestNeighbors {
   static constexpr std::size_t kLinearBelow = 48;
   KdTreeNearestNeighbors();
   ~KdTreeNearestNeighbors() override;
+  // The index refers to pts_ by address: neither copyable nor movable.
+  KdTreeNearestNeighbors(const KdTreeNearestNeighbors&) = delete;
+  KdTreeNearestNeighbors& operator=(const KdTreeNearestNeighbors&) = delete;
   /// Whether queries go to the kd-tree yet (false while the set is small).
   bool indexed() const { return index_ != nullptr; }
   int add(const Vec2& p) override;
-  int size() const override { return static_cast<int>(cloud_.pts.size()); }
-  const Vec2& point(int i) const override { return cloud_.pts[static_cast<std::size_t>(i)]; }
+  int size() const override { return static_cast<int>(pts_.size()); }
+  const Vec2& point(int i) const override { return pts_[static_cast<std::size_t>(i)]; }
   int nearest(const Vec2& q) const override;
   void kNearest(const Vec2& q, int k, std::vector<int>* out) const override;
   void withinRadius(const Vec2& q, double r, std::vector<int>* out) const override;
 
-  struct Cloud {
-    std::vector<Vec2> pts;
-    std::size_t kdtree_get_point_count() const { return pts.size(); }
-    double kdtree_get_pt(std::size_t i, std::size_t dim) const { return pts[i][static_cast<Eigen::Index>(dim)]; }
-    template <class BBox>
-    bool kdtree_get_bbox(BBox& /*bb*/) const {
-      return false;
-    }
-  };
-  using Index = nanoflann::KDTreeSingleIndexDynamicAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 2>;
-
  private:
-  Cloud cloud_;
+  struct Index;  // nanoflann's dynamic kd-tree over pts_ (defined in nearest.cpp)
+  std::vector<Vec2> pts_;
   std::unique_ptr<Index> index_;
 };
 
