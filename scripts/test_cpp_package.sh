@@ -48,6 +48,10 @@ set +e
 "$WORK/example-shared/plan_task" examples/paper.json tests/data/bad/malformed.hoa >/dev/null 2>"$WORK/err.txt"; rc_bad=$?
 "$WORK/example-shared/plan_task" examples/paper.json "$WORK/missing.hoa" >/dev/null 2>"$WORK/err2.txt"; rc_io=$?
 set -e
-[ "$rc_bad" -eq 2 ] && grep -q "out of range" "$WORK/err.txt"
-[ "$rc_io" -eq 4 ] && grep -q "I/O error" "$WORK/err2.txt"
+if [ "$rc_bad" -ne 2 ] || ! grep -q "out of range" "$WORK/err.txt"; then
+  echo "test_cpp_package: malformed HOA: exit status $rc_bad, $(cat "$WORK/err.txt")" >&2; exit 1
+fi
+if [ "$rc_io" -ne 4 ] || ! grep -q "I/O error" "$WORK/err2.txt"; then
+  echo "test_cpp_package: missing file: exit status $rc_io, $(cat "$WORK/err2.txt")" >&2; exit 1
+fi
 echo "test_cpp_package: installed package, headers and examples/cpp OK"
