@@ -7,6 +7,16 @@ option(LTLPLAN_WITH_OMPL "Build the OMPL planner backend (Debian libompl-dev)" O
 option(LTLPLAN_WERROR "Treat compiler warnings as errors" OFF)
 option(LTLPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(LTLPLAN_BUILD_FUZZERS "Build the libFuzzer targets (needs clang; implies the sanitizers)" OFF)
+# The C++ package (shared + static library, headers, CMake config, ltlplan-run). Off in the Python
+# wheel, which ships only the extension and ltlplan-run.
+if(SKBUILD)
+  set(_ltlplan_install_default OFF)
+else()
+  set(_ltlplan_install_default ON)
+endif()
+option(LTLPLAN_INSTALL "Build the shared library and install the C++ package (find_package(ltlplan))"
+       ${_ltlplan_install_default})
+option(LTLPLAN_BUILD_DOCS "Add the 'docs' target: the C++ API reference (Doxygen)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -24,6 +34,7 @@ find_package(yaml-cpp REQUIRED)
 # stb_image (Debian libstb-dev) reads the images of occupancy grid maps.
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 find_library(STB_LIBRARY stb REQUIRED)
+include(GNUInstallDirs)
 
 add_library(ltlplan_core STATIC
   cpp/src/geometry.cpp
@@ -33,6 +44,7 @@ add_library(ltlplan_core STATIC
   cpp/src/decomposition.cpp
   cpp/src/collision.cpp
   cpp/src/dfa.cpp
+  cpp/src/hoa.cpp
   cpp/src/product.cpp
   cpp/src/nearest.cpp
   cpp/src/stage_problem.cpp
@@ -47,7 +59,11 @@ add_library(ltlplan_core STATIC
   cpp/src/visibility.cpp
   cpp/src/task_optimum.cpp
 )
+# In-tree names: ltlplan::core (the static library, which the tests, ltlplan-run and the extension
+# link) and ltlplan::ltlplan / ltlplan::ltlplan_static as an installed package names them.
 add_library(ltlplan::core ALIAS ltlplan_core)
+add_library(ltlplan::ltlplan_static ALIAS ltlplan_core)
+set_target_properties(ltlplan_core PROPERTIES OUTPUT_NAME ltlplan EXPORT_NAME ltlplan_static)
 if(LTLPLAN_WITH_OMPL)
   find_package(ompl REQUIRED)
   target_sources(ltlplan_core PRIVATE cpp/src/ompl_backend.cpp)
@@ -56,9 +72,12 @@ if(LTLPLAN_WITH_OMPL)
   target_compile_definitions(ltlplan_core PRIVATE LTLPLAN_WITH_OMPL)
   message(STATUS "ltlplan: OMPL ${OMPL_VERSION} backend enabled")
 endif()
-target_include_directories(ltlplan_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp/include)
-target_link_libraries(ltlplan_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json nanoflann::nanoflann
-                      PRIVATE fcl yaml-cpp ${STB_LIBRARY})
+target_include_directories(ltlplan_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# nanoflann is used by the sources only (header-only, behind a pointer in sampling/nearest.hpp);
+# yaml-cpp and stb_image read occupancy grid maps (sources only).
+target_link_libraries(ltlplan_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+                      PRIVATE fcl $<BUILD_INTERFACE:nanoflann::nanoflann> yaml-cpp ${STB_LIBRARY})
 target_include_directories(ltlplan_core SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 
 set(LTLPLAN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
@@ -70,14 +89,14 @@ target_compile_options(ltlplan_core PRIVATE ${LTLPLAN_WARNINGS})
 
 if(LTLPLAN_SANITIZE OR LTLPLAN_BUILD_FUZZERS)
   set(LTLPLAN_SAN_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  target_compile_options(ltlplan_core PUBLIC ${LTLPLAN_SAN_FLAGS})
-  target_link_options(ltlplan_core PUBLIC ${LTLPLAN_SAN_FLAGS})
+  target_compile_options(ltlplan_core PUBLIC $<BUILD_INTERFACE:${LTLPLAN_SAN_FLAGS}>)
+  target_link_options(ltlplan_core PUBLIC $<BUILD_INTERFACE:${LTLPLAN_SAN_FLAGS}>)
 endif()
 if(LTLPLAN_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "LTLPLAN_BUILD_FUZZERS needs clang (libFuzzer): configure with CXX=clang++")
   endif()
-  target_compile_options(ltlplan_core PUBLIC -fsanitize=fuzzer-no-link)
+  target_compile_options(ltlplan_core PUBLIC $<BUILD_INTERFACE:-fsanitize=fuzzer-no-link>)
   add_executable(fuzz_config cpp/fuzz/fuzz_config.cpp)
   target_link_libraries(fuzz_config PRIVATE ltlplan::core)
   target_compile_options(fuzz_config PRIVATE -fsanitize=fuzzer)
@@ -87,6 +106,13 @@ endif()
 add_executable(ltlplan-run cpp/apps/ltlplan_run.cpp)
 target_link_libraries(ltlplan-run PRIVATE ltlplan::core)
 target_compile_options(ltlplan-run PRIVATE ${LTLPLAN_WARNINGS})
+
+if(LTLPLAN_INSTALL)
+  include(cmake/ltlplanPackage.cmake)
+endif()
+if(LTLPLAN_BUILD_DOCS)
+  include(cmake/ltlplanDocs.cmake)
+endif()
 
 if(LTLPLAN_BUILD_PYTHON OR SKBUILD)
   find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
@@ -122,6 +148,8 @@ if(LTLPLAN_BUILD_TESTS)
     tests/cpp/test_shortening.cpp
     tests/cpp/test_visibility.cpp
     tests/cpp/test_task_optimum.cpp
+    tests/cpp/test_hoa.cpp
+    tests/cpp/test_library.cpp
   )
   target_link_libraries(ltlplan_tests PRIVATE ltlplan::core GTest::gtest GTest::gtest_main ${STB_LIBRARY})
   target_include_directories(ltlplan_tests SYSTEM PRIVATE ${STB_INCLUDE_DIR})

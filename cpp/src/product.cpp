@@ -167,7 +167,21 @@ Dfa visitDfa(const Dfa& task, const std::vector<VisitLetter>& letters, std::vect
 }
 
 TransitionSystem::TransitionSystem(const Decomposition& decomposition, const Dfa& dfa)
-    : decomposition_(&decomposition), task_dfa_(&dfa), dfa_(&dfa) {
+    : decomposition_(decomposition.shared_from_this()), task_dfa_(std::make_shared<const Dfa>(dfa)) {
+  bind();
+}
+
+TransitionSystem::TransitionSystem(std::shared_ptr<const Decomposition> decomposition, std::shared_ptr<const Dfa> dfa)
+    : decomposition_(std::move(decomposition)), task_dfa_(std::move(dfa)) {
+  if (!decomposition_) throw std::invalid_argument("transition system: decomposition is null");
+  if (!task_dfa_) throw std::invalid_argument("transition system: dfa is null");
+  bind();
+}
+
+void TransitionSystem::bind() {
+  const Decomposition& decomposition = *decomposition_;
+  const Dfa& dfa = *task_dfa_;
+  dfa_ = task_dfa_;
   const Map& m = decomposition.map();
   std::vector<int> region_to_prop(m.regions.size(), -1);
   for (const auto& p : dfa.propositions()) {
@@ -222,8 +236,7 @@ TransitionSystem::TransitionSystem(const Decomposition& decomposition, const Dfa
     cell_letter_ = cell_task_letter_;
     return;
   }
-  visit_dfa_ = std::make_shared<const Dfa>(visitDfa(dfa, visit_letters, &cell_letter_));
-  dfa_ = visit_dfa_.get();
+  dfa_ = std::make_shared<const Dfa>(visitDfa(dfa, visit_letters, &cell_letter_));
 }
 
 int TransitionSystem::initialDfaState() const {

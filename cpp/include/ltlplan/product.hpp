@@ -38,11 +38,22 @@ Dfa visitDfa(const Dfa& task, const std::vector<VisitLetter>& letters, std::vect
 /// the decomposition has visit bands (cells inside a region but not visit_depth deep), the
 /// cells' letters are three-valued and dfa() is the visitDfa() of the task's DFA; otherwise it
 /// is the task's DFA itself.
+///
+/// It owns what it refers to: a share of the decomposition (which is always held by a
+/// std::shared_ptr, see Decomposition) and a DFA (copied, or shared). So this is safe, nothing
+/// dangles:
+/// \code
+/// TransitionSystem ts(*Decomposition::build(map), Dfa::fromJson(j));
+/// \endcode
+/// Immutable: const methods may be called from several threads at once.
 class TransitionSystem {
  public:
   /// Throws std::invalid_argument when a DFA proposition is not a region of the map or when a
   /// cell's letter (its labels projected on the DFA's propositions) is not in the alphabet.
+  /// Takes a share of `decomposition`'s ownership and a copy of `dfa`.
   TransitionSystem(const Decomposition& decomposition, const Dfa& dfa);
+  /// The same, sharing both (no copy of the DFA). Throws std::invalid_argument for null pointers.
+  TransitionSystem(std::shared_ptr<const Decomposition> decomposition, std::shared_ptr<const Dfa> dfa);
 
   const Decomposition& decomposition() const { return *decomposition_; }
   /// The automaton the product runs on (the task's DFA, or its visitDfa()).
@@ -58,10 +69,11 @@ class TransitionSystem {
   std::vector<std::string> propositionsWithoutCells() const;
 
  private:
-  const Decomposition* decomposition_;
-  const Dfa* task_dfa_;
-  const Dfa* dfa_;
-  std::shared_ptr<const Dfa> visit_dfa_;
+  void bind();
+  std::shared_ptr<const Decomposition> decomposition_;
+  std::shared_ptr<const Dfa> task_dfa_;
+  /// The DFA the cells' letters index: task_dfa_ itself, or its visitDfa() when there are bands.
+  std::shared_ptr<const Dfa> dfa_;
   std::vector<int> cell_letter_;
   std::vector<int> cell_task_letter_;
 };
