@@ -170,7 +170,10 @@ void bindPlanning(py::module_& m) {
                              "The stage's part of the final (shortened) path.")
       .def_property_readonly("raw_path", [](const StageResult& s) { return pointsToArray(s.plan.path); },
                              "The stage's path as the planner returned it.")
-      .def_property_readonly("first_solution_s", [](const StageResult& s) { return s.plan.first_solution_s; })
+      .def_property_readonly("first_solution_s", [](const StageResult& s) { return s.plan.first_solution_s; },
+                             "seconds from the stage's beginning to its first solution (hierarchical planning: the "
+                             "route-channel path's construction included)")
+      .def_readonly("channel_s", &StageResult::channel_s, "seconds spent building the route-channel path")
       .def_property_readonly("iterations", [](const StageResult& s) { return s.plan.iterations; })
       .def_property_readonly("samples", [](const StageResult& s) { return s.plan.samples; })
       .def_property_readonly("motion_checks", [](const StageResult& s) { return s.plan.motion_checks; })

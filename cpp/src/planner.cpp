@@ -187,6 +187,8 @@ nlohmann::json PlanResult::toJson() const {
                          {"graph_nodes", s.plan.graph_nodes},
                          {"graph_edges", s.plan.graph_edges},
                          {"time_s", s.plan.time_s},
+                         {"first_solution_s", s.plan.first_solution_s},
+                         {"channel_s", s.channel_s},
                          {"source", s.source},
                          {"radius_only", s.radius_only},
                          {"clearance_share", s.clearance_share}};
@@ -559,6 +561,7 @@ void planHierarchical(const TransitionSystem& ts, const SamplingPlanner& planner
       }
     }
     const double channel_s = std::chrono::duration<double>(Clock::now() - t_channel).count();
+    sr.channel_s = channel_s;
     const auto problem = makeStageProblem(ts, st, p, o.corridor, stage_clearance, stage_clearances);
     Rng rng = stageRng(o.seed, stage_index + 1000 * static_cast<std::size_t>(replans));
     SamplingOptions sampling = o.sampling;
@@ -576,8 +579,11 @@ void planHierarchical(const TransitionSystem& ts, const SamplingPlanner& planner
       sr.plan.status = PlannerStatus::Solved;
       sr.plan.path = sr.channel_path;
       sr.source = "channel";
+      sr.plan.first_solution_s = sr.plan.time_s;  // the stage waited for the sampler to give up
     }
+    // The stage's clock starts before the route-channel path is built.
     sr.plan.time_s += channel_s;
+    sr.plan.first_solution_s += channel_s;
     sr.plan.motion_checks += channel_checks;
     accumulate(r, sr);
     if (sr.plan.status == PlannerStatus::Solved) {

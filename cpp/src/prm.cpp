@@ -97,8 +97,100 @@ StagePlan Prm::solve(const PlanningProblem& problem, Rng& rng, const SamplingOpt
       stop_at = std::min(stop_at, o.anytime_iterations);
     }
   }
-  while (drawn < stop_at && !timed_out) {
-    // Growth round: draw samples, then connect each new node to its nearest neighbours.
+  // Connect node u to its nearest neighbours (directed out of the start and into the goal, as
+  // every roadmap edge there); `joined(a, b)` is told of every edge added between non-goal nodes
+  // and `into_goal(a)` of every edge a -> goal node.
+  auto connect = [&](int u, auto&& joined, auto&& into_goal) {
+    const int k = star_ ? detail::prmStarK(static_cast<std::size_t>(nn->size())) : o.k_neighbors;
+    nn->kNearest(nn->point(u), k + 1, &nbrs);
+    for (int v : nbrs) {
+      if (v == u) continue;
+      const auto key = (static_cast<std::uint64_t>(std::min(u, v)) << 32) | static_cast<std::uint32_t>(std::max(u, v));
+      if (!tried.insert(key).second) continue;
+      const bool gu = goal[static_cast<std::size_t>(u)];
+      const bool gv = goal[static_cast<std::size_t>(v)];
+      if (gu && gv) continue;  // the stage ends on entering the goal: no goal-goal edges
+      const double len = (nn->point(u) - nn->point(v)).norm();
+      if (gu || gv || u == 0 || v == 0) {
+        const int from = gu ? v : gv ? u : u == 0 ? u : v;
+        const int to = from == u ? v : u;
+        if (problem.motionValid(nn->point(from), nn->point(to), from == 0)) {
+          adj[static_cast<std::size_t>(from)].push_back({to, len});
+          ++out.graph_edges;
+          if (goal[static_cast<std::size_t>(to)]) into_goal(from); else joined(from, to);
+        }
+      } else if (problem.motionValid(nn->point(u), nn->point(v), false)) {
+        adj[static_cast<std::size_t>(u)].push_back({v, len});
+        adj[static_cast<std::size_t>(v)].push_back({u, len});
+        ++out.graph_edges;
+        joined(u, v);
+      }
+    }
+  };
+  auto takePath = [&](const std::vector<int>& nodes, double cost) {
+    best = cost;
+    out.path.clear();
+    for (int v : nodes) out.path.push_back(nn->point(v));
+    out.status = PlannerStatus::Solved;
+  };
+  if (out.status != PlannerStatus::Solved && goal[0]) takePath({0}, 0.0);  // the start is in the goal
+  if (out.status != PlannerStatus::Solved) {
+    // Until the first solution every sample is connected as it is drawn, and the query is
+    // answered as soon as the roadmap joins the start to a goal node: a union-find over the
+    // non-goal nodes (every edge between them is travelled both ways, edges out of the start
+    // lead away from it), each component marking whether an edge leads from it into the goal.
+    // Dijkstra then runs once, on the first roadmap that has a path.
+    std::vector<int> uf_parent;
+    std::vector<char> reaches_goal;
+    auto find = [&](int x) {
+      while (uf_parent[static_cast<std::size_t>(x)] != x) {
+        uf_parent[static_cast<std::size_t>(x)] = uf_parent[static_cast<std::size_t>(uf_parent[static_cast<std::size_t>(x)])];
+        x = uf_parent[static_cast<std::size_t>(x)];
+      }
+      return x;
+    };
+    auto grow = [&]() {
+      while (uf_parent.size() < static_cast<std::size_t>(nn->size())) {
+        uf_parent.push_back(static_cast<int>(uf_parent.size()));
+        reaches_goal.push_back(0);
+      }
+    };
+    auto joined = [&](int a, int b) {
+      const int ra = find(a);
+      const int rb = find(b);
+      if (ra == rb) return;
+      uf_parent[static_cast<std::size_t>(rb)] = ra;
+      reaches_goal[static_cast<std::size_t>(ra)] |= reaches_goal[static_cast<std::size_t>(rb)];
+    };
+    auto intoGoal = [&](int a) { reaches_goal[static_cast<std::size_t>(find(a))] = 1; };
+    grow();
+    for (; drawn < stop_at; ++drawn) {
+      if (detail::pastDeadline(o, deadline, drawn)) {
+        timed_out = true;
+        break;
+      }
+      ++out.samples;
+      ++out.iterations;  // for PRM an iteration is one sample drawn
+      const Vec2 s = detail::drawSample(problem, rng, o.goal_bias);
+      if (!problem.isValid(s)) continue;
+      addNode(s);
+      grow();
+      connect(nn->size() - 1, joined, intoGoal);
+      if (!reaches_goal[static_cast<std::size_t>(find(0))]) continue;
+      double cost = 0.0;
+      const auto nodes = shortestToGoal(adj, goal, &cost);
+      if (nodes.empty()) continue;  // cannot happen: the union-find only joins nodes reachable both ways
+      out.first_solution_s = std::chrono::duration<double>(Clock::now() - t0).count();
+      takePath(nodes, cost);
+      ++drawn;
+      stop_at = std::min(stop_at, drawn + (star_ ? o.anytime_iterations : 0));
+      break;
+    }
+  }
+  auto ignore2 = [](int, int) {};
+  auto ignore1 = [](int) {};
+  while (out.status == PlannerStatus::Solved && drawn < stop_at && !timed_out) {
+    // Improvement (PRM*): growth rounds of num_samples samples, then the query again.
     const int first_new = nn->size();
     const std::size_t round = std::min(o.num_samples, stop_at - drawn);
     for (std::size_t i = 0; i < round; ++i, ++drawn) {
@@ -107,7 +199,7 @@ StagePlan Prm::solve(const PlanningProblem& problem, Rng& rng, const SamplingOpt
         break;
       }
       ++out.samples;
-      ++out.iterations;  // for PRM an iteration is one sample drawn
+      ++out.iterations;
       const Vec2 s = detail::drawSample(problem, rng, o.goal_bias);
       if (problem.isValid(s)) addNode(s);
     }
@@ -116,44 +208,12 @@ StagePlan Prm::solve(const PlanningProblem& problem, Rng& rng, const SamplingOpt
         timed_out = true;
         break;
       }
-      const int k = star_ ? detail::prmStarK(static_cast<std::size_t>(nn->size())) : o.k_neighbors;
-      nn->kNearest(nn->point(u), k + 1, &nbrs);
-      for (int v : nbrs) {
-        if (v == u) continue;
-        const auto key = (static_cast<std::uint64_t>(std::min(u, v)) << 32) | static_cast<std::uint32_t>(std::max(u, v));
-        if (!tried.insert(key).second) continue;
-        const bool gu = goal[static_cast<std::size_t>(u)];
-        const bool gv = goal[static_cast<std::size_t>(v)];
-        if (gu && gv) continue;  // the stage ends on entering the goal: no goal-goal edges
-        const double len = (nn->point(u) - nn->point(v)).norm();
-        if (gu || gv || u == 0 || v == 0) {
-          // Motions out of the start and into the goal are directed.
-          const int from = gu ? v : gv ? u : u == 0 ? u : v;
-          const int to = from == u ? v : u;
-          if (problem.motionValid(nn->point(from), nn->point(to), from == 0)) {
-            adj[static_cast<std::size_t>(from)].push_back({to, len});
-            ++out.graph_edges;
-          }
-        } else if (problem.motionValid(nn->point(u), nn->point(v), false)) {
-          adj[static_cast<std::size_t>(u)].push_back({v, len});
-          adj[static_cast<std::size_t>(v)].push_back({u, len});
-          ++out.graph_edges;
-        }
-      }
+      connect(u, ignore2, ignore1);
     }
     if (timed_out) break;
     double cost = 0.0;
     const auto nodes = shortestToGoal(adj, goal, &cost);
-    if (!nodes.empty() && cost < best) {
-      if (out.path.empty()) {
-        out.first_solution_s = std::chrono::duration<double>(Clock::now() - t0).count();
-        stop_at = std::min(stop_at, drawn + (star_ ? o.anytime_iterations : 0));
-      }
-      best = cost;
-      out.path.clear();
-      for (int v : nodes) out.path.push_back(nn->point(v));
-      out.status = PlannerStatus::Solved;
-    }
+    if (!nodes.empty() && cost < best) takePath(nodes, cost);
   }
   if (out.status != PlannerStatus::Solved && timed_out) out.status = PlannerStatus::Timeout;
   out.graph_nodes = static_cast<std::size_t>(nn->size());

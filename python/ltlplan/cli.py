@@ -120,7 +120,7 @@ _PLANNER_FLAGS: dict[str, tuple[Any, str]] = {
     "step_size": (float, "RRT step (m)"),
     "goal_bias": (float, "share of samples drawn in the stage target"),
     "max_iterations": (int, "iterations (RRT) / samples (PRM) per stage"),
-    "num_samples": (int, "PRM samples per growth round"),
+    "num_samples": (int, "PRM* samples per improvement round"),
     "k_neighbors": (int, "PRM neighbours per node"),
     "clearance": (float, "preferred distance from forbidden cells and obstacles (m)"),
     "low_level": (("channel", "sampling"), "stage paths: route channel guaranteed, or pure sampling"),

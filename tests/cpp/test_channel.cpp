@@ -294,7 +294,10 @@ TEST(Channel, OptimisingPlannersImproveOnTheChannelPath) {
       EXPECT_EQ(s.source, "sampling");
       // Seeded with the channel path, the raw result is never longer than it.
       EXPECT_LE(pathLength(s.plan.path), pathLength(s.channel_path) + 1e-9) << planner << " stage " << s.index;
-      EXPECT_EQ(s.plan.first_solution_s, 0.0);
+      // Their first solution is the channel path, there as soon as it is built.
+      EXPECT_GT(s.channel_s, 0.0);
+      EXPECT_EQ(s.plan.first_solution_s, s.channel_s);
+      EXPECT_GE(s.plan.time_s, s.channel_s);
     }
   }
 }

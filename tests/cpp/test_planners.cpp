@@ -130,6 +130,63 @@ INSTANTIATE_TEST_SUITE_P(AllPlanners, PlannerContract, ::testing::ValuesIn(sampl
                            return n;
                          });
 
+// Whether the recorded roadmap leads from node 0 into the goal (edges out of the start and into
+// the goal are directed, the others are travelled both ways), leaving out node `skip`.
+bool roadmapReaches(const PlanningProblem& pr, const PlannerGraph& g, int skip) {
+  const std::size_t n = g.nodes.size();
+  std::vector<std::vector<int>> out(n);
+  for (const auto& [a, b] : g.edges) {
+    if (a == skip || b == skip) continue;
+    out[static_cast<std::size_t>(a)].push_back(b);
+    if (a != 0 && !pr.isGoal(g.nodes[static_cast<std::size_t>(b)])) out[static_cast<std::size_t>(b)].push_back(a);
+  }
+  std::vector<bool> seen(n, false);
+  std::vector<int> stack{0};
+  seen[0] = true;
+  while (!stack.empty()) {
+    const int u = stack.back();
+    stack.pop_back();
+    if (pr.isGoal(g.nodes[static_cast<std::size_t>(u)])) return true;
+    for (int v : out[static_cast<std::size_t>(u)]) {
+      if (v != 0 && !seen[static_cast<std::size_t>(v)]) {
+        seen[static_cast<std::size_t>(v)] = true;
+        stack.push_back(v);
+      }
+    }
+  }
+  return false;
+}
+
+TEST(Prm, AnswersTheQueryAsSoonAsTheRoadmapConnects) {
+  // PRM and PRM* stop at the first sample whose connections join the start to the goal: the
+  // recorded roadmap has a path, and without its last node it has none (a slow search over the
+  // recorded graph checks the roadmap's union-find).
+  for (const std::string name : {"prm", "prmstar"}) {
+    const auto planner = makeSamplingPlanner(name);
+    for (double clearance : {0.0, 0.1}) {
+      const Problems ps = paperProblems(clearance);
+      for (std::size_t i = 0; i < ps.problems.size(); ++i) {
+        for (std::uint64_t seed : {1U, 2U, 3U}) {
+          SamplingOptions o;
+          o.record_graph = true;
+          o.anytime_iterations = 0;
+          Rng rng(seed * 100 + i);
+          const StagePlan sp = planner->solve(*ps.problems[i], rng, o, Clock::time_point::max());
+          ASSERT_EQ(sp.status, PlannerStatus::Solved) << name << " problem " << i;
+          const int last = static_cast<int>(sp.graph.nodes.size()) - 1;
+          ASSERT_GT(last, 0);
+          EXPECT_NE(std::find(sp.path.begin(), sp.path.end(), sp.graph.nodes.back()), sp.path.end())
+              << "the path passes the sample that joined the roadmap";
+          EXPECT_TRUE(roadmapReaches(*ps.problems[i], sp.graph, -1)) << name << " problem " << i;
+          EXPECT_FALSE(roadmapReaches(*ps.problems[i], sp.graph, last)) << name << " problem " << i << " seed " << seed;
+          EXPECT_EQ(sp.samples, sp.iterations);
+          EXPECT_LE(sp.graph_nodes, sp.samples + 1);
+        }
+      }
+    }
+  }
+}
+
 TEST(PlannerRegistry, OmplNamesNeedTheBackend) {
   if (hasOmpl()) {
     EXPECT_NO_THROW(makeSamplingPlanner("ompl:RRTConnect"));

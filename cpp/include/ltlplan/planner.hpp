@@ -106,13 +106,19 @@ struct StageResult {
   std::string goal_region;
   std::vector<std::string> excluded_regions;
   /// What the planner returned (raw; with low_level "channel" the route-channel path when the
-  /// sampling planner found none) ...
+  /// sampling planner found none) ... Hierarchical planning counts the stage's time_s and
+  /// first_solution_s from the stage's beginning, the route-channel path's construction
+  /// included: a planner that starts from the channel path has its first solution once that
+  /// path is built; where the channel path stands in for a sampler that found none, the first
+  /// solution is the stage's whole time.
   StagePlan plan;
   /// Where plan.path comes from: "sampling" (the planner, RRT* / PRM* possibly starting from the
   /// channel path) or "channel" (the route-channel path).
   std::string source = "sampling";
   /// Hierarchical: the stage's route-channel path (empty with low_level "sampling").
   std::vector<Vec2> channel_path;
+  /// Seconds spent building channel_path (part of plan.time_s and plan.first_solution_s).
+  double channel_s = 0.0;
   /// The soft clearance could not be kept through the channel, nor a quarter of it: the stage's
   /// motions were checked against the robot radius alone. (With a quarter, clearance_share is
   /// 0.25.)

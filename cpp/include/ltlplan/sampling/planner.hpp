@@ -29,7 +29,9 @@ struct SamplingOptions {
   double goal_bias = 0.05;
   /// RRT: iterations per stage; PRM: samples per stage, over all growth rounds.
   std::size_t max_iterations = 20000;
-  /// PRM: samples per growth round.
+  /// PRM*: samples per growth round once a solution is known (the improvement rounds, each
+  /// ending with a query). Until the first solution PRM and PRM* connect every sample as it is
+  /// drawn and answer the query as soon as the roadmap joins the start to the goal.
   std::size_t num_samples = 300;
   /// PRM: neighbours tried per new roadmap node (PRM* uses e (1 + 1/d) log n instead).
   int k_neighbors = 10;
