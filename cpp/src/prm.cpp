@@ -74,9 +74,11 @@ StagePlan Prm::solve(const PlanningProblem& problem, Rng& rng, const SamplingOpt
   bool timed_out = false;
   double best = std::numeric_limits<double>::infinity();
   std::size_t stop_at = o.max_iterations;
-  if (star_ && detail::usableInitialPath(problem, o)) {
+  if (detail::usableInitialPath(problem, o)) {
     // The given path is the first solution: its points become nodes joined in order (directed
-    // out of the start and into the goal, as every roadmap edge there).
+    // out of the start and into the goal, as every roadmap edge there), so the query is answered
+    // before any sample; the roadmap then grows from it for anytime_iterations samples (PRM with
+    // its k_neighbors, PRM* with its growing k) and the query is asked again after every round.
     const std::vector<Vec2>& init = *o.initial_path;
     for (std::size_t i = 1; i < init.size(); ++i) {
       addNode(init[i]);
@@ -190,7 +192,8 @@ StagePlan Prm::solve(const PlanningProblem& problem, Rng& rng, const SamplingOpt
   auto ignore2 = [](int, int) {};
   auto ignore1 = [](int) {};
   while (out.status == PlannerStatus::Solved && drawn < stop_at && !timed_out) {
-    // Improvement (PRM*): growth rounds of num_samples samples, then the query again.
+    // Improvement (PRM*, or PRM from a given path): growth rounds of num_samples samples, then
+    // the query again.
     const int first_new = nn->size();
     const std::size_t round = std::min(o.num_samples, stop_at - drawn);
     for (std::size_t i = 0; i < round; ++i, ++drawn) {

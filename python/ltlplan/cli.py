@@ -131,7 +131,7 @@ _PLANNER_FLAGS: dict[str, tuple[Any, str]] = {
     "record_graph": (bool, "keep the RRT trees / PRM roadmaps (drawn with --plot)"),
     "shorten": (bool, "shorten the path inside the allowed cells (default on)"),
     "shorten_iterations": (int, "random shortcut attempts per stage"),
-    "anytime_iterations": (int, "extra iterations RRT*/PRM* spend improving a solution"),
+    "anytime_iterations": (int, "extra iterations RRT*/PRM* (and PRM from the channel path) spend improving a solution"),
     "max_replans": (int, "high-level re-routes after a low-level failure"),
     "portal_step": (float, "spacing of sampled points on portals (m; 0: automatic)"),
 }

@@ -283,7 +283,7 @@ TEST(Channel, CellClearancesAgreeWithABruteForceFreeRadius) {
 TEST(Channel, OptimisingPlannersImproveOnTheChannelPath) {
   const auto d = Decomposition::build(testing::paperMap());
   const Dfa dfa = testing::sequentialDfa();
-  for (const std::string planner : {"rrtstar", "prmstar"}) {
+  for (const std::string planner : {"prm", "rrtstar", "prmstar"}) {
     PlanOptions o;
     o.planner = planner;
     o.shorten = false;

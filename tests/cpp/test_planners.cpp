@@ -187,6 +187,56 @@ TEST(Prm, AnswersTheQueryAsSoonAsTheRoadmapConnects) {
   }
 }
 
+TEST(InitialPath, RoadmapAndTreePlannersStartFromIt) {
+  // A valid path (RRT-Connect's) given to PRM, RRT* and PRM*: with no improvement budget it is
+  // the answer before any sample; with one, the result is valid, never longer, and the same for
+  // the same seed. RRT and RRT-Connect plan on their own.
+  const Problems ps = paperProblems(0.1);
+  const auto seeder = makeSamplingPlanner("rrtconnect");
+  for (std::size_t i = 0; i < ps.problems.size(); ++i) {
+    const PlanningProblem& pr = *ps.problems[i];
+    Rng r0(11 + i);
+    const StagePlan init = seeder->solve(pr, r0, SamplingOptions{}, Clock::time_point::max());
+    ASSERT_EQ(init.status, PlannerStatus::Solved);
+    for (const std::string name : {"prm", "rrtstar", "prmstar"}) {
+      const auto planner = makeSamplingPlanner(name);
+      SamplingOptions o;
+      o.initial_path = &init.path;
+      o.anytime_iterations = 0;
+      Rng rng(5);
+      const StagePlan at_once = planner->solve(pr, rng, o, Clock::time_point::max());
+      ASSERT_EQ(at_once.status, PlannerStatus::Solved) << name;
+      EXPECT_EQ(at_once.samples, 0U) << name;
+      EXPECT_EQ(at_once.path, init.path) << name;
+      EXPECT_EQ(at_once.first_solution_s, 0.0) << name;
+      o.anytime_iterations = 300;
+      Rng a(5);
+      Rng b(5);
+      const StagePlan pa = planner->solve(pr, a, o, Clock::time_point::max());
+      const StagePlan pb = planner->solve(pr, b, o, Clock::time_point::max());
+      ASSERT_EQ(pa.status, PlannerStatus::Solved) << name;
+      EXPECT_GT(pa.samples, 0U) << name;
+      EXPECT_EQ(pa.path, pb.path) << name << " problem " << i;
+      EXPECT_LE(pathLength(pa.path), pathLength(init.path) + 1e-9) << name << " problem " << i;
+      EXPECT_EQ(pa.path.front(), pr.start());
+      EXPECT_TRUE(pr.isGoal(pa.path.back()));
+      for (std::size_t k = 1; k < pa.path.size(); ++k) {
+        EXPECT_TRUE(pr.motionValid(pa.path[k - 1], pa.path[k], k == 1)) << name << " segment " << k;
+        EXPECT_TRUE(ps.d->collision().segmentValid(pa.path[k - 1], pa.path[k]));
+      }
+    }
+    for (const std::string name : {"rrt", "rrtconnect"}) {
+      SamplingOptions o;
+      o.initial_path = &init.path;
+      Rng a(5);
+      Rng b(5);
+      const StagePlan with = makeSamplingPlanner(name)->solve(pr, a, o, Clock::time_point::max());
+      const StagePlan without = makeSamplingPlanner(name)->solve(pr, b, SamplingOptions{}, Clock::time_point::max());
+      EXPECT_EQ(with.path, without.path) << name << " ignores the initial path";
+    }
+  }
+}
+
 TEST(PlannerRegistry, OmplNamesNeedTheBackend) {
   if (hasOmpl()) {
     EXPECT_NO_THROW(makeSamplingPlanner("ompl:RRTConnect"));

@@ -11,6 +11,7 @@ import itertools
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import ltlplan
@@ -135,3 +136,35 @@ def test_small_map_task_is_solved_and_verified_with_default_options(name, kind, 
         assert rep.min_obstacle_distance >= -rep.options.collision_tolerance
         # the plan's own trace satisfies the task too
         assert res.dfa.accepts([sorted(x) for x in res.label_trace()])
+
+
+def _length(p) -> float:
+    return float(np.sum(np.linalg.norm(np.diff(np.asarray(p, dtype=float), axis=0), axis=1)))
+
+
+@pytest.mark.parametrize("name", ["office_small", "slots_small", "maze_small"])
+def test_planners_starting_from_the_channel_path_have_it_as_their_first_solution(name):
+    # PRM, RRT* and PRM* take each stage's route-channel path as their first solution: it is
+    # there as soon as the channel path is built (first_solution_s == channel_s), the planner's
+    # own path is never longer, and the same seed gives the same plan. RRT-Connect plans on its
+    # own: its first solution comes after the channel path's construction.
+    m = small_map(name)
+    task = m.tasks["sequence"]["ltl"]
+    for planner in ("prm", "rrtstar", "prmstar"):
+        a = ltlplan.plan(m, task, planner=planner, seed=4, shorten=False)
+        b = ltlplan.plan(m, task, planner=planner, seed=4, shorten=False)
+        assert a.solved, a.message
+        assert a.path.tolist() == b.path.tolist()
+        for st in a.stages:
+            assert len(st.channel_path) >= 2
+            assert st.source == "sampling"
+            assert st.channel_s > 0.0
+            assert st.first_solution_s == st.channel_s
+            assert st.time_s >= st.channel_s
+            raw, ch = st.raw_path, st.channel_path
+            assert _length(raw) <= _length(ch) + 1e-9
+            assert a.decomposition.first_collision(raw) is None
+    r = ltlplan.plan(m, task, planner="rrtconnect", seed=4, shorten=False)
+    for st in r.stages:
+        if st.source == "sampling":
+            assert st.first_solution_s > st.channel_s

@@ -36,7 +36,7 @@ Corridor corridorFromString(const std::string& s);  // "route" | "safe"
 enum class LowLevel {
   Channel,   // the route-channel path (string-pulled through the stage's portals) is every stage's
              // guaranteed solution; the sampling planner runs with its budget and its path is used
-             // when it finds one; RRT* and PRM* start from the channel path and improve on it
+             // when it finds one; PRM, RRT* and PRM* start from the channel path and improve on it
   Sampling,  // the paper's pure sampling: a stage fails when the planner finds no path
 };
 std::string toString(LowLevel l);
@@ -112,7 +112,7 @@ struct StageResult {
   /// path is built; where the channel path stands in for a sampler that found none, the first
   /// solution is the stage's whole time.
   StagePlan plan;
-  /// Where plan.path comes from: "sampling" (the planner, RRT* / PRM* possibly starting from the
+  /// Where plan.path comes from: "sampling" (the planner, PRM / RRT* / PRM* possibly starting from the
   /// channel path) or "channel" (the route-channel path).
   std::string source = "sampling";
   /// Hierarchical: the stage's route-channel path (empty with low_level "sampling").

@@ -29,14 +29,15 @@ struct SamplingOptions {
   double goal_bias = 0.05;
   /// RRT: iterations per stage; PRM: samples per stage, over all growth rounds.
   std::size_t max_iterations = 20000;
-  /// PRM*: samples per growth round once a solution is known (the improvement rounds, each
+  /// PRM*, and PRM given an initial_path: samples per growth round once a solution is known (the improvement rounds, each
   /// ending with a query). Until the first solution PRM and PRM* connect every sample as it is
   /// drawn and answer the query as soon as the roadmap joins the start to the goal.
   std::size_t num_samples = 300;
   /// PRM: neighbours tried per new roadmap node (PRM* uses e (1 + 1/d) log n instead).
   int k_neighbors = 10;
-  /// RRT* / PRM*: iterations (PRM*: samples) spent improving the path after the first
-  /// solution, within max_iterations and the time budget (0 = stop at the first solution).
+  /// RRT* / PRM* (and PRM given an initial_path): iterations (PRM: samples) spent improving the
+  /// path after the first solution, within max_iterations and the time budget (0 = stop at the
+  /// first solution).
   std::size_t anytime_iterations = 1000;
   NearestNeighborsType nearest_neighbors = NearestNeighborsType::KdTree;
   /// Keep the tree / roadmap in the result (for plots).
@@ -45,9 +46,10 @@ struct SamplingOptions {
   /// returns with status Timeout. Not owned; may be null.
   const std::atomic<bool>* cancel = nullptr;
   /// A valid path from the start into the goal to begin with (not owned; may be null; not part
-  /// of the JSON). RRT* and PRM* take it as their first solution: its points become tree /
-  /// roadmap nodes joined in order, and they spend anytime_iterations improving on it. The
-  /// other planners ignore it. The caller guarantees that every segment is a valid motion.
+  /// of the JSON). PRM, RRT* and PRM* take it as their first solution: its points become tree /
+  /// roadmap nodes joined in order, and they spend anytime_iterations improving on it. RRT,
+  /// RRT-Connect and the OMPL planners ignore it. The caller guarantees that every segment is a
+  /// valid motion.
   const std::vector<Vec2>* initial_path = nullptr;
 };
 
