@@ -215,7 +215,7 @@ def table(rows: list[dict]) -> str:
             f"{statistics.median([r['length'] for r in solved]):.2f} | "
             f"{median_or_dash([leg['first_s'] for leg in legs])} | "
             f"{ratio([leg['first_s'] for leg in legs], [leg['first_s'] for leg in ref_legs])} | "
-            f"{median_or_dash(tt)} | {reached}/{len(tt)} |"
+            f"{median_or_dash(tt)} | {f'{reached}/{len(tt)}' if tt else '-'} |"
             if solved
             else f"| {mp} | {pl} | {len(rs)} | 0 | - | - | - | - | - | - | - | - | - |"
         )
@@ -233,7 +233,17 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--table", type=Path, nargs="+", default=None, help="print the table of saved runs")
     args = ap.parse_args(argv)
     if args.table:
-        print(table([r for f in args.table for r in json.loads(f.read_text())]))
+
+        def restore(v):  # the JSON's "inf" / null back to floats
+            if v == "inf" or v == "-inf":
+                return float(v)
+            if isinstance(v, list):
+                return [restore(x) for x in v]
+            if isinstance(v, dict):
+                return {k: math.nan if (x is None and k.endswith("_s")) else restore(x) for k, x in v.items()}
+            return v
+
+        print(table([restore(r) for f in args.table for r in json.loads(f.read_text())]))
         return 0
     if args.seeds < 1:
         ap.error("--seeds: must be >= 1")

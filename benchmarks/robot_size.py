@@ -14,7 +14,9 @@ verify=True)`` runs with the default options, and the table gives per map and pl
 * planned: plans that came back ``solved``;
 * verified: solved plans whose driven trajectory passed verification (``result.tracking``);
 * first solution: median of decomposition + DFA + product search + every stage's
-  ``first_solution_s`` (solved plans), in ms;
+  ``first_solution_s`` (solved plans), in ms (since the route-channel path's construction
+  counts in ``first_solution_s``, the stages' channel paths are included; before, they were
+  not);
 * length: median planned path length (m);
 * clearance: the smallest distance from the robot's disc to an obstacle or the workspace
   boundary along the driven trajectory (exact segment-to-rectangle distances, measured here
