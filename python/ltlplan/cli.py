@@ -182,7 +182,7 @@ _PLANNER_FLAGS: dict[str, tuple[Any, str]] = {
     "step_size": (float, "RRT step (m)"),
     "goal_bias": (float, "share of samples drawn in the stage target"),
     "max_iterations": (int, "iterations (RRT) / samples (PRM) per stage"),
-    "num_samples": (int, "PRM samples per growth round"),
+    "num_samples": (int, "PRM* samples per improvement round"),
     "k_neighbors": (int, "PRM neighbours per node"),
     "clearance": (float, "preferred distance from forbidden cells and obstacles (m)"),
     "low_level": (("channel", "sampling"), "stage paths: route channel guaranteed, or pure sampling"),
@@ -194,7 +194,7 @@ _PLANNER_FLAGS: dict[str, tuple[Any, str]] = {
     "shorten": (bool, "shorten the path inside the allowed cells (default on)"),
     "shorten_iterations": (int, "random shortcut attempts per stage"),
     "shorten_task": (bool, "shorten the whole task: stage points slide in their goals (default on)"),
-    "anytime_iterations": (int, "extra iterations RRT*/PRM* spend improving a solution"),
+    "anytime_iterations": (int, "extra iterations RRT*, PRM* and PRM spend improving a solution"),
     "max_replans": (int, "high-level re-routes after a low-level failure"),
     "portal_step": (float, "spacing of sampled points on portals (m; 0: automatic)"),
     "visit_depth": (
