@@ -365,6 +365,7 @@ def test_ambiguous_commands_are_refused_with_readings(text: str) -> None:
         "Visit g2 exactly once and then g1 exactly once.",  # the order of counted visits
         "Visit the hall twice, then go to the lobby.",
         "Keep visiting them.",  # "them" with no list before it
+        "Only move inside the hall to reach g1.",  # "only" restricts nothing the grammar reads
         "Go to g1, then stay in the hall until you reach g2.",  # held from g1 on: not read
         "Go to g1 and then g3, but not before g2.",  # not g1 before g2, or not g3?
         "Go to the office passing through the hall.",  # no comma: not read as a route

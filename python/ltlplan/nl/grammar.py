@@ -644,6 +644,8 @@ def act_task(act: Act, ctx: _Ctx) -> Task:
     if act.neg and ("ontheway",) in act.mods:
         raise Reject("'on the way' under a negation")  # "never return to A on the way to B"
     flags, count, each = _mods(act.mods)
+    if "only" in flags:  # "only move inside A ...": read only with a clause it restricts
+        raise Reject("'only' without a clause")
     t = Task(first="first" in flags, last="last" in flags)
     np = act.np
     if "eventually" in flags:
