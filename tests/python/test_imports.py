@@ -34,13 +34,21 @@ MODULES = _modules()
 
 
 def test_the_package_has_its_modules() -> None:
-    for name in ("ltlplan", "ltlplan.plan", "ltlplan.ltl.dfa", "ltlplan.ltl.construct", "ltlplan.control.tracking"):
+    for name in (
+        "ltlplan",
+        "ltlplan.plan",
+        "ltlplan.ltl.dfa",
+        "ltlplan.ltl.construct",
+        "ltlplan.control.tracking",
+    ):
         assert name in MODULES
 
 
 @pytest.mark.parametrize("module", MODULES)
 def test_module_imports_alone_in_a_fresh_interpreter(module: str) -> None:
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(PACKAGE.parent), os.environ.get("PYTHONPATH", "")]))
+    env = dict(
+        os.environ, PYTHONPATH=os.pathsep.join([str(PACKAGE.parent), os.environ.get("PYTHONPATH", "")])
+    )
     code = f"import importlib, sys; m = importlib.import_module({module!r}); assert m.__name__ == {module!r}"
     proc = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, f"import {module} failed on its own:\n{proc.stderr[-3000:]}"

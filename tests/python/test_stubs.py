@@ -28,7 +28,9 @@ def test_package_ships_py_typed_and_core_stubs() -> None:
 
 def test_core_stubs_match_the_extension(tmp_path: Path) -> None:
     pytest.importorskip("pybind11_stubgen")
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(PACKAGE.parent), os.environ.get("PYTHONPATH", "")]))
+    env = dict(
+        os.environ, PYTHONPATH=os.pathsep.join([str(PACKAGE.parent), os.environ.get("PYTHONPATH", "")])
+    )
     proc = subprocess.run(
         [sys.executable, "-m", "pybind11_stubgen", "ltlplan._core", "--exit-code", "-o", str(tmp_path)],
         env=env,
