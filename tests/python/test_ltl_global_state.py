@@ -9,7 +9,7 @@ import sys
 
 import pytest
 
-from ltlplan.ltl import And, Ap, Finally, Globally, Next, Not, holds, nnf, to_dfa, to_string
+from ltlplan.ltl import And, Ap, Finally, Globally, Next, Not, WeakNext, holds, nnf, to_dfa, to_string
 from ltlplan.ltl.formula import OP_AP, RECURSION_SAFE_HEIGHT, intern_table_size, interned
 from ltlplan.ltl.patterns import pattern_warnings
 
@@ -75,6 +75,14 @@ def test_deep_formula_without_raising_the_recursion_limit(no_process_wide_change
     assert dfa.accepts([set(), *([{"a"}] * n), set()])
     assert not dfa.accepts([{"a"}] * (n - 1))
     assert not dfa.accepts([{"a"}, set()] * (n // 2))
+    # the evaluator on a deep formula (short traces keep it quick)
+    g = Globally(Ap("a"))
+    for _ in range(n):
+        g = Globally(And(Ap("a"), WeakNext(g)))
+    assert g.height > limit
+    assert holds(g, [{"a"}] * 8)
+    assert not holds(g, [{"a"}] * 7 + [set()])
+    assert not holds(f, [{"a"}] * 8)
 
 
 def test_shallow_and_deep_paths_agree_with_the_evaluator() -> None:

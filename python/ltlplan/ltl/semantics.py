@@ -40,8 +40,9 @@ from .formula import (
     OP_U,
     OP_W,
     OP_X,
+    RECURSION_SAFE_HEIGHT,
     Formula,
-    deep_recursion,
+    bottom_up,
 )
 
 __all__ = ["as_trace", "holds"]
@@ -174,5 +175,11 @@ def holds(formula: Formula | str, trace: Iterable[Iterable[str]], i: int = 0) ->
     n = len(tr)
     if type(i) is not int or not 0 <= i < n:
         raise ValueError(f"position i must be in 0..{n - 1} for a trace of {n} letters, got {i!r}")
-    with deep_recursion():
-        return _ev(formula, i, tr, n, {})
+    memo: dict[tuple[int, int], bool] = {}
+    if formula.height > RECURSION_SAFE_HEIGHT:
+        # Operands first, at every position: each call then finds its operands' values and
+        # recursion stays one level deep however deep the formula is.
+        for g in bottom_up(formula):
+            for j in range(n - 1, -1, -1):
+                _ev(g, j, tr, n, memo)
+    return _ev(formula, i, tr, n, memo)
