@@ -116,3 +116,26 @@ def test_an_empty_ranking_is_an_unknown_place() -> None:
     with pytest.raises(UnknownReferenceError) as ei:
         translate("Visit g7.", ["g1", "g2", "g3"], embeddings=g)
     assert ei.value.phrase == "g7"
+
+
+class KeywordModel:
+    """Vectors that count a few keywords: "noodle shop" is exactly the noodle bar."""
+
+    WORDS = ("noodle", "bread", "pizza", "book")
+
+    def encode(self, texts):
+        return np.array([[t.lower().count(w) + 1e-3 * k for k, w in enumerate(self.WORDS)] for t in texts])
+
+
+def test_the_translation_says_whether_embeddings_took_part(monkeypatch) -> None:
+    grounder = EmbeddingGrounder(KeywordModel())
+    places = list(TOWN)
+    assert translate("Go to the bakery.", places, embeddings=grounder).embeddings == "not needed"
+    assert translate("Go to the bakery.", places, embeddings=False).embeddings == "off"
+    tr = translate("Go to the noodle shop.", places, embeddings=grounder)
+    assert tr.ltl == "F noodle_bar_umi" and tr.groundings["noodle shop"].method == "embedding"
+    assert tr.embeddings == "used" and tr.to_dict()["embeddings"] == "used"
+    monkeypatch.setattr(emb_mod, "default_grounder", lambda required=False: None)
+    assert translate("Go to the bakery.", places, embeddings="auto").embeddings == "not needed"
+    with pytest.raises(UnknownReferenceError):  # the model is missing: reported, not guessed
+        translate("Go to the noodle shop.", places, embeddings="auto")
