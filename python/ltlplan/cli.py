@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from ._io import write_bytes_atomic, write_text_atomic
+from .map import map_fingerprint
 
 EXIT_OK, EXIT_NOT_SOLVED, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -444,22 +445,6 @@ def _print_result(res: Any) -> None:
         )
 
 
-def map_fingerprint(m: Any) -> str:
-    """SHA-256 of a map's geometry (workspace, start, robot radius, regions, obstacles, one-way
-    zones); names, notes and example tasks do not count."""
-    import hashlib
-
-    geometry = {
-        "workspace": list(m.workspace),
-        "start": list(m.start),
-        "robot_radius": m.robot_radius,
-        "regions": [[r.name, list(r.rect)] for r in m.regions],
-        "obstacles": [list(o.rect) for o in m.obstacles],
-        "one_way": [[list(z.rect), z.direction] for z in m.one_way],
-    }
-    return hashlib.sha256(json.dumps(geometry, sort_keys=True).encode()).hexdigest()
-
-
 def _plan_document(res: Any, m: Any, merge: bool) -> dict[str, Any]:
     """The result JSON of ``plan --json``: :meth:`PlanResult.to_dict` plus what ``verify``
     needs to check the plan again (the map's identity, the decomposition, the DFA table) and, with
@@ -808,7 +793,7 @@ def check_planned_path(plan: StoredPlan) -> tuple[list[str], list[list[str]]]:
         i, o = int(hit[0]), int(hit[1])
         what = f"obstacle '{d.map.obstacles[o].name}'" if o >= 0 else "the workspace boundary"
         failures.append(f"planned path: segment {i} touches {what}")
-    from .plan import visit_run
+    from .labels import visit_run
 
     cells = [int(c) for c in d.trace_polyline(np.ascontiguousarray(plan.path))]
     trace = [list(d.visit_label_names(c)) for c in cells if c >= 0]

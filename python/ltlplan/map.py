@@ -7,6 +7,7 @@ numbers with the field that holds them, and gives Python-friendly views of the r
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import os
@@ -320,3 +321,17 @@ class Map:
             f"Map(name={self.name!r}, workspace={self.workspace}, regions={self.region_names}, "
             f"obstacles={len(self.obstacles)})"
         )
+
+
+def map_fingerprint(m: Any) -> str:
+    """SHA-256 of a map's geometry (workspace, start, robot radius, regions, obstacles, one-way
+    zones); names, notes and example tasks do not count."""
+    geometry = {
+        "workspace": list(m.workspace),
+        "start": list(m.start),
+        "robot_radius": m.robot_radius,
+        "regions": [[r.name, list(r.rect)] for r in m.regions],
+        "obstacles": [list(o.rect) for o in m.obstacles],
+        "one_way": [[list(z.rect), z.direction] for z in m.one_way],
+    }
+    return hashlib.sha256(json.dumps(geometry, sort_keys=True).encode()).hexdigest()

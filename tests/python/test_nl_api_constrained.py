@@ -18,7 +18,7 @@ import pytest
 from ltlplan.ltl import parse
 from ltlplan.nl import TranslationError, translate
 from ltlplan.nl.constrained import LtlPrefixAutomaton, gbnf_grammar
-from ltlplan.nl.llm import second_opinion
+from ltlplan.nl.opinion import second_opinion
 
 NAMES = ["g1", "g12", "home", "tower", "t_2"]
 

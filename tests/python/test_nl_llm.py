@@ -13,7 +13,8 @@ pytest.importorskip("accelerate")
 from ltlplan.ltl.parser import parse  # noqa: E402
 from ltlplan.nl import TranslationError, translate  # noqa: E402
 from ltlplan.nl.finetune import NlLtlDataset, finetune, format_example  # noqa: E402
-from ltlplan.nl.llm import LocalModel, second_opinion  # noqa: E402
+from ltlplan.nl.llm import LocalModel  # noqa: E402
+from ltlplan.nl.opinion import second_opinion  # noqa: E402
 from ltlplan.nl.prompts import build_messages, lift_names  # noqa: E402
 
 SYSTEM = "Translate the command to LTL."

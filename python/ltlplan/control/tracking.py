@@ -814,7 +814,7 @@ class TrackingReport:
         band letter leaves it open between several states (see ``dfa_state_sets``).
     dfa_state_sets
         The DFA states possible after each letter: a band letter (``"name?"``) is read both
-        ways, as :func:`ltlplan.plan.visit_run` does.
+        ways, as :func:`ltlplan.labels.visit_run` does.
     accepted
         The DFA accepts the label trace under every reading of its band letters.
     collision
@@ -1339,7 +1339,7 @@ def verify_trajectory(
     free_cells = [c for c in cells if c >= 0]
 
     # 3. the DFA on the label trace; a band letter ("name?": in the region, not in its visit
-    # area) is read both ways and the run keeps every state it may lead to (ltlplan.plan.visit_run)
+    # area) is read both ways and the run keeps every state it may lead to (ltlplan.labels.visit_run)
     qs = frozenset({int(dfa.initial)})
     state_sets = [qs]
     accepted = False

@@ -15,7 +15,6 @@ from __future__ import annotations
 import os
 from collections import OrderedDict
 from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import Any
 
 from .grounding import coerce_regions
@@ -23,10 +22,8 @@ from .prompts import lift_names, render_prompt, run_model_pipeline, uses_special
 
 __all__ = [
     "LocalModel",
-    "SecondOpinion",
     "clear_model_cache",
     "load_model",
-    "second_opinion",
     "translate_llm",
 ]
 
@@ -276,126 +273,3 @@ def _is_transformers_model(model: Any) -> bool:
     except ImportError:  # pragma: no cover - transformers is optional
         return False
     return isinstance(model, PreTrainedModel)
-
-
-#: ``SecondOpinion.confidence`` by status.
-CONFIDENCE = {
-    "agree": "high",
-    "disagree": "conflict",
-    "parser refused": "model only",
-    "model failed": "parser only",
-    "both failed": "none",
-}
-
-
-@dataclass
-class SecondOpinion:
-    """The grammar parser's answer next to a model's, and whether they agree.
-
-    Attributes
-    ----------
-    status : str
-        ``"agree"`` (both answered, LTLf-equivalent), ``"disagree"`` (both answered, not
-        equivalent), ``"parser refused"`` (the parser raised, the model answered),
-        ``"model failed"`` (the model gave no valid formula, the parser answered) or
-        ``"both failed"``.
-    agree : bool or None
-        Equivalence of the two formulas (:func:`ltlplan.ltl.checks.equivalent`, over the
-        map's propositions); ``None`` unless both answered.
-    parser, model : Translation or None
-        The two translations.
-    parser_error, model_error : Exception or None
-        What each raised (for the parser, an :class:`AmbiguousTaskError` carries the
-        candidate readings).
-    method : str
-        The model's front end, ``"llm"`` or ``"api"``.
-    """
-
-    text: str
-    status: str
-    agree: bool | None
-    parser: Any
-    model: Any
-    parser_error: Exception | None
-    model_error: Exception | None
-    method: str = "llm"
-
-    @property
-    def parser_ltl(self) -> str | None:
-        return None if self.parser is None else self.parser.ltl
-
-    @property
-    def model_ltl(self) -> str | None:
-        return None if self.model is None else self.model.ltl
-
-    @property
-    def confidence(self) -> str:
-        """The confidence signal: ``"high"`` (two independent readers agree),
-        ``"conflict"`` (they disagree: the user decides), ``"parser only"`` / ``"model
-        only"`` (one answered) or ``"none"``."""
-        return CONFIDENCE[self.status]
-
-    @property
-    def translation(self) -> Any:
-        """The answer to act on without asking: the parser's when the two agree or only
-        the parser answered; ``None`` on a conflict, a refusal by the parser (the model
-        alone is not trusted) or when both failed."""
-        return self.parser if self.status in ("agree", "model failed") else None
-
-
-def second_opinion(
-    text: str, regions: Any, model: Any = None, *, method: str = "llm", **kw: Any
-) -> SecondOpinion:
-    """Translate ``text`` with the grammar parser and with a model, and compare.
-
-    Agreement (LTLf equivalence of the two answers) is a confidence signal: an answer
-    both give is more trustworthy than either alone; a disagreement or a refusal is for
-    the user to settle.  ``method="llm"`` (default) asks a local model (``kw`` go to
-    :func:`translate_llm`: ``tokenizer``, ``num_samples``, ``constrained``, ...);
-    ``method="api"`` a hosted endpoint (``model`` is the served model's name; ``kw`` go
-    to :func:`ltlplan.nl.api.translate_api`: ``base_url``, ``endpoint``, ``constrained``,
-    ``grammar_field``, ...).  ``parser_kwargs`` (a dict) go to the parser.
-
-    Raises
-    ------
-    ValueError
-        For bad arguments (no model, bad regions, an unknown ``method``), as the two
-        translators raise them.
-    """
-    from ..ltl.checks import equivalent
-    from .rules import TranslationError
-    from .translation import translate
-
-    if method not in ("llm", "api"):
-        raise ValueError(f"method: 'llm' or 'api' for the second opinion, got {method!r}")
-    parser_kwargs = dict(kw.pop("parser_kwargs", None) or {})
-    names = [r.name for r in coerce_regions(regions)]
-    parser = model_tr = None
-    perr: Exception | None = None
-    merr: Exception | None = None
-    try:
-        parser = translate(text, regions, method="rules", **parser_kwargs)
-    except TranslationError as e:  # AmbiguousTaskError included
-        perr = e
-    except ValueError as e:  # a place phrase no region or several regions fit
-        perr = e
-    try:
-        if method == "llm":
-            model_tr = translate_llm(text, regions, model=model, **kw)
-        else:
-            from .api import translate_api
-
-            model_tr = translate_api(text, regions, model=model, **kw)
-    except TranslationError as e:
-        merr = e
-    agree: bool | None = None
-    if parser is not None and model_tr is not None:
-        agree = equivalent(parser.formula, model_tr.formula, props=names)
-        status = "agree" if agree else "disagree"
-    elif model_tr is not None:
-        status = "parser refused"
-    elif parser is not None:
-        status = "model failed"
-    else:
-        status = "both failed"
-    return SecondOpinion(text, status, agree, parser, model_tr, perr, merr, method)

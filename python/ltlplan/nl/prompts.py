@@ -285,8 +285,8 @@ def run_model_pipeline(
     TranslationError
         When no valid formula came back after the retries.
     """
+    from .result import Translation
     from .rules import TranslationError
-    from .translation import Translation
 
     if num_samples < 1:
         raise ValueError(f"num_samples must be at least 1, got {num_samples}")

@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from .._io import write_text_atomic
+from ..map import map_fingerprint
 
 __all__ = ["plan_document", "render_html", "view_data", "write_html"]
 
@@ -42,8 +43,6 @@ def plan_document(res: Any, m: Any | None = None, merge: bool | None = None) -> 
     the decomposition's ``merge`` setting, the DFA table, the map's identity and, when the plan
     was made with ``record_graph=True``, the stages' trees/roadmaps (``graphs``: one
     ``{"nodes": [[x, y], ...], "edges": [[i, j], ...]}`` per stage)."""
-    from ..cli import map_fingerprint
-
     m = res.map if m is None else m
     doc = res.to_dict()
     if merge is None:
