@@ -165,7 +165,10 @@ def _frames_from_path(
     seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
     s = np.concatenate([[0.0], np.cumsum(seg)])
     n = max(2, min(max_frames, int(s[-1] / 0.02) + 2)) if s[-1] > 0 else 1
-    u = np.linspace(0.0, s[-1], n)
+    # every vertex of the path is a frame too: a stage may end a millimetre inside its goal
+    # region, between two evenly spaced frames
+    u = np.union1d(np.linspace(0.0, s[-1], n), s)
+    n = len(u)
     x, y = np.interp(u, s, path[:, 0]), np.interp(u, s, path[:, 1])
     k = np.clip(np.searchsorted(s, u, side="right") - 1, 0, max(len(path) - 2, 0))
     if len(path) > 1:
