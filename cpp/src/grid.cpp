@@ -1,5 +1,7 @@
 #include "ltlplan/grid.hpp"
 
+#include "ltlplan/errors.hpp"
+
 #include <stb_image.h>
 #include <yaml-cpp/yaml.h>
 
@@ -118,12 +120,25 @@ double yamlDouble(const YAML::Node& n, const std::string& field) {
 
 }  // namespace
 
+namespace {
+
+/// The system's reason in an IoError's message (after the path), or "".
+std::string ioReason(const IoError& e) {
+  const std::string what = e.what();
+  const std::string key = "'" + e.path() + "': ";
+  const auto k = what.find(key);
+  return k == std::string::npos ? std::string() : what.substr(k + key.size());
+}
+
+}  // namespace
+
 GridYaml readGridYaml(const std::string& path) {
   const std::string text = [&] {
     try {
       return readTextFile(path);
-    } catch (const std::invalid_argument&) {
-      fail("grid", "cannot read the map_server YAML file '" + path + "'");
+    } catch (const IoError& e) {
+      // a file the map names that cannot be read is an I/O error, with the field in the message
+      throw IoError(path, "grid: cannot read the map_server YAML file", ioReason(e));
     }
   }();
   YAML::Node root;
@@ -281,8 +296,8 @@ OccupancyGrid readGrid(const std::string& yaml_path) {
   const std::string data = [&] {
     try {
       return readTextFile(p.image);
-    } catch (const std::invalid_argument&) {
-      fail("grid.image", "cannot read '" + p.image + "' (named by " + yaml_path + ")");
+    } catch (const IoError& e) {
+      throw IoError(p.image, "grid.image: cannot read the image (named by " + yaml_path + ")", ioReason(e));
     }
   }();
   int w = 0;

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "ltlplan/decomposition.hpp"
+#include "ltlplan/errors.hpp"
 #include "ltlplan/grid.hpp"
 #include "ltlplan/map.hpp"
 #include "ltlplan/planner.hpp"
@@ -242,7 +243,12 @@ TEST_F(GridFiles, PngWithAlpha) {
 TEST_F(GridFiles, BadInputNamesTheField) {
   writePgm("m.pgm", {{0, 254}});
   write("noimg.yaml", "image: missing.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n");
-  EXPECT_NE(errorOf("noimg.yaml").find("grid.image: cannot read"), std::string::npos) << errorOf("noimg.yaml");
+  try {  // a file the map names that cannot be read is an I/O error, not bad input
+    readGrid(path("noimg.yaml"));
+    ADD_FAILURE() << "no error for a missing image";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("grid.image: cannot read"), std::string::npos) << e.what();
+  }
   write("thr.yaml", "image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.2\nfree_thresh: 0.5\n");
   EXPECT_NE(errorOf("thr.yaml").find("grid.free_thresh"), std::string::npos) << errorOf("thr.yaml");
   write("thr2.yaml", "image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 1.5\n");
@@ -263,7 +269,7 @@ TEST_F(GridFiles, BadInputNamesTheField) {
   EXPECT_NE(errorOf("ascii.yaml").find("grid.image: cannot decode"), std::string::npos) << errorOf("ascii.yaml");
   write("syntax.yaml", "image: [m.pgm\n");
   EXPECT_NE(errorOf("syntax.yaml").find("invalid YAML"), std::string::npos);
-  EXPECT_NE(errorOf("nothere.yaml").find("grid: cannot read"), std::string::npos);
+  EXPECT_THROW(readGrid(path("nothere.yaml")), IoError);
 }
 
 /// Rooms and corridors: a 60 x 40 grid at 0.1 m, walls with doors, noise pixels, unknown space.
@@ -360,7 +366,8 @@ TEST_F(GridFiles, MapFileErrors) {
   EXPECT_NE(err(R"({"schema_version": 1, "grid": "m.yaml", "start": [1, 1], "workspace": {"rect": [0, 0, 3, 2]}})")
                 .find("workspace: is taken from the grid"),
             std::string::npos);
-  EXPECT_NE(err(R"({"schema_version": 1, "grid": "nope.yaml", "start": [1, 1]})").find("grid: cannot read"), std::string::npos);
+  write("nope_map.json", R"({"schema_version": 1, "grid": "nope.yaml", "start": [1, 1]})");
+  EXPECT_THROW(Map::fromFile(path("nope_map.json")), IoError);
   EXPECT_NE(err(R"({"schema_version": 1, "workspace": {"rect": [0, 0, 3, 2]}, "start": [1, 1], "unknown_is_free": true})")
                 .find("unknown_is_free"),
             std::string::npos);

@@ -123,7 +123,6 @@ def _write(tmp_path: Path, yaml_text: str, image: np.ndarray | None = None, regi
 @pytest.mark.parametrize(
     ("yaml_text", "field"),
     [
-        ("image: none.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n", "grid.image: cannot read"),
         ("resolution: 0.1\norigin: [0, 0, 0]\n", "grid.image: is missing"),
         (
             "image: g.pgm\nresolution: 0.1\norigin: [0, 0, 0]\noccupied_thresh: 0.1\nfree_thresh: 0.3\n",
@@ -142,6 +141,14 @@ def test_bad_grid_files_name_the_field(tmp_path: Path, yaml_text: str, field: st
         ltlplan.Map.from_json(path)
 
 
+def test_a_missing_grid_image_is_an_io_error_naming_the_field(tmp_path: Path) -> None:
+    # a file the map names that cannot be read is an I/O error (OSError), not bad input
+    path = _write(tmp_path, "image: none.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n", np.zeros((4, 4), np.uint8))
+    with pytest.raises(OSError, match="grid.image: cannot read") as e:
+        ltlplan.Map.from_json(path)
+    assert not isinstance(e.value, ValueError) and "No such file" in str(e.value)
+
+
 def test_grid_path_is_relative_to_the_map_file(tmp_path: Path, monkeypatch) -> None:
     sub = tmp_path / "maps"
     sub.mkdir()
@@ -154,7 +161,7 @@ def test_grid_path_is_relative_to_the_map_file(tmp_path: Path, monkeypatch) -> N
     # from_dict reads relative to base_dir.
     doc = json.loads(path.read_text())
     assert ltlplan.Map.from_dict(doc, base_dir=sub).workspace == m.workspace
-    with pytest.raises(ValueError, match="grid: cannot read"):
+    with pytest.raises(OSError, match="grid: cannot read"):
         ltlplan.Map.from_dict(doc)
 
 
