@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Cell', 'CellEdge', 'DEFAULT_MAX_CELLS', 'DeadlineExceeded', 'Decomposition', 'Dfa', 'GoalSchedule', 'Map', 'Obstacle', 'OneWayZone', 'PlanResult', 'Region', 'Route', 'ScheduledLeg', 'Stage', 'StageResult', 'cell_letters', 'decompose', 'default_plan_options_json', 'goal_schedule', 'has_ompl', 'plan', 'planner_names', 'run_config_file', 'search_product', 'segment_rect_distance', 'shortest_path', 'timeout_result']
+__all__: list[str] = ['Cell', 'CellEdge', 'DEFAULT_MAX_CELLS', 'DeadlineExceeded', 'Decomposition', 'Dfa', 'GoalSchedule', 'IoError', 'Map', 'Obstacle', 'OneWayZone', 'PlanResult', 'Region', 'Route', 'ScheduledLeg', 'Stage', 'StageResult', 'cell_letters', 'decompose', 'default_plan_options_json', 'goal_schedule', 'has_ompl', 'plan', 'planner_names', 'run_config_file', 'search_product', 'segment_rect_distance', 'shortest_path', 'task_optimum', 'timeout_result', 'visit_dfa']
 class Region:
     @property
     def aliases(self) -> list[str]:
@@ -15,10 +15,25 @@ class Region:
     def description(self) -> str:
         ...
     @property
+    def heading_tolerance(self) -> float:
+        ...
+    @property
+    def kind(self) -> str:
+        ...
+    @property
     def name(self) -> str:
         ...
     @property
     def rect(self) -> tuple[float, float, float, float]:
+        ...
+    @property
+    def target(self) -> typing.Any:
+        ...
+    @property
+    def target_heading(self) -> float | None:
+        ...
+    @property
+    def target_tolerance(self) -> float:
         ...
 class Obstacle:
     @property
@@ -39,9 +54,14 @@ class OneWayZone:
         ...
 class Map:
     @staticmethod
-    def from_dict(data: dict, fast: bool = True) -> Map:
+    def from_dict(data: dict, fast: bool = True, base_dir: str = '') -> Map:
         """
-        Parse and validate a map from a dict (raises ValueError). fast: read a well-formed dict directly (False: always through a JSON document; the result is the same).
+        Parse and validate a map from a dict (raises ValueError). fast: read a well-formed dict directly (False: always through a JSON document; the result is the same). base_dir: where a relative "grid" path is read from.
+        """
+    @staticmethod
+    def from_grid(values: typing.Annotated[numpy.typing.ArrayLike, numpy.int32], resolution: typing.SupportsFloat | typing.SupportsIndex, origin: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], data: dict, occupied_thresh: typing.SupportsFloat | typing.SupportsIndex = 0.65, free_thresh: typing.SupportsFloat | typing.SupportsIndex = 0.196) -> Map:
+        """
+        A grid map from nav_msgs/OccupancyGrid values (integers, rows from the bottom; -1 unknown, 0..100) and a dict of the other map keys (raises ValueError).
         """
     @staticmethod
     def from_json_text(text: str) -> Map:
@@ -51,6 +71,9 @@ class Map:
     def region_names(self) -> list[str]:
         ...
     def to_json_text(self) -> str:
+        ...
+    @property
+    def frame_id(self) -> str:
         ...
     @property
     def name(self) -> str:
@@ -96,6 +119,9 @@ class Cell:
         ...
     @property
     def rect(self) -> tuple[float, float, float, float]:
+        ...
+    @property
+    def visit_indices(self) -> list[int]:
         ...
 class CellEdge:
     @property
@@ -155,6 +181,10 @@ class Decomposition:
         """
         Cells a polyline passes through, in order (-1: outside free cells).
         """
+    def visit_label_names(self, cell: typing.SupportsInt | typing.SupportsIndex) -> list[str]:
+        """
+        Regions visited in the cell, then those it is in without visiting them, each with a trailing '?'.
+        """
     @property
     def alphabet_key(self) -> str:
         """
@@ -168,6 +198,9 @@ class Decomposition:
         ...
     @property
     def free_area(self) -> float:
+        ...
+    @property
+    def has_visit_bands(self) -> bool:
         ...
     @property
     def map(self) -> Map:
@@ -186,7 +219,27 @@ class Decomposition:
     @property
     def start_cell(self) -> int:
         ...
+    @property
+    def visit_depth(self) -> float:
+        """
+        The visit_depth the cells were built for (m; the robot's radius unless given).
+        """
+    @property
+    def visit_depths(self) -> list[float]:
+        """
+        Per region: the depth its visit reaches (visit_depth, 0 after the small-region fallback, -1 with a target).
+        """
+    @property
+    def visit_notes(self) -> list[str]:
+        ...
+    @property
+    def visit_rects(self) -> list[tuple[float, float, float, float]]:
+        """
+        Per region (map order): its visit area [xmin, ymin, xmax, ymax].
+        """
 class DeadlineExceeded(TimeoutError):
+    pass
+class IoError(OSError):
     pass
 class Dfa:
     @staticmethod
@@ -306,6 +359,11 @@ class StageResult:
         the stage's route-channel path (empty with low_level="sampling")
         """
     @property
+    def channel_s(self) -> float:
+        """
+        seconds spent building the route-channel path
+        """
+    @property
     def clearance_share(self) -> float:
         """
         share of the soft clearance the stage kept (1, 0.25 or 0)
@@ -318,7 +376,9 @@ class StageResult:
         ...
     @property
     def first_solution_s(self) -> float:
-        ...
+        """
+        seconds from the stage's beginning to its first solution (hierarchical planning: the route-channel path's construction included)
+        """
     @property
     def goal_region(self) -> str:
         ...
@@ -419,9 +479,9 @@ def cell_letters(decomposition: Decomposition, dfa: Dfa) -> list[int]:
     """
     Index of each cell's letter in the DFA's alphabet.
     """
-def decompose(map: Map, merge: bool = True, timeout_s: typing.SupportsFloat | typing.SupportsIndex = 0.0, max_cells: typing.SupportsInt | typing.SupportsIndex = 4000000, progress: typing.Any = None) -> Decomposition:
+def decompose(map: Map, merge: bool = True, timeout_s: typing.SupportsFloat | typing.SupportsIndex = 0.0, max_cells: typing.SupportsInt | typing.SupportsIndex = 4000000, progress: typing.Any = None, visit_depth: typing.Any = None) -> Decomposition:
     """
-    Rectangular cell decomposition of the map's free space. timeout_s > 0: raise DeadlineExceeded (a TimeoutError) when it takes longer; more than max_cells cells (0 = no limit): ValueError with the numbers. progress: called with the share done (0 to 1) now and then.
+    Rectangular cell decomposition of the map's free space. timeout_s > 0: raise DeadlineExceeded (a TimeoutError) when it takes longer; more than max_cells cells (0 = no limit): ValueError with the numbers. progress: called with the share done (0 to 1) now and then. visit_depth: how far (m) inside a region the robot's centre must get to visit it (None: the robot's radius); cells are split at the visit areas.
     """
 def default_plan_options_json() -> str:
     ...
@@ -455,8 +515,16 @@ def shortest_path(obstacles: collections.abc.Sequence[tuple[typing.SupportsFloat
     """
     Exact shortest path for a point from start into the goal rectangle among rectangles (visibility graph): (length, path) or None.
     """
+def task_optimum(map: Map, dfa: Dfa, spacing: typing.SupportsFloat | typing.SupportsIndex = 0.0, corner_steps: typing.SupportsInt | typing.SupportsIndex = 8, timeout_s: typing.SupportsFloat | typing.SupportsIndex = 120.0) -> dict:
+    """
+    The whole task's optimum on a rectangle map as a certified interval (visibility graph x DFA): a dict with found, lower, upper (lower <= optimum <= upper), path (of length upper), spacing, events, vertices, expanded, time_s, timed_out, lower_certified, message.
+    """
 def timeout_result(options: typing.Any, message: str, decomposition_s: typing.SupportsFloat | typing.SupportsIndex = 0.0, total_s: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> PlanResult:
     """
     A result with status "timeout", no route and no path (options given as for plan, validated).
+    """
+def visit_dfa(decomposition: Decomposition, dfa: Dfa) -> Dfa:
+    """
+    The automaton planning runs on this decomposition: the task's DFA read over three-valued letters where the decomposition has visit bands, else the task's DFA.
     """
 DEFAULT_MAX_CELLS: int = 4000000

@@ -211,7 +211,9 @@ def export_text(
         return json.dumps(doc, indent=1) + "\n"
     import yaml  # type: ignore[import-untyped]
 
-    return yaml.safe_dump(nav_path(p, frame_id, float(stamp_s)), sort_keys=False, default_flow_style=None)
+    return str(
+        yaml.safe_dump(nav_path(p, frame_id, float(stamp_s)), sort_keys=False, default_flow_style=None)
+    )
 
 
 def export(

@@ -226,7 +226,7 @@ class Map:
                 tuple(r.rect),  # type: ignore[arg-type]
                 r.description,
                 tuple(r.aliases),
-                None if r.target is None else tuple(r.target),  # type: ignore[arg-type]
+                None if r.target is None else tuple(r.target),
                 float(r.target_tolerance),
                 r.target_heading,
                 float(r.heading_tolerance),
