@@ -157,15 +157,28 @@ class _Automaton:
 
 
 def _core_automaton(dfa: _core.Dfa, d: _core.Decomposition) -> _Automaton:
+    # The task's own DFA over the cells' plain labels (the regions containing each cell): the
+    # explanation speaks of the task's states. Where the decomposition has visit bands, planning
+    # reads a band cell both ways (see ltlplan.labels.visit_run); reading it as inside the region
+    # is the reading under which a forbidden region blocks, which is what an explanation names.
     data = json.loads(dfa.to_json_text())
+    letters = [frozenset(x) for x in data["letters"]]
+    props = frozenset(data.get("propositions") or {x for letter in letters for x in letter})
+    index = {letter: k for k, letter in enumerate(letters)}
+    cell_letter = np.empty(d.num_cells, dtype=np.int64)
+    for c, lab in enumerate(_cell_labels(d)):
+        k = index.get(frozenset(lab) & props)
+        if k is None:
+            raise ValueError(f"cell {c}'s letter {sorted(lab)} is not in the DFA's alphabet")
+        cell_letter[c] = k
     return _Automaton(
         table=np.asarray(data["transitions"], dtype=np.int64).reshape(data["num_states"], -1),
         initial=int(data["initial"]),
         accepting=frozenset(int(a) for a in data["accepting"]),
         trap=None if data.get("trap") is None else int(data["trap"]),
-        letters=[frozenset(x) for x in data["letters"]],
+        letters=letters,
         formulas=list(data.get("state_formulas") or [""] * int(data["num_states"])),
-        cell_letter=np.asarray(_core.cell_letters(d, dfa), dtype=np.int64),
+        cell_letter=cell_letter,
     )
 
 

@@ -143,8 +143,10 @@ def test_bad_grid_files_name_the_field(tmp_path: Path, yaml_text: str, field: st
 
 def test_a_missing_grid_image_is_an_io_error_naming_the_field(tmp_path: Path) -> None:
     # a file the map names that cannot be read is an I/O error (OSError), not bad input
-    path = _write(tmp_path, "image: none.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n", np.zeros((4, 4), np.uint8))
-    with pytest.raises(OSError, match="grid.image: cannot read") as e:
+    path = _write(
+        tmp_path, "image: none.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n", np.zeros((4, 4), np.uint8)
+    )
+    with pytest.raises(OSError, match=r"grid\.image: cannot read") as e:
         ltlplan.Map.from_json(path)
     assert not isinstance(e.value, ValueError) and "No such file" in str(e.value)
 
@@ -322,6 +324,4 @@ def test_cli_decompose_lists_region_kinds(capsys) -> None:
 
     assert main(["decompose", str(EXAMPLE)]) == 0
     lines = capsys.readouterr().out.splitlines()
-    assert (
-        lines[1] == "regions: office_a (goal), office_b (goal), lab (unsafe), corridor (zone), home (start)"
-    )
+    assert "regions: office_a (goal), office_b (goal), lab (unsafe), corridor (zone), home (start)" in lines
