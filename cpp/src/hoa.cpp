@@ -613,11 +613,14 @@ Dfa dfaFromHoa(const std::string& text, const HoaOptions& options) {
     }
     for (std::size_t i = 0; i < st.edges.size(); ++i) out.push_back({nullptr, static_cast<long long>(i), &st.edges[i]});
   }
-  auto stateMarked = [&](int q) {
-    if (kind == Acc::All) return true;
-    if (kind == Acc::None) return false;
+  // C++17 lambdas cannot capture structured bindings (clang refuses it): copy them first.
+  const auto acc_kind = kind;
+  const auto acc_mark = acc_set;
+  auto stateMarked = [&a, acc_kind, acc_mark](int q) {
+    if (acc_kind == Acc::All) return true;
+    if (acc_kind == Acc::None) return false;
     const auto it = a.body.find(q);
-    return it != a.body.end() && it->second.marks.count(acc_set) != 0;
+    return it != a.body.end() && it->second.marks.count(acc_mark) != 0;
   };
 
   // Successor of each state on each letter: (dest, marked transition) or dest -1.
