@@ -35,28 +35,8 @@ def plot_tracking(
 ) -> Axes:
     """The planned path and the driven trajectory (on the map, if given).
 
-    Parameters
-    ----------
-    ax
-        Axes to draw on.
-    report
-        A :class:`~ltlplan.control.TrackingReport`.
-    map
-        Draw the map first (:func:`ltlplan.plotting.plot_map`).
-    waypoints
-        Mark the resampled waypoints.
-    headings
-        Draw about this many heading arrows along the trajectory (0: none).
-    max_error
-        Mark where the cross-track error is largest.
-    title
-        Axes title; default: the verdict and the errors.
-    path_kw, trajectory_kw
-        Extra keyword arguments for the two lines.
-
-    Returns
-    -------
-    Axes
+    ``map``: draw it first (:func:`ltlplan.plotting.plot_map`). The other parameters are
+    :func:`ltlplan.control.figures.draw_tracking`'s, which draws the rest; returns ``ax``.
     """
     if map is not None:
         from ..plotting import plot_map
