@@ -182,7 +182,7 @@ def test_cli_plan_reports_each_phase_on_a_terminal(monkeypatch, capsys, verify):
     from ltlplan import cli
 
     made: list[cli.PlanProgress] = []
-    build = cli.plan_progress
+    build = cli.progress.plan_progress
 
     def spy(stream=None):
         progress = build(stream)
@@ -190,7 +190,7 @@ def test_cli_plan_reports_each_phase_on_a_terminal(monkeypatch, capsys, verify):
         return progress
 
     terminal = _Terminal()
-    monkeypatch.setattr(cli, "plan_progress", spy)
+    monkeypatch.setattr(cli.progress, "plan_progress", spy)
     monkeypatch.setattr(sys, "stderr", terminal)
     paper = str(Path(__file__).resolve().parents[2] / "examples" / "paper.json")
     assert cli.main(["plan", paper, "--ltl", "F(g1 & F g2)", *(["--verify"] if verify else [])]) == 0

@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from .._io import write_text_atomic
-from ..map import map_fingerprint
+from ..stored import plan_document
 
 __all__ = ["plan_document", "render_html", "view_data", "write_html"]
 
@@ -36,29 +36,6 @@ _R = 4  # decimals kept for coordinates
 
 def _round(a: Any, nd: int = _R) -> Any:
     return np.round(np.asarray(a, dtype=float), nd).tolist()
-
-
-def plan_document(res: Any, m: Any | None = None, merge: bool | None = None) -> dict[str, Any]:
-    """The result document of a :class:`~ltlplan.PlanResult`: :meth:`~ltlplan.PlanResult.to_dict`,
-    the decomposition's ``merge`` setting, the DFA table, the map's identity and, when the plan
-    was made with ``record_graph=True``, the stages' trees/roadmaps (``graphs``: one
-    ``{"nodes": [[x, y], ...], "edges": [[i, j], ...]}`` per stage)."""
-    m = res.map if m is None else m
-    doc = res.to_dict()
-    if merge is None:
-        merge = bool(res.decomposition.merged) if res.decomposition is not None else True
-    doc["merge"] = bool(merge)
-    doc["map"] = {"name": m.name, "source": m.source, "fingerprint": map_fingerprint(m)}
-    doc["dfa"] = None if res.dfa is None else json.loads(res.dfa.to_json_text())
-    if res.options.get("record_graph"):
-        doc["graphs"] = [
-            {
-                "nodes": _round(np.asarray(st.graph_points).reshape(-1, 2)),
-                "edges": np.asarray(st.graph_edge_index, dtype=int).reshape(-1, 2).tolist(),
-            }
-            for st in res.stages
-        ]
-    return doc
 
 
 def _letter_index(letters: list[list[str]]) -> dict[tuple[str, ...], int]:
@@ -75,7 +52,8 @@ def _dfa_table(doc: dict[str, Any], m: Any, d: Any) -> dict[str, Any] | None:
     from ..plan import resolve_task
 
     dfa, _ = resolve_task(formula, m, d)
-    return json.loads(dfa.to_json_text())
+    parsed: dict[str, Any] = json.loads(dfa.to_json_text())
+    return parsed
 
 
 def _edge_label(letters: list[str], everything: list[str]) -> str:
@@ -322,11 +300,13 @@ def view_data(
     if frames is None:
         notes.append("no path: the plan was not solved")
 
-    tr = doc.get("tracking") if isinstance(doc.get("tracking"), dict) else None
+    recorded = doc.get("tracking")
+    tr: dict[str, Any] | None = recorded if isinstance(recorded, dict) else None
     verification = (
         None if tr is None else {"passed": bool(tr.get("passed")), "reason": str(tr.get("reason", ""))}
     )
-    info = doc.get("map") if isinstance(doc.get("map"), dict) else {}
+    named = doc.get("map")
+    info: dict[str, Any] = named if isinstance(named, dict) else {}
     return {
         "title": title or f"{m.name}: {doc.get('formula') or 'DFA task'}",
         "map": {
