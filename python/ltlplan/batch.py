@@ -212,7 +212,9 @@ def solve_problem(problem: dict[str, Any], base_dir: str = ".", include_path: bo
     return out
 
 
-def _iter_process(problems: list[dict], workers: int, base_dir: str, include_path: bool) -> Iterator[dict]:
+def _iter_process(
+    problems: list[dict[str, Any]], workers: int, base_dir: str, include_path: bool
+) -> Iterator[dict[str, Any]]:
     if workers <= 1:
         for p in problems:
             yield solve_problem(p, base_dir, include_path)
@@ -227,7 +229,9 @@ def _iter_process(problems: list[dict], workers: int, base_dir: str, include_pat
                 f.cancel()
 
 
-def _iter_ray(problems: list[dict], workers: int, base_dir: str, include_path: bool) -> Iterator[dict]:
+def _iter_ray(
+    problems: list[dict[str, Any]], workers: int, base_dir: str, include_path: bool
+) -> Iterator[dict[str, Any]]:
     try:
         import ray
     except ImportError:
@@ -251,7 +255,9 @@ def _iter_ray(problems: list[dict], workers: int, base_dir: str, include_path: b
             ray.shutdown()
 
 
-def _iter_dask(problems: list[dict], workers: int, base_dir: str, include_path: bool) -> Iterator[dict]:
+def _iter_dask(
+    problems: list[dict[str, Any]], workers: int, base_dir: str, include_path: bool
+) -> Iterator[dict[str, Any]]:
     try:
         from dask.distributed import Client, LocalCluster, as_completed
     except ImportError:

@@ -214,8 +214,8 @@ class DemoReport:
         for r in self.runs:
             hl = "none (baseline)" if r.high_level == "none" else r.high_level
             length = f"{r.median_length:.2f}" if r.median_length is not None else "-"
-            t = r.timings
-            ms = [f"{t.get(ph, 0.0) * 1e3:.3f}" for ph in PHASES]
+            phase_s = r.timings
+            ms = [f"{phase_s.get(ph, 0.0) * 1e3:.3f}" for ph in PHASES]
             out.append(
                 f"| {r.simulation} | {r.planner} | {hl} | {r.status} | {r.solved}/{r.trials} | "
                 f"{r.verified}/{r.trials} | {length} | {r.stages} | " + " | ".join(ms) + " |"

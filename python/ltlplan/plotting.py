@@ -680,6 +680,8 @@ def plot_route(
     Axes
     """
     d = result.decomposition
+    if d is None:  # no decomposition was built (the budget ran out first): no route
+        return ax
     mids: dict[tuple[int, int], tuple[float, float]] | None = None  # portal midpoints, built once
     sharing: dict[int, list[int]] = {}  # cell -> stages it belongs to
     for k, stage in enumerate(result.route_stages):
@@ -732,7 +734,7 @@ def plot_trees(ax: Axes, result: PlanResult) -> Axes:
         segs = np.stack([pts[edges[:, 0]], pts[edges[:, 1]]], axis=1)
         width = 0.8 if len(edges) < 400 else 0.35  # RRT trees are sparse, PRM roadmaps dense
         ax.add_collection(
-            LineCollection(segs, colors=stage_color(k), linewidths=width, alpha=0.6, gid=f"tree:{k}")
+            LineCollection(list(segs), colors=stage_color(k), linewidths=width, alpha=0.6, gid=f"tree:{k}")
         )
     return ax
 
@@ -775,7 +777,7 @@ def plot_stage_paths(ax: Axes, result: PlanResult, *, linewidth: float = 2.0) ->
             if st.excluded_regions:
                 what += f", avoid {', '.join(st.excluded_regions)}"
         elif st.target_cell >= 0:
-            names = ",".join(d.label_names(st.target_cell))
+            names = ",".join(d.label_names(st.target_cell)) if d is not None else ""
             what = f"to cell {st.target_cell}" + (f" {{{names}}}" if names else "")
         else:
             what = "final"

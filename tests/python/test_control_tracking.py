@@ -111,6 +111,22 @@ def test_docs_list_every_option_with_its_default():
 # ------------------------------------------------------------------------------------------
 # resampling and cross-track error
 # ------------------------------------------------------------------------------------------
+def test_a_plan_without_decomposition_or_dfa_is_refused_naming_what_is_missing():
+    from types import SimpleNamespace
+
+    from ltlplan.control import track_and_verify
+
+    m = make_map(regions=[("g", (3.0, 3.0, 4.0, 4.0))])
+    d = m.decompose()
+    path = np.array([[0.5, 1.0], [3.5, 3.5]])
+    for decomposition, dfa in ((None, reach_dfa()), (d, None)):
+        plan = SimpleNamespace(path=path, stages=[], route=[], decomposition=decomposition, dfa=dfa)
+        with pytest.raises(ValueError, match="no decomposition or no DFA"):
+            track_and_verify(plan)
+    solved = SimpleNamespace(path=path, stages=[], route=[], decomposition=d, dfa=reach_dfa())
+    assert track_and_verify(solved).accepted
+
+
 def test_resample_keeps_vertices_and_spacing():
     path = np.array([[0, 0], [1, 0], [1, 0], [1, 0.25], [3, 0.25]], dtype=float)
     wp = resample_path(path, 0.3)

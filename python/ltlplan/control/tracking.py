@@ -485,8 +485,8 @@ def simulate(
     K = len(wp.points)
     must = np.zeros(K, dtype=bool)
     rect_of: list[Rect | None] = [None] * K
-    for v, rect in ms_rect.items():
-        j = int(vertex_wp[v])
+    for vertex, rect in ms_rect.items():
+        j = int(vertex_wp[vertex])
         must[j] = True
         rect_of[j] = rect
     milestone_wps = np.flatnonzero(must).tolist()
@@ -501,7 +501,7 @@ def simulate(
     # on the segments into and out of a precise vertex the robot turns (almost) in place
     # instead of turning while it drives, which would swing it off the line
     exact_seg = np.zeros(K, dtype=bool)
-    for j in np.flatnonzero(exact):
+    for j in map(int, np.flatnonzero(exact)):
         s_in = wp.segment[j]
         exact_seg |= wp.segment == s_in
         if j + 1 < K:
@@ -1041,6 +1041,12 @@ def obstacle_distances(core_map: Any, points: ArrayLike) -> StepDistances:
     return StepDistances(near.distance, near.obstacle, wall, near.reach)
 
 
+def _rect(r: Sequence[float]) -> Rect:
+    """``[x0, y0, x1, y1]`` as a :data:`Rect` of floats."""
+    x0, y0, x1, y1 = (float(v) for v in r)
+    return (x0, y0, x1, y1)
+
+
 def _letter_at(m: np.ndarray, regions: Sequence[tuple[str, Rect, Rect]]) -> tuple[str, ...]:
     """The three-valued letter at point m: visited regions, then the others containing it + '?'."""
     inside = [(n, v) for n, r, v in regions if r[0] < m[0] < r[2] and r[1] < m[1] < r[3]]
@@ -1125,7 +1131,7 @@ def _trace(
                 entries.append(None)
         return cells, [list(decomposition.visit_label_names(c)) for c in cells], entries
     regions = [
-        (str(r.name), tuple(float(v) for v in r.rect), tuple(float(v) for v in vr))
+        (str(r.name), _rect(r.rect), _rect(vr))
         for r, vr in zip(core_map.regions, decomposition.visit_rects, strict=True)
     ]
     radius = float(core_map.robot_radius)
@@ -1478,7 +1484,7 @@ def _compress(trace: Sequence[Sequence[str]]) -> list[Sequence[str]]:
 # --------------------------------------------------------------------------------------------
 # the plan-level entry point
 # --------------------------------------------------------------------------------------------
-def stage_milestones(result: PlanLike) -> dict[int, Rect]:
+def stage_milestones(result: PlanLike) -> dict[int, Rect | None]:
     """Vertex indices of ``result.path`` where route stages end, mapped to the cell each lies in.
 
     The robot must actually enter these cells (a stage ends by entering its target cell, which
@@ -1487,7 +1493,7 @@ def stage_milestones(result: PlanLike) -> dict[int, Rect]:
     """
     d = result.decomposition
     path = np.asarray(result.path, dtype=float)
-    out: dict[int, Rect] = {}
+    out: dict[int, Rect | None] = {}
     ends = [np.asarray(st.path, dtype=float)[-1] for st in result.stages if len(st.path)]
     ends.append(path[-1])
     pos = 0
@@ -1497,10 +1503,10 @@ def stage_milestones(result: PlanLike) -> dict[int, Rect]:
             continue
         i = pos + int(hits[0])
         pos = i
-        c = d.locate((float(e[0]), float(e[1])))
-        if c >= 0:
-            out[i] = tuple(d.cell(c).rect)  # type: ignore[assignment]
-    out.setdefault(len(path) - 1, None)  # type: ignore[arg-type]
+        c = -1 if d is None else d.locate((float(e[0]), float(e[1])))
+        if d is not None and c >= 0:
+            out[i] = _rect(d.cell(c).rect)
+    out.setdefault(len(path) - 1, None)
     return out
 
 
@@ -1555,7 +1561,13 @@ def track_and_verify(result: PlanLike, **options: Any) -> TrackingReport:
         raise ValueError(
             f"tracking: the plan has no path to track (status {status}); plan a solvable task first"
         )
-    map_radius = float(result.decomposition.map.robot_radius)
+    d, dfa = result.decomposition, result.dfa
+    if d is None or dfa is None:
+        raise ValueError(
+            "tracking: the plan has no decomposition or no DFA (it was not solved); plan a solvable "
+            "task first"
+        )
+    map_radius = float(d.map.robot_radius)
     if opts.robot_radius is not None and opts.robot_radius < map_radius:
         raise ValueError(
             f"tracking option robot_radius ({opts.robot_radius}) is smaller than the map's robot_radius "
@@ -1565,7 +1577,7 @@ def track_and_verify(result: PlanLike, **options: Any) -> TrackingReport:
     robot = opts.robot(radius=map_radius)
     precise: list[int] = []
     if opts.precise_clearance > 0.0 and len(path) > 2:
-        near = obstacle_distances(result.decomposition.map, path).clearance(robot.radius)
+        near = obstacle_distances(d.map, path).clearance(robot.radius)
         tight = near < opts.precise_clearance  # per segment
         precise = [i for i in range(1, len(path) - 1) if tight[i - 1] or tight[i]]
     milestones = stage_milestones(result)
@@ -1578,4 +1590,4 @@ def track_and_verify(result: PlanLike, **options: Any) -> TrackingReport:
         headings=docking_headings(result, milestones),
     )
     route_cells = [c for c, _ in result.route] if result.route else None
-    return verify_trajectory(sim, result.decomposition, result.dfa, route_cells=route_cells)
+    return verify_trajectory(sim, d, dfa, route_cells=route_cells)
