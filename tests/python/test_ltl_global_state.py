@@ -9,7 +9,21 @@ import sys
 
 import pytest
 
-from ltlplan.ltl import And, Ap, Finally, Globally, Next, Not, WeakNext, holds, nnf, to_dfa, to_string
+from ltlplan.ltl import (
+    And,
+    Ap,
+    Finally,
+    Globally,
+    Implies,
+    Next,
+    Not,
+    Until,
+    WeakNext,
+    holds,
+    nnf,
+    to_dfa,
+    to_string,
+)
 from ltlplan.ltl.formula import OP_AP, RECURSION_SAFE_HEIGHT, intern_table_size, interned
 from ltlplan.ltl.patterns import pattern_warnings
 
@@ -99,3 +113,70 @@ def test_shallow_and_deep_paths_agree_with_the_evaluator() -> None:
         ]
         for tr in traces:
             assert dfa.accepts(tr) == holds(f, tr)
+
+
+DEEP = 10_000  # ten times the default recursion limit
+
+
+def test_parser_reads_deep_input_without_the_recursion_limit(no_process_wide_changes: int) -> None:
+    from ltlplan.ltl import LtlSyntaxError, parse
+    from ltlplan.ltl.parser import MAX_NESTING
+
+    # unary chains are not nesting: they parse, however long
+    f = parse("F " * DEEP + "a")
+    assert f.height == DEEP
+    g = f
+    for _ in range(DEEP):
+        assert g.op == Finally(Ap("a")).op
+        g = g.args[0]
+    assert g is Ap("a")
+    # at the nesting limit: parentheses, right-associative chains and both mixed
+    n = MAX_NESTING
+    assert parse("(" * n + "a" + ")" * n) is Ap("a")
+    chain = parse(" U ".join(["a"] * n + ["b"]))
+    assert chain.height == n and chain.args[0] is Ap("a")
+    mixed = parse("G(a -> " * (n // 2) + "b" + ")" * (n // 2))
+    assert mixed.height == n  # one G and one -> per level
+    # deeper: refused with the documented error, naming the limit and the column
+    for text in (
+        "(" * DEEP + "a" + ")" * DEEP,
+        " U ".join(["a"] * DEEP),
+        " -> ".join(["a"] * DEEP),
+        "F(a & " * DEEP + "b" + ")" * DEEP,
+    ):
+        with pytest.raises(LtlSyntaxError, match=f"nested more than {MAX_NESTING} levels") as info:
+            parse(text)
+        assert 1 <= info.value.column <= len(text)
+    # errors after deep input are still found where they are
+    with pytest.raises(LtlSyntaxError, match=r"expected '\)' to close the '\(' at column 1,") as info:
+        parse("(" * 50 + "a" + ")" * 49)
+    assert info.value.column == len("(" * 50 + "a" + ")" * 49) + 1
+
+
+def test_to_english_reads_deep_formulas_without_the_recursion_limit(no_process_wide_changes: int) -> None:
+    from ltlplan.ltl import to_english
+
+    # a literal reading of a 10,000-deep formula: one "eventually" per level
+    f = Ap("a")
+    for _ in range(DEEP):
+        f = Finally(f)
+    text = to_english(f)
+    assert text == "eventually " * DEEP + "a"
+    # a visiting sequence as deep: every place in order (not the fallback reading)
+    seq = _sequence(DEEP // 2)
+    text = to_english(seq)
+    assert text.startswith("visit g1, then g2, then g3") and text.endswith(f"then g{DEEP // 2}")
+    assert text.count(", then ") == DEEP // 2 - 1
+    # nested conditions: each "after" phrase once, the innermost clause last
+    g = Globally(Not(Ap("us")))
+    for i in range(DEEP // 2):
+        g = Globally(Implies(Ap(f"a{i}"), g))
+    text = to_english(g)
+    assert text.startswith(f"after a{DEEP // 2 - 1}, after a{DEEP // 2 - 2}, ")
+    assert text.endswith("after a0, never enter us") and text.count("after ") == DEEP // 2
+    # a deep operand inside a literal reading: parenthesised once per binary level
+    u = Ap("b")
+    for _ in range(DEEP // 2):
+        u = Until(Ap("a"), u)
+    text = to_english(u)
+    assert text.count(" until ") == DEEP // 2 and text.count("(") == text.count(")") == DEEP // 2 - 1

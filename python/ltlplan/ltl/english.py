@@ -38,7 +38,6 @@ from .formula import (
     OP_X,
     And,
     Formula,
-    deep_recursion,
 )
 
 __all__ = ["to_english"]
@@ -46,12 +45,15 @@ __all__ = ["to_english"]
 
 def _flatten(f: Formula, op: int) -> list[Formula]:
     """The operands of nested ``op`` nodes (``&`` or ``|``), left to right."""
-    if f.op == op:
-        out: list[Formula] = []
-        for a in f.args:
-            out.extend(_flatten(a, op))
-        return out
-    return [f]
+    out: list[Formula] = []
+    stack = [f]
+    while stack:
+        g = stack.pop()
+        if g.op == op:
+            stack.extend(reversed(g.args))
+        else:
+            out.append(g)
+    return out
 
 
 def _conjuncts(f: Formula) -> list[Formula]:
@@ -112,20 +114,20 @@ def _avoided(f: Formula) -> str | None:
 
 def _sequence(f: Formula) -> list[Formula] | None:
     """``F(p1 & F(p2 & ... F pn))`` -> ``[p1, ..., pn]`` (places)."""
-    if f.op != OP_F:
-        return None
-    body = f.args[0]
-    if _is_prop(body):
-        return [body]
-    if body.op == OP_AND:
+    places: list[Formula] = []
+    while f.op == OP_F:
+        body = f.args[0]
+        if _is_prop(body):
+            return [*places, body]
+        if body.op != OP_AND:
+            return None
         parts = _conjuncts(body)
         later = [p for p in parts if p.op == OP_F]
         now = [p for p in parts if p.op != OP_F]
-        if len(later) == 1 and now and all(_is_prop(p) for p in now):
-            rest = _sequence(later[0])
-            if rest is not None:
-                head = now[0] if len(now) == 1 else And(*now)
-                return [head, *rest]
+        if not (len(later) == 1 and now and all(_is_prop(p) for p in now)):
+            return None
+        places.append(now[0] if len(now) == 1 else And(*now))
+        f = later[0]
     return None
 
 
@@ -140,116 +142,159 @@ def _implication(f: Formula) -> tuple[Formula, Formula] | None:
     return None
 
 
-def _clause(f: Formula) -> str:
+def _clause_step(f: Formula) -> tuple[str, Formula | None]:
+    """The reading of ``f``, or a leading phrase and the subformula whose reading follows it."""
     op = f.op
     seq = _sequence(f)
     if seq is not None:
-        return "visit " + ", then ".join(_place(p) for p in seq)
+        return "visit " + ", then ".join(_place(p) for p in seq), None
     if op == OP_G:
         body = f.args[0]
         if body.op == OP_F:
             inner = body.args[0]
             what = _place(inner) if _is_prop(inner) else _generic(inner)
-            return f"keep visiting {what} (on finite traces: end in {what})"
+            return f"keep visiting {what} (on finite traces: end in {what})", None
         avoided = _avoided(body)
         if avoided is not None:
-            return f"never enter {avoided}"
+            return f"never enter {avoided}", None
         if _is_prop(body):
             imp = _implication(body)
             if imp is not None and _avoided(imp[1]) is not None:
-                return f"never be in {_place(imp[0])} and {_avoided(imp[1])} at the same time"
-            return f"always stay in {_place(body)}"
+                return f"never be in {_place(imp[0])} and {_avoided(imp[1])} at the same time", None
+            return f"always stay in {_place(body)}", None
         imp = _implication(body)
         if imp is not None and _is_prop(imp[0]):
             cond, then = imp
             where = _place(cond)
             if then.op == OP_G:
-                return f"after {where}, {_clause(then)}"
+                return f"after {where}, ", then
             if then.op == OP_F and _is_prop(then.args[0]):
-                return f"every time you are in {where}, visit {_place(then.args[0])} afterwards"
+                return f"every time you are in {where}, visit {_place(then.args[0])} afterwards", None
             if then.op == OP_X and _is_prop(then.args[0]):
-                return f"whenever you are in {where}, move next into {_place(then.args[0])}"
+                return f"whenever you are in {where}, move next into {_place(then.args[0])}", None
             if then.op == OP_N and _is_prop(then.args[0]):
                 return (
                     f"whenever you are in {where}, move next into {_place(then.args[0])} "
                     "(unless the route ends there)"
-                )
-            return f"whenever you are in {where}, {_clause(then)}"
-        return "always: " + _generic(body)
+                ), None
+            return f"whenever you are in {where}, ", then
+        return "always: " + _generic(body), None
     if op == OP_F:
         body = f.args[0]
         if body.op == OP_G:
             inner = body.args[0]
             what = _place(inner) if _is_prop(inner) else _generic(inner)
-            return f"eventually stay in {what} (on finite traces: end in {what})"
-        return "eventually " + _generic(body)
+            return f"eventually stay in {what} (on finite traces: end in {what})", None
+        return "eventually " + _generic(body), None
     if op == OP_U:
         a, b = f.args
         if _is_prop(a) and _is_prop(b):
             avoided = _avoided(a)
             if avoided is not None:
-                return f"do not enter {avoided} before {_place(b)}"
-            return f"stay in {_place(a)} until you reach {_place(b)}"
+                return f"do not enter {avoided} before {_place(b)}", None
+            return f"stay in {_place(a)} until you reach {_place(b)}", None
     if op == OP_W:
         a, b = f.args
         if _is_prop(a) and _is_prop(b):
             avoided = _avoided(a)
             if avoided is not None:
-                return f"do not enter {avoided} before {_place(b)} (reaching {_place(b)} is not required)"
-            return f"stay in {_place(a)} until you reach {_place(b)}, or forever"
+                return (
+                    f"do not enter {avoided} before {_place(b)} (reaching {_place(b)} is not required)",
+                    None,
+                )
+            return f"stay in {_place(a)} until you reach {_place(b)}, or forever", None
     if op == OP_NOT and f.args[0].op == OP_F and _is_prop(f.args[0].args[0]):
-        return f"never enter {_place(f.args[0].args[0])}"
+        return f"never enter {_place(f.args[0].args[0])}", None
     if _is_prop(f):
-        return f"start in {_place(f)}"
-    return _generic(f)
+        return f"start in {_place(f)}", None
+    return _generic(f), None
 
 
-def _wrap(f: Formula) -> str:
-    s = _generic(f)
-    if f.op in (OP_AP, OP_TRUE, OP_FALSE, OP_NOT) or f.op in (OP_X, OP_N, OP_F, OP_G):
-        return s
-    return f"({s})"
+def _clause(f: Formula) -> str:
+    """The reading of one top-level conjunct (its leading phrases gathered in a loop)."""
+    lead: list[str] = []
+    while True:
+        text, then = _clause_step(f)
+        if then is None:
+            return "".join(lead) + text
+        lead.append(text)
+        f = then
 
 
-def _generic(f: Formula) -> str:
-    """Literal reading of any formula."""
+_BARE = frozenset({OP_AP, OP_TRUE, OP_FALSE, OP_NOT, OP_X, OP_N, OP_F, OP_G})
+
+
+class _Wrapped:
+    """A work item of :func:`_generic`: the reading of ``f``, in parentheses unless bare."""
+
+    __slots__ = ("f",)
+
+    def __init__(self, f: Formula) -> None:
+        self.f = f
+
+
+def _template(f: Formula) -> list[str | _Wrapped]:
+    """The literal reading of ``f``'s top operator: text and operands (read wrapped)."""
     op = f.op
     a = f.args
     if op == OP_AP:
-        return f.name  # type: ignore[return-value]
+        return [f.name]  # type: ignore[list-item]
     if op == OP_TRUE:
-        return "true"
+        return ["true"]
     if op == OP_FALSE:
-        return "false"
+        return ["false"]
     if op == OP_NOT:
         if a[0].op == OP_AP:
-            return f"not {a[0].name}"
-        return f"not {_wrap(a[0])}"
-    if op == OP_AND:
-        return " and ".join(_wrap(x) for x in a)
-    if op == OP_OR:
-        return " or ".join(_wrap(x) for x in a)
+            return [f"not {a[0].name}"]
+        return ["not ", _Wrapped(a[0])]
+    if op in (OP_AND, OP_OR):
+        word = " and " if op == OP_AND else " or "
+        out: list[str | _Wrapped] = []
+        for k, x in enumerate(a):
+            if k:
+                out.append(word)
+            out.append(_Wrapped(x))
+        return out
     if op == OP_IMPLIES:
-        return f"if {_wrap(a[0])} then {_wrap(a[1])}"
+        return ["if ", _Wrapped(a[0]), " then ", _Wrapped(a[1])]
     if op == OP_EQUIV:
-        return f"{_wrap(a[0])} exactly when {_wrap(a[1])}"
+        return [_Wrapped(a[0]), " exactly when ", _Wrapped(a[1])]
     if op == OP_X:
-        return f"at the next step {_wrap(a[0])}"
+        return ["at the next step ", _Wrapped(a[0])]
     if op == OP_N:
-        return f"at the next step, if there is one, {_wrap(a[0])}"
+        return ["at the next step, if there is one, ", _Wrapped(a[0])]
     if op == OP_F:
-        return f"eventually {_wrap(a[0])}"
+        return ["eventually ", _Wrapped(a[0])]
     if op == OP_G:
-        return f"always {_wrap(a[0])}"
+        return ["always ", _Wrapped(a[0])]
     if op == OP_U:
-        return f"{_wrap(a[0])} until {_wrap(a[1])}"
+        return [_Wrapped(a[0]), " until ", _Wrapped(a[1])]
     if op == OP_R:
-        return f"{_wrap(a[1])} until and including when {_wrap(a[0])} (or to the end)"
+        return [_Wrapped(a[1]), " until and including when ", _Wrapped(a[0]), " (or to the end)"]
     if op == OP_W:
-        return f"{_wrap(a[0])} until {_wrap(a[1])} (or to the end)"
+        return [_Wrapped(a[0]), " until ", _Wrapped(a[1]), " (or to the end)"]
     if op == OP_M:
-        return f"{_wrap(a[1])} until and including when {_wrap(a[0])}, which must happen"
-    return str(f)  # pragma: no cover
+        return [_Wrapped(a[1]), " until and including when ", _Wrapped(a[0]), ", which must happen"]
+    return [str(f)]  # pragma: no cover
+
+
+def _generic(f: Formula) -> str:
+    """Literal reading of any formula (an explicit stack: no recursion however deep ``f``)."""
+    pieces: list[str] = []
+    stack: list[str | _Wrapped] = list(reversed(_template(f)))
+    while stack:
+        item = stack.pop()
+        if isinstance(item, str):
+            pieces.append(item)
+            continue
+        g = item.f
+        if g.op in _BARE:
+            stack.extend(reversed(_template(g)))
+        else:
+            stack.append(")")
+            stack.extend(reversed(_template(g)))
+            stack.append("(")
+    return "".join(pieces)
 
 
 def _visit_atom(f: Formula) -> str | None:
@@ -280,25 +325,24 @@ def to_english(formula: Formula | str) -> str:
             f = parse(formula)
         else:
             f = formula
-        with deep_recursion():
-            parts: list[str] = []
-            visits: list[str] = []
+        parts: list[str] = []
+        visits: list[str] = []
 
-            def flush() -> None:
-                if len(visits) == 1:
-                    parts.append("visit " + visits[0])
-                elif visits:
-                    parts.append("visit " + _join(visits, "and") + " (in any order)")
-                visits.clear()
+        def flush() -> None:
+            if len(visits) == 1:
+                parts.append("visit " + visits[0])
+            elif visits:
+                parts.append("visit " + _join(visits, "and") + " (in any order)")
+            visits.clear()
 
-            for c in _conjuncts(f):
-                v = _visit_atom(c)
-                if v is not None:
-                    visits.append(v)
-                    continue
-                flush()
-                parts.append(_clause(c))
+        for c in _conjuncts(f):
+            v = _visit_atom(c)
+            if v is not None:
+                visits.append(v)
+                continue
             flush()
-            return "; ".join(parts)
+            parts.append(_clause(c))
+        flush()
+        return "; ".join(parts)
     except Exception:  # never raise: this only confirms what will be planned
         return f"satisfy the LTLf formula {formula!s}"

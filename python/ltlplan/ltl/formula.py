@@ -17,11 +17,9 @@ simplified conjunctions, as used for DFA construction) live in
 from __future__ import annotations
 
 import re
-import sys
 import weakref
 import zlib
 from collections.abc import Callable, Iterator
-from contextlib import contextmanager
 from typing import Any
 
 __all__ = [
@@ -422,23 +420,6 @@ def WeakUntil(a: Formula, b: Formula) -> Formula:
 def StrongRelease(a: Formula, b: Formula) -> Formula:
     """Strong release ``a M b`` (``b U (a & b)``)."""
     return Formula._make(OP_M, (_check(a), _check(b)), None)
-
-
-# -- recursion depth ---------------------------------------------------------
-_DEEP_LIMIT = 20000
-
-
-@contextmanager
-def deep_recursion() -> Iterator[None]:
-    """Temporarily allow deep recursion (long nested formulas)."""
-    old = sys.getrecursionlimit()
-    if old < _DEEP_LIMIT:
-        sys.setrecursionlimit(_DEEP_LIMIT)
-    try:
-        yield
-    finally:
-        if old < _DEEP_LIMIT:
-            sys.setrecursionlimit(old)
 
 
 # -- printer -------------------------------------------------------------------

@@ -21,7 +21,7 @@ made of unary operator letters glued to a name is split: ``GFa`` is
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from .formula import (
     FALSE,
@@ -41,7 +41,6 @@ from .formula import (
     Until,
     WeakNext,
     WeakUntil,
-    deep_recursion,
 )
 
 __all__ = ["LtlSyntaxError", "parse"]
@@ -245,12 +244,69 @@ _UNARY_CTOR = {"not": Not, "F": Finally, "G": Globally, "X": Next, "X!": Next, "
 
 #: The deepest nesting a formula may have: parentheses plus right-associative chains
 #: (``a U b U c ...``, ``a -> b -> ...``, ``a <-> b <-> ...``). Deeper input is refused
-#: with an LtlSyntaxError instead of exhausting Python's stack here or in the recursive
-#: algorithms that later walk the formula.
+#: with an LtlSyntaxError. The parser itself keeps its state on explicit stacks (it does not
+#: recurse per level, so it needs no raised recursion limit); the limit keeps the formulas it
+#: returns within what the rest of the package walks comfortably.
 MAX_NESTING = 2000
+
+# Binding levels of the binary operators, loosest first; <->, -> and U/R/W/M associate to
+# the right, | and & are n-ary.
+_LEVEL = {"equiv": 0, "implies": 1, "or": 2, "and": 3, "U": 4, "R": 4, "W": 4, "M": 4}
+_TIGHTEST = 4
+_RIGHT_ASSOC = frozenset({0, 1, 4})  # the levels that nest (count towards MAX_NESTING)
+
+
+def _combine(operands: list[Formula], ops: list[str], level: int = 0) -> Formula:
+    """The formula of a flat sequence ``operands[0] ops[0] operands[1] ...`` (one parenthesis
+    group, operators by kind), grouped by the operators' levels. Recurses once per level
+    (five at most), never per operator."""
+    if level > _TIGHTEST:
+        return operands[0]
+    parts: list[Formula] = []
+    joins: list[str] = []
+    start = 0
+    for k, kind in enumerate(ops):
+        if _LEVEL[kind] == level:
+            parts.append(_combine(operands[start : k + 1], ops[start:k], level + 1))
+            joins.append(kind)
+            start = k + 1
+    parts.append(_combine(operands[start:], ops[start:], level + 1))
+    if len(parts) == 1:
+        return parts[0]
+    if level == 2:
+        return Or(*parts)
+    if level == 3:
+        return And(*parts)
+    f = parts[-1]
+    for part, kind in zip(reversed(parts[:-1]), reversed(joins), strict=True):
+        f = (
+            Equiv(part, f)
+            if kind == "equiv"
+            else Implies(part, f)
+            if kind == "implies"
+            else _BINARY_CTOR[kind](part, f)
+        )
+    return f
+
+
+@dataclass
+class _Group:
+    """One parenthesis group being read: its operands and operators so far, the levels of
+    its right-associative operators whose right side is still open, and the ``(`` with the
+    unary operators before it (none for the whole formula)."""
+
+    paren: _Tok | None = None
+    prefix: list[_Tok] = field(default_factory=list)
+    operands: list[Formula] = field(default_factory=list)
+    ops: list[str] = field(default_factory=list)
+    open_levels: list[int] = field(default_factory=list)
 
 
 class _Parser:
+    """Operator-precedence parser over explicit stacks (one :class:`_Group` per open
+    parenthesis); errors are detected at the same tokens, with the same messages, as a
+    recursive-descent parser of the grammar above."""
+
     def __init__(self, text: str, toks: list[_Tok]) -> None:
         self.text = text
         self.toks = toks
@@ -277,114 +333,86 @@ class _Parser:
     def err(self, reason: str, tok: _Tok) -> LtlSyntaxError:
         return LtlSyntaxError(reason, self.text, tok.pos + 1)
 
-    def parse(self) -> Formula:
-        if self.peek().kind == "end":
-            raise self.err(f"expected {_EXPECT_FORMULA}, got end of input (empty formula)", self.peek())
-        f = self.formula()
-        t = self.peek()
-        if t.kind != "end":
-            if t.kind == "rparen":
-                raise self.err("unexpected ')' with no matching '('", t)
-            raise self.err(
-                f"expected a binary operator (&, |, ->, <->, U, R, W, M) or end of input, got {_describe(t)}",
-                t,
-            )
-        return f
-
-    def formula(self) -> Formula:
-        left = self.implies()
-        if self.peek().kind == "equiv":
-            op = self.take()
-            self.need_operand(op)
-            self.deeper(op)
-            right = self.formula()
-            self.depth -= 1
-            return Equiv(left, right)
-        return left
-
-    def implies(self) -> Formula:
-        left = self.disj()
-        if self.peek().kind == "implies":
-            op = self.take()
-            self.need_operand(op)
-            self.deeper(op)
-            right = self.implies()
-            self.depth -= 1
-            return Implies(left, right)
-        return left
-
-    def disj(self) -> Formula:
-        items = [self.conj()]
-        while self.peek().kind == "or":
-            op = self.take()
-            self.need_operand(op)
-            items.append(self.conj())
-        return items[0] if len(items) == 1 else Or(*items)
-
-    def conj(self) -> Formula:
-        items = [self.temporal()]
-        while self.peek().kind == "and":
-            op = self.take()
-            self.need_operand(op)
-            items.append(self.temporal())
-        return items[0] if len(items) == 1 else And(*items)
-
-    def temporal(self) -> Formula:
-        left = self.unary()
-        kind = self.peek().kind
-        if kind in _BINARY_CTOR:
-            op = self.take()
-            self.need_operand(op)
-            self.deeper(op)
-            right = self.temporal()
-            self.depth -= 1
-            return _BINARY_CTOR[kind](left, right)
-        return left
-
-    def unary(self) -> Formula:
-        ops: list[_Tok] = []
-        while self.peek().kind in _UNARY_CTOR:
-            ops.append(self.take())
-        if ops:
-            self.need_operand(ops[-1])
-        f = self.atom()
-        for op in reversed(ops):
-            f = _UNARY_CTOR[op.kind](f)
-        return f
-
     def need_operand(self, op: _Tok) -> None:
         t = self.peek()
         if t.kind in ("end", "rparen", "and", "or", "implies", "equiv") or t.kind in _BINARY_CTOR:
             raise self.err(f"expected {_EXPECT_FORMULA} after {op.text!r}, got {_describe(t)}", t)
 
-    def atom(self) -> Formula:
-        t = self.peek()
-        if t.kind == "lparen":
-            self.take()
-            self.need_operand(t)
-            self.deeper(t)
-            f = self.formula()
-            self.depth -= 1
-            close = self.peek()
-            if close.kind != "rparen":
-                if close.kind == "end":
+    def parse(self) -> Formula:
+        if self.peek().kind == "end":
+            raise self.err(f"expected {_EXPECT_FORMULA}, got end of input (empty formula)", self.peek())
+        groups = [_Group()]
+        while True:
+            # an operand: unary operators, then a name, a constant or a parenthesis group
+            ops: list[_Tok] = []
+            while self.peek().kind in _UNARY_CTOR:
+                ops.append(self.take())
+            if ops:
+                self.need_operand(ops[-1])
+            t = self.peek()
+            if t.kind == "lparen":
+                self.take()
+                self.need_operand(t)
+                self.deeper(t)
+                groups.append(_Group(paren=t, prefix=ops))
+                continue
+            if t.kind == "const":
+                self.take()
+                f: Formula = t.value  # type: ignore[assignment]
+            elif t.kind == "name":
+                self.take()
+                f = Ap(t.value)  # type: ignore[arg-type]
+            else:
+                raise self.err(f"expected {_EXPECT_FORMULA}, got {_describe(t)}", t)
+            f = _apply(ops, f)
+            # after an operand: a binary operator, or the end of one or more groups
+            while True:
+                g = groups[-1]
+                g.operands.append(f)
+                t = self.peek()
+                if t.kind in _LEVEL:
+                    break
+                self.depth -= len(g.open_levels)
+                if g.paren is None:
+                    if t.kind == "end":
+                        return _combine(g.operands, g.ops)
+                    if t.kind == "rparen":
+                        raise self.err("unexpected ')' with no matching '('", t)
                     raise self.err(
-                        f"expected ')' to close the '(' at column {t.pos + 1}, got end of input", close
+                        "expected a binary operator (&, |, ->, <->, U, R, W, M) or end of input, "
+                        f"got {_describe(t)}",
+                        t,
                     )
-                raise self.err(
-                    f"expected ')' to close the '(' at column {t.pos + 1} or a binary operator, "
-                    f"got {_describe(close)}",
-                    close,
-                )
-            self.take()
-            return f
-        if t.kind == "const":
-            self.take()
-            return t.value  # type: ignore[return-value]
-        if t.kind == "name":
-            self.take()
-            return Ap(t.value)  # type: ignore[arg-type]
-        raise self.err(f"expected {_EXPECT_FORMULA}, got {_describe(t)}", t)
+                self.depth -= 1
+                if t.kind != "rparen":
+                    at = g.paren.pos + 1
+                    if t.kind == "end":
+                        raise self.err(f"expected ')' to close the '(' at column {at}, got end of input", t)
+                    raise self.err(
+                        f"expected ')' to close the '(' at column {at} or a binary operator, "
+                        f"got {_describe(t)}",
+                        t,
+                    )
+                self.take()
+                groups.pop()
+                f = _apply(g.prefix, _combine(g.operands, g.ops))
+            op = self.take()
+            level = _LEVEL[op.kind]
+            while g.open_levels and g.open_levels[-1] > level:
+                g.open_levels.pop()
+                self.depth -= 1
+            self.need_operand(op)
+            if level in _RIGHT_ASSOC:
+                self.deeper(op)
+                g.open_levels.append(level)
+            g.ops.append(op.kind)
+
+
+def _apply(ops: list[_Tok], f: Formula) -> Formula:
+    """Unary operators ``ops`` (as written, outermost first) applied to ``f``."""
+    for op in reversed(ops):
+        f = _UNARY_CTOR[op.kind](f)
+    return f
 
 
 def parse(text: str, dialect: str = "ltlplan") -> Formula:
@@ -417,5 +445,4 @@ def parse(text: str, dialect: str = "ltlplan") -> Formula:
     if dialect not in ("ltlplan", "spot"):
         raise ValueError(f"dialect must be 'ltlplan' or 'spot', got {dialect!r}")
     toks = _tokenize(text, weak_x=dialect == "spot")
-    with deep_recursion():
-        return _Parser(text, toks).parse()
+    return _Parser(text, toks).parse()
