@@ -1,9 +1,14 @@
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import sys
+import threading
+from collections.abc import Callable
+from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 import pytest
@@ -80,3 +85,58 @@ def ltlplan_run() -> str:
     if exe is None:
         pytest.fail("the ltlplan-run executable is not built/installed (pip install . installs it)")
     return exe
+
+
+class ChatServer:
+    """A loopback OpenAI-compatible endpoint for the hosted-endpoint tests. Each POST to
+    ``/v1/chat/completions`` is answered by ``respond(body)`` -> ``(status, texts)`` (one choice
+    per text; an error object for a status other than 200); other paths get 404. Records the
+    request bodies (``requests``) and headers (``headers``); ``url`` is the base URL to pass as
+    ``base_url``. A context manager: the server runs inside the ``with`` block."""
+
+    def __init__(self, respond: Callable[[dict[str, Any]], tuple[int, list[str]]]) -> None:
+        self.requests: list[dict[str, Any]] = []
+        self.headers: list[dict[str, str]] = []
+        outer = self
+
+        class Handler(BaseHTTPRequestHandler):
+            def do_POST(self) -> None:
+                body = json.loads(self.rfile.read(int(self.headers["Content-Length"])))
+                outer.requests.append(body)
+                outer.headers.append(dict(self.headers))
+                if self.path != "/v1/chat/completions":
+                    self.send_response(404)
+                    self.end_headers()
+                    return
+                status, texts = respond(body)
+                payload = (
+                    {
+                        "choices": [
+                            {"index": i, "message": {"role": "assistant", "content": t}}
+                            for i, t in enumerate(texts)
+                        ]
+                    }
+                    if status == 200
+                    else {"error": f"status {status}"}
+                )
+                data = json.dumps(payload).encode()
+                self.send_response(status)
+                self.send_header("Content-Type", "application/json")
+                self.send_header("Content-Length", str(len(data)))
+                self.end_headers()
+                self.wfile.write(data)
+
+            def log_message(self, *args: object) -> None:
+                pass
+
+        self.httpd = ThreadingHTTPServer(("127.0.0.1", 0), Handler)
+        self.url = f"http://127.0.0.1:{self.httpd.server_address[1]}/v1"
+        self.thread = threading.Thread(target=self.httpd.serve_forever, daemon=True)
+
+    def __enter__(self) -> ChatServer:
+        self.thread.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.httpd.shutdown()
+        self.httpd.server_close()

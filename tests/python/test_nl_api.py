@@ -2,11 +2,8 @@
 
 from __future__ import annotations
 
-import json
-import threading
-from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
-
 import pytest
+from conftest import ChatServer
 
 from ltlplan.nl import TranslationError, translate
 from ltlplan.nl.api import ChatEndpoint
@@ -14,58 +11,18 @@ from ltlplan.nl.logic import equivalent, parse
 from ltlplan.nl.prompts import build_messages, extract_formula, validate_formula, vote
 
 
-class _Server:
-    """Answers /v1/chat/completions with scripted replies and records the requests."""
+def _Server(replies: list[list[str]], status: int = 200) -> ChatServer:
+    """A loopback endpoint answering with the scripted replies in turn (each cut to the
+    request's ``n``; ``F nothing`` when they run out), or with ``status`` when not 200."""
+    pending = list(replies)
 
-    def __init__(self, replies: list[list[str]], status: int = 200) -> None:
-        self.replies = list(replies)
-        self.status = status
-        self.requests: list[dict] = []
-        self.headers: list[dict] = []
-        outer = self
+    def respond(body: dict) -> tuple[int, list[str]]:
+        if status != 200:
+            return status, []
+        texts = pending.pop(0) if pending else ["LTL: F nothing"]
+        return 200, texts[: body.get("n", 1)]
 
-        class Handler(BaseHTTPRequestHandler):
-            def do_POST(self) -> None:
-                body = json.loads(self.rfile.read(int(self.headers["Content-Length"])))
-                outer.requests.append(body)
-                outer.headers.append(dict(self.headers))
-                if self.path != "/v1/chat/completions":
-                    self.send_response(404)
-                    self.end_headers()
-                    return
-                if outer.status != 200:
-                    self.send_response(outer.status)
-                    self.end_headers()
-                    self.wfile.write(b'{"error": "nope"}')
-                    return
-                texts = outer.replies.pop(0) if outer.replies else ["LTL: F nothing"]
-                payload = {
-                    "choices": [
-                        {"index": i, "message": {"role": "assistant", "content": t}}
-                        for i, t in enumerate(texts[: body.get("n", 1)])
-                    ]
-                }
-                data = json.dumps(payload).encode()
-                self.send_response(200)
-                self.send_header("Content-Type", "application/json")
-                self.send_header("Content-Length", str(len(data)))
-                self.end_headers()
-                self.wfile.write(data)
-
-            def log_message(self, *args: object) -> None:
-                pass
-
-        self.httpd = ThreadingHTTPServer(("127.0.0.1", 0), Handler)
-        self.url = f"http://127.0.0.1:{self.httpd.server_address[1]}/v1"
-        self.thread = threading.Thread(target=self.httpd.serve_forever, daemon=True)
-
-    def __enter__(self) -> _Server:
-        self.thread.start()
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.httpd.shutdown()
-        self.httpd.server_close()
+    return ChatServer(respond)
 
 
 REGIONS = ["g1", "g2", "g3", "us"]

@@ -5,15 +5,12 @@ that decodes with the tiny randomly initialised model (nothing is downloaded).""
 
 from __future__ import annotations
 
-import json
 import random
 import re
-import threading
-from collections.abc import Callable
-from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 
 import lark
 import pytest
+from conftest import ChatServer
 
 from ltlplan.ltl import parse
 from ltlplan.nl import TranslationError, translate
@@ -100,45 +97,7 @@ def test_grammar_names_are_checked() -> None:
     assert gbnf_grammar(["g1"], prefix="").startswith("root ::= formula")
 
 
-class Server:
-    """A loopback /v1/chat/completions whose answers come from ``respond(body)`` ->
-    (status, list of texts); records the request bodies."""
-
-    def __init__(self, respond: Callable[[dict], tuple[int, list[str]]]) -> None:
-        self.bodies: list[dict] = []
-        outer = self
-
-        class Handler(BaseHTTPRequestHandler):
-            def do_POST(self) -> None:
-                body = json.loads(self.rfile.read(int(self.headers["Content-Length"])))
-                outer.bodies.append(body)
-                status, texts = respond(body)
-                payload = (
-                    {"choices": [{"index": i, "message": {"content": t}} for i, t in enumerate(texts)]}
-                    if status == 200
-                    else {"error": "grammar not supported"}
-                )
-                data = json.dumps(payload).encode()
-                self.send_response(status)
-                self.send_header("Content-Type", "application/json")
-                self.send_header("Content-Length", str(len(data)))
-                self.end_headers()
-                self.wfile.write(data)
-
-            def log_message(self, *args: object) -> None:
-                pass
-
-        self.httpd = ThreadingHTTPServer(("127.0.0.1", 0), Handler)
-        self.url = f"http://127.0.0.1:{self.httpd.server_address[1]}/v1"
-        self.thread = threading.Thread(target=self.httpd.serve_forever, daemon=True)
-
-    def __enter__(self) -> Server:
-        self.thread.start()
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.httpd.shutdown()
-        self.httpd.server_close()
+Server = ChatServer
 
 
 REGIONS = ["g1", "g2", "us"]
@@ -164,7 +123,7 @@ def test_the_grammar_travels_in_the_named_field(field, path) -> None:
             grammar_field=field,
         )
     assert tr.ltl == "F g2"
-    got = srv.bodies[0]
+    got = srv.requests[0]
     for k in path:
         got = got[k]
     assert got == gbnf_grammar(REGIONS)
@@ -174,7 +133,7 @@ def test_the_grammar_travels_in_the_named_field(field, path) -> None:
 def test_no_grammar_unless_asked_and_bad_field_names() -> None:
     with Server(lambda body: (200, ["LTL: F g2"])) as srv:
         translate("go to g2", REGIONS, method="api", base_url=srv.url, model="m")
-        assert "grammar" not in srv.bodies[0]
+        assert "grammar" not in srv.requests[0]
         with pytest.raises(ValueError, match="grammar_field"):
             translate("go to g2", REGIONS, method="api", base_url=srv.url, model="m", grammar_field="a..b")
 
@@ -194,7 +153,7 @@ def test_a_server_that_refuses_the_grammar_is_asked_again_without_it() -> None:
             num_samples=2,
         )
     assert tr.ltl == "G !us"  # "F kitchen" names no region: dropped by validation
-    assert len(srv.bodies) == 2 and "grammar" in srv.bodies[0] and "grammar" not in srv.bodies[1]
+    assert len(srv.requests) == 2 and "grammar" in srv.requests[0] and "grammar" not in srv.requests[1]
     assert any("refused the grammar" in n for n in tr.notes)
     with Server(lambda body: (401, [])) as srv, pytest.raises(ValueError, match="HTTP 401"):
         translate("go to g2", REGIONS, method="api", base_url=srv.url, model="m", constrained=True)
