@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "ltlplan/errors.hpp"
 #include "ltlplan/hoa.hpp"
 #include "ltlplan/map.hpp"
@@ -207,22 +209,8 @@ TEST(Hoa, MinimizedKeepsTheLanguage) {
   EXPECT_TRUE(sameLanguage(d, m, &why)) << why;
 }
 
-const char* kGood = R"(HOA: v1
-name: "F a"
-States: 2
-Start: 0
-AP: 1 "a"
-acc-name: Buchi
-Acceptance: 1 Inf(0)
-properties: trans-labels explicit-labels state-acc deterministic
---BODY--
-State: 0
-[!0] 0
-[0] 1
-State: 1 {0}
-[t] 1
---END--
-)";
+/// The base automaton of the malformed cases: Spot's "F a" (tests/data/hoa/spot_state_based_fa.hoa).
+std::string goodText() { return readTextFile(hoaPath("spot_state_based_fa.hoa")); }
 
 std::string replaced(std::string s, const std::string& from, const std::string& to) {
   const auto pos = s.find(from);
@@ -231,34 +219,20 @@ std::string replaced(std::string s, const std::string& from, const std::string& 
 }
 
 TEST(Hoa, MalformedInputNamesTheProblem) {
-  const std::string g = kGood;
-  const std::vector<std::pair<std::string, std::string>> cases = {
-      {"States: 1\n--BODY--\n--END--", "missing header"},
-      {"HOA: v2\nStates: 1\n--BODY--\n--END--", "version"},
-      {replaced(g, "[0] 1", "[2] 1"), "AP index 2"},
-      {replaced(g, "[0] 1", "[@x] 1"), "undefined alias"},
-      {replaced(g, "[!0] 0", "[t] 0"), "nondeterministic"},
-      {replaced(g, "Acceptance: 1 Inf(0)", "Acceptance: 1 Fin(0)"), "unsupported acceptance"},
-      {replaced(g, "Acceptance: 1 Inf(0)", "Acceptance: 2 Inf(0)&Inf(1)"), "unsupported acceptance"},
-      {replaced(g, "Acceptance: 1 Inf(0)\n", ""), "Acceptance"},
-      {replaced(g, "Start: 0", "Start: 0&1"), "alternating"},
-      {replaced(g, "Start: 0", "Start: 0\nStart: 1"), "initial states"},
-      {replaced(g, "Start: 0\n", ""), "Start"},
-      {replaced(g, "[0] 1", "[0] 5"), "out of range"},
-      {replaced(g, "[0] 1", "[0] 1&0"), "alternating"},
-      {replaced(g, "--END--", "--ABORT--"), "aborted"},
-      {replaced(g, "--END--", ""), "--END--"},
-      {g + g, "several automata"},
-      {replaced(g, "State: 1 {0}", "State: 0 {0}"), "defined twice"},
-      {replaced(g, "AP: 1 \"a\"", "AP: 2 \"a\""), "exactly 2 quoted names"},
-      {replaced(g, "[!0] 0\n[0] 1", "0 1 0"), "implicit labels"},
-      {replaced(g, "[!0] 0", "0"), "mixes labelled"},
-      {"HOA: v1 /* never closed", "unterminated comment"},
-      {replaced(g, "[!0] 0", "[!0 0"), "expected ']'"},
-      {replaced(g, "name: \"F a\"", "name: \"F a"), "unterminated string"},
-      {replaced(g, "[!0] 0", "[!0] 0 $"), "unexpected character"},
-  };
-  for (const auto& [text, message] : cases) {
+  // The cases the Python reader is tested on too (tests/data/hoa/malformed.json).
+  const auto doc = nlohmann::json::parse(readTextFile(hoaPath("malformed.json")));
+  const std::string g = readTextFile(hoaPath(doc.at("base").get<std::string>()));
+  ASSERT_GE(doc.at("cases").size(), 20u);
+  for (const auto& c : doc.at("cases")) {
+    std::string text;
+    if (c.contains("text")) {
+      text = c.at("text").get<std::string>();
+    } else if (c.contains("replace")) {
+      text = replaced(g, c.at("replace").at(0).get<std::string>(), c.at("replace").at(1).get<std::string>());
+    } else {
+      for (int k = 0; k < c.at("repeat").get<int>(); ++k) text += g;
+    }
+    const std::string message = c.at("message").get<std::string>();
     try {
       dfaFromHoa(text);
       ADD_FAILURE() << "no error for text expecting '" << message << "':\n" << text;
@@ -270,7 +244,7 @@ TEST(Hoa, MalformedInputNamesTheProblem) {
 
 TEST(Hoa, ErrorsGiveTheLineAndAreBadInput) {
   try {
-    dfaFromHoa(replaced(kGood, "[0] 1", "[2] 1"));
+    dfaFromHoa(replaced(goodText(), "[0] 1", "[2] 1"));
     FAIL() << "no error";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("HOA line 12, column 2"), std::string::npos) << e.what();

@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import itertools
+import json
 import re
+from pathlib import Path
 
 import pytest
 from test_ltl_support import MAP_LETTERS
@@ -100,22 +102,9 @@ def test_dot_output() -> None:
 # ---------------------------------------------------------------------------
 # reading foreign automata
 # ---------------------------------------------------------------------------
-SPOT_FINITE_FA = """HOA: v1
-name: "F a"
-States: 2
-Start: 0
-AP: 1 "a"
-acc-name: Buchi
-Acceptance: 1 Inf(0)
-properties: trans-labels explicit-labels state-acc deterministic
---BODY--
-State: 0
-[!0] 0
-[0] 1
-State: 1 {0}
-[t] 1
---END--
-"""
+HOA_DATA = Path(__file__).resolve().parents[2] / "tests" / "data" / "hoa"
+# Spot's automaton of "F a" (state-based acceptance); the C++ reader's tests read it too.
+SPOT_FINITE_FA = (HOA_DATA / "spot_state_based_fa.hoa").read_text()
 
 
 def test_state_based_finite_automaton() -> None:
@@ -244,33 +233,30 @@ State: 2 {0}
 GOOD = SPOT_FINITE_FA
 
 
-@pytest.mark.parametrize(
-    ("text", "message"),
-    [
-        ("States: 1\n--BODY--\n--END--", "missing header"),
-        ("HOA: v2\nStates: 1\n--BODY--\n--END--", "version"),
-        (GOOD.replace("[0] 1", "[2] 1"), "AP index 2"),
-        (GOOD.replace("[0] 1", "[@x] 1"), "undefined alias"),
-        (GOOD.replace("[!0] 0", "[t] 0"), "nondeterministic"),
-        (GOOD.replace("Acceptance: 1 Inf(0)", "Acceptance: 1 Fin(0)"), "unsupported acceptance"),
-        (GOOD.replace("Acceptance: 1 Inf(0)", "Acceptance: 2 Inf(0)&Inf(1)"), "unsupported acceptance"),
-        (GOOD.replace("Acceptance: 1 Inf(0)\n", ""), "Acceptance"),
-        (GOOD.replace("Start: 0", "Start: 0&1"), "alternating"),
-        (GOOD.replace("Start: 0", "Start: 0\nStart: 1"), "initial states"),
-        (GOOD.replace("Start: 0\n", ""), "Start"),
-        (GOOD.replace("[0] 1", "[0] 5"), "out of range"),
-        (GOOD.replace("[0] 1", "[0] 1&0"), "alternating"),
-        (GOOD.replace("--END--", "--ABORT--"), "aborted"),
-        (GOOD.replace("--END--", ""), "--END--"),
-        (GOOD + GOOD, "several automata"),
-        (GOOD.replace("State: 1 {0}", "State: 0 {0}"), "defined twice"),
-        (GOOD.replace('AP: 1 "a"', 'AP: 2 "a"'), "exactly 2 quoted names"),
-        (GOOD.replace("[!0] 0\n[0] 1", "0 1 0"), "implicit labels"),
-        (GOOD.replace("[!0] 0", "0"), "mixes labelled"),
-        ("HOA: v1 /* never closed", "unterminated comment"),
-        (GOOD.replace("[!0] 0", "[!0 0"), "expected ']'"),
-    ],
-)
+def _malformed_cases() -> list[tuple[str, str]]:
+    """The malformed inputs shared with the C++ reader's tests (tests/data/hoa/malformed.json)."""
+    doc = json.loads((HOA_DATA / "malformed.json").read_text())
+    base = (HOA_DATA / doc["base"]).read_text()
+    out = []
+    for case in doc["cases"]:
+        if "text" in case:
+            text = case["text"]
+        elif "replace" in case:
+            old, new = case["replace"]
+            assert old in base, old
+            text = base.replace(old, new, 1)
+        else:
+            text = base * case["repeat"]
+        out.append((text, case["message"]))
+    return out
+
+
+def test_the_shared_malformed_cases_are_read() -> None:
+    cases = _malformed_cases()
+    assert len(cases) >= 20 and len({m for _, m in cases}) >= 18
+
+
+@pytest.mark.parametrize(("text", "message"), _malformed_cases())
 def test_malformed_hoa(text: str, message: str) -> None:
     with pytest.raises(HoaError, match=re.escape(message)) as info:
         from_hoa(text)
@@ -280,6 +266,9 @@ def test_malformed_hoa(text: str, message: str) -> None:
 def test_hoa_errors_give_the_line() -> None:
     with pytest.raises(HoaError, match=r"HOA line 12, column 2"):
         from_hoa(GOOD.replace("[0] 1", "[2] 1"))
+    # a string is placed where it starts, also when it runs on over later lines
+    with pytest.raises(HoaError, match=r"HOA line 2, column 7: unterminated string"):
+        from_hoa('HOA: v1\nname: "F a\nStates: 2\n')
 
 
 def test_explicit_letters_restrict_the_alphabet() -> None:

@@ -99,6 +99,7 @@ def _hoa_tokens(text: str) -> list[_Tok]:
             i = j
             continue
         if c == '"':
+            ln, col = where(i)  # where the string starts (it may span lines)
             j = i + 1
             out = []
             while j < n and text[j] != '"':
@@ -112,9 +113,7 @@ def _hoa_tokens(text: str) -> list[_Tok]:
                     out.append(text[j])
                     j += 1
             if j >= n:
-                ln, col = where(i)
                 raise HoaError(f"HOA line {ln}, column {col}: unterminated string")
-            ln, col = where(i)
             toks.append(_Tok("str", text[i : j + 1], ln, col, "".join(out)))
             i = j + 1
             continue
