@@ -741,14 +741,30 @@ def explain(
     try:
         return _explain(map, decomposition, dfa, formula, budget, timeout_s)
     except TimeoutError:
-        return Explanation(
-            cause="unknown",
-            region=None,
-            regions=(),
-            reachable_states=(),
-            state_formulas=(),
-            message=f"no route satisfies the task; the explanation ran out of time (timeout_s {timeout_s:g})",
+        return _without_search(
+            "unknown",
+            f"no route satisfies the task; the explanation ran out of time (timeout_s {timeout_s:g})",
         )
+
+
+def _without_search(
+    cause: str,
+    message: str,
+    *,
+    numbers: dict[str, float] | None = None,
+    details: dict[str, Any] | None = None,
+) -> Explanation:
+    """An explanation found before (or instead of) the product search: no region, no states."""
+    return Explanation(
+        cause=cause,
+        region=None,
+        regions=(),
+        reachable_states=(),
+        state_formulas=(),
+        numbers=numbers or {},
+        details=details or {},
+        message=message,
+    )
 
 
 def _explain(
@@ -776,29 +792,19 @@ def _explain(
         if by_itself:
             reading = _english(task.parsed)
             what = f"'{reading}' ({formula})" if task.parsed is not None else "the task's automaton"
-            return Explanation(
-                cause="task_unsatisfiable",
-                region=None,
-                regions=(),
-                reachable_states=(),
-                state_formulas=(),
+            return _without_search(
+                "task_unsatisfiable",
+                f"the task is unsatisfiable by itself, on any map: {what} accepts no trace",
                 details={"reading": reading} if reading else {},
-                message=f"the task is unsatisfiable by itself, on any map: {what} accepts no trace",
             )
 
     if d.num_cells > _MAX_CELLS:
         # The cell graph reaches Python one edge object at a time (a few microseconds each).
-        return Explanation(
-            cause="unknown",
-            region=None,
-            regions=(),
-            reachable_states=(),
-            state_formulas=(),
+        return _without_search(
+            "unknown",
+            f"the decomposition has {d.num_cells} cells, more than the explanation reads "
+            f"({_MAX_CELLS}); merged cells (merge=True) give the same routes with far fewer",
             numbers={"num_cells": float(d.num_cells)},
-            message=(
-                f"the decomposition has {d.num_cells} cells, more than the explanation reads "
-                f"({_MAX_CELLS}); merged cells (merge=True) give the same routes with far fewer"
-            ),
         )
     a = _core_automaton(dfa, d)
     reach = _reach(d, a, deadline=budget.deadline, graph=budget.graphs(d))
@@ -905,11 +911,12 @@ def _explain(
         except (ValueError, TimeoutError):
             point = None  # a DFA table that lacks the point map's letters
 
-    def relaxed(names: Sequence[str]) -> _Reach | None:
-        """Reachability with the named relaxations together."""
+    def relaxed(names: Sequence[str], safety: Sequence[Any] | None = None) -> _Reach | None:
+        """Reachability with the named relaxations together (``safety``: the safety rules
+        relaxed with ``"safety_rule"``, all of them by default)."""
         dx = point[0] if "too_narrow" in names and point is not None else d
         if "safety_rule" in names:
-            ax = task.automaton(dx, task.without(rules))
+            ax = task.automaton(dx, task.without(rules if safety is None else safety))
         else:
             ax = point[1] if dx is not d and point is not None else a
         return _sat(dx, ax, "one_way" in names, budget)
@@ -942,16 +949,12 @@ def _explain(
                         zone_direction=crossing["direction"],
                         move_direction=_OPPOSITE[crossing["direction"]],
                     )
-        # (d) Excluded by the task's own safety rule.
-        for rule in rules:
+        # (d) Excluded by the task's own safety rules: each alone, then all of them.
+        for subset in [[rule] for rule in rules] + ([rules] if len(rules) > 1 else []):
             budget.check()
-            r2 = _sat(d, task.automaton(d, task.without([rule])), False, budget)
+            r2 = relaxed(["safety_rule"], subset)
             if r2 is not None:
-                return _safety(done, lead, d, [rule], r2, start_violates)
-        if len(rules) > 1:
-            r2 = _sat(d, task.automaton(d, task.without(rules)), False, budget)
-            if r2 is not None:
-                return _safety(done, lead, d, rules, r2, start_violates)
+                return _safety(done, lead, d, subset, r2, start_violates)
         # Several causes together: the smallest combination of relaxations that opens a route.
         kinds = [
             k

@@ -44,6 +44,22 @@ class LtlfSemanticsWarning(UserWarning):
     """A formula means something unexpected on finite traces, or is trivial."""
 
 
+# The (universal, existential) flags of each operand of the operators that say nothing
+# themselves; None: as for the node itself. ``a U b``: a is checked at non-final steps, b may be
+# met at the last one (likewise M); R and W hold their universal side to the end.
+_OPERAND_FLAGS: dict[int, tuple[tuple[bool | None, bool | None], ...]] = {
+    OP_NOT: ((False, False),),
+    OP_AND: ((None, None),),
+    OP_OR: ((None, None),),
+    OP_IMPLIES: ((False, False), (None, None)),
+    OP_EQUIV: ((False, False), (False, False)),
+    OP_U: ((False, False), (False, True)),
+    OP_M: ((False, False), (False, True)),
+    OP_R: ((False, True), (True, False)),
+    OP_W: ((True, False), (False, True)),
+}
+
+
 def _step(f: Formula, universal: bool, existential: bool, out: list[str]) -> list[tuple[Formula, bool, bool]]:
     """Append the warnings about the node ``f`` itself; return its children to visit, in order.
 
@@ -113,34 +129,12 @@ def _step(f: Formula, universal: bool, existential: bool, out: list[str]) -> lis
             )
         kids.append((a[0], False, False))
         return kids
-    if op == OP_NOT:
-        kids.append((a[0], False, False))
-        return kids
-    if op in (OP_AND, OP_OR):
-        for x in a:
-            kids.append((x, universal, existential))
-        return kids
-    if op == OP_IMPLIES:
-        kids.append((a[0], False, False))
-        kids.append((a[1], universal, existential))
-        return kids
-    if op == OP_EQUIV:
-        kids.append((a[0], False, False))
-        kids.append((a[1], False, False))
-        return kids
-    if op in (OP_U, OP_M):
-        # a U b: a is checked at non-final steps, b may be met at the last one.
-        kids.append((a[0], False, False))
-        kids.append((a[1], False, True))
-        return kids
-    if op == OP_R:
-        kids.append((a[0], False, True))
-        kids.append((a[1], True, False))
-        return kids
-    if op == OP_W:
-        kids.append((a[0], True, False))
-        kids.append((a[1], False, True))
-        return kids
+    flags = _OPERAND_FLAGS.get(op)
+    if flags is not None:
+        return [
+            (x, universal if u is None else u, existential if e is None else e)
+            for x, (u, e) in zip(a, flags if op not in (OP_AND, OP_OR) else flags * len(a), strict=True)
+        ]
     # constants and propositions: nothing to say
     return kids
 
