@@ -142,6 +142,11 @@ def _implication(f: Formula) -> tuple[Formula, Formula] | None:
     return None
 
 
+def _place_or_reading(f: Formula) -> str:
+    """A place for a propositional ``f``, else its literal reading."""
+    return _place(f) if _is_prop(f) else _generic(f)
+
+
 def _clause_step(f: Formula) -> tuple[str, Formula | None]:
     """The reading of ``f``, or a leading phrase and the subformula whose reading follows it."""
     op = f.op
@@ -151,8 +156,7 @@ def _clause_step(f: Formula) -> tuple[str, Formula | None]:
     if op == OP_G:
         body = f.args[0]
         if body.op == OP_F:
-            inner = body.args[0]
-            what = _place(inner) if _is_prop(inner) else _generic(inner)
+            what = _place_or_reading(body.args[0])
             return f"keep visiting {what} (on finite traces: end in {what})", None
         avoided = _avoided(body)
         if avoided is not None:
@@ -182,8 +186,7 @@ def _clause_step(f: Formula) -> tuple[str, Formula | None]:
     if op == OP_F:
         body = f.args[0]
         if body.op == OP_G:
-            inner = body.args[0]
-            what = _place(inner) if _is_prop(inner) else _generic(inner)
+            what = _place_or_reading(body.args[0])
             return f"eventually stay in {what} (on finite traces: end in {what})", None
         return "eventually " + _generic(body), None
     if op == OP_U:
