@@ -43,7 +43,7 @@ import time
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -998,7 +998,16 @@ def _explain(
     return done("unknown", lead)
 
 
-def _narrow(done: Any, lead: str, m: Map, merge: bool, task: _Task, budget: _Budget) -> Explanation:
+class _Done(Protocol):
+    """``done(cause, why, numbers, **details)``: the explanation with the search's region and
+    states (made inside :func:`_explain`)."""
+
+    def __call__(
+        self, cause: str, why: str, numbers: dict[str, float] | None = None, **details: Any
+    ) -> Explanation: ...
+
+
+def _narrow(done: _Done, lead: str, m: Map, merge: bool, task: _Task, budget: _Budget) -> Explanation:
     p = _narrowest_passage(m, merge, task, budget)
     numbers = {"robot_radius": m.robot_radius, "robot_diameter": 2.0 * m.robot_radius}
     details: dict[str, Any] = {}
@@ -1041,7 +1050,12 @@ def _english(f: Any) -> str:
 
 
 def _safety(
-    done: Any, lead: str, d: _core.Decomposition, rules: Sequence[Any], relaxed: _Reach, start_violates: bool
+    done: _Done,
+    lead: str,
+    d: _core.Decomposition,
+    rules: Sequence[Any],
+    relaxed: _Reach,
+    start_violates: bool,
 ) -> Explanation:
     """The safety-rule explanation: the rule, its reading, where the relaxed route breaks it."""
     from . import ltl

@@ -33,7 +33,8 @@ def point_rect_distance(points: np.ndarray, rects: np.ndarray) -> np.ndarray:
     r = np.asarray(rects, dtype=float).reshape(-1, 4)
     dx = np.maximum(np.maximum(r[None, :, 0] - p[:, None, 0], 0.0), p[:, None, 0] - r[None, :, 2])
     dy = np.maximum(np.maximum(r[None, :, 1] - p[:, None, 1], 0.0), p[:, None, 1] - r[None, :, 3])
-    return np.hypot(dx, dy)
+    out: np.ndarray = np.hypot(dx, dy)
+    return out
 
 
 def _point_segment(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -43,7 +44,8 @@ def _point_segment(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     t = np.where(dd > 0.0, np.einsum("ij,ij->i", p - a, d) / np.where(dd > 0.0, dd, 1.0), 0.0)
     t = np.clip(t, 0.0, 1.0)
     q = a + t[:, None] * d
-    return np.hypot(p[:, 0] - q[:, 0], p[:, 1] - q[:, 1])
+    out: np.ndarray = np.hypot(p[:, 0] - q[:, 0], p[:, 1] - q[:, 1])
+    return out
 
 
 def segment_rect_distance(
@@ -119,11 +121,13 @@ def boundary_distance(a: np.ndarray, b: np.ndarray, bounds: tuple[float, float, 
     x0, y0, x1, y1 = bounds
 
     def inside(p: np.ndarray) -> np.ndarray:
-        return np.minimum.reduce([p[:, 0] - x0, x1 - p[:, 0], p[:, 1] - y0, y1 - p[:, 1]])
+        side: np.ndarray = np.minimum.reduce([p[:, 0] - x0, x1 - p[:, 0], p[:, 1] - y0, y1 - p[:, 1]])
+        return side
 
-    return np.minimum(
+    out: np.ndarray = np.minimum(
         inside(np.asarray(a, float).reshape(-1, 2)), inside(np.asarray(b, float).reshape(-1, 2))
     )
+    return out
 
 
 @dataclass

@@ -654,9 +654,11 @@ def _point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.n
     d = b - a
     dd = float(d @ d)
     if dd == 0.0:
-        return np.linalg.norm(p - a, axis=1)
+        to_a: np.ndarray = np.linalg.norm(p - a, axis=1)
+        return to_a
     t = np.clip(((p - a) @ d) / dd, 0.0, 1.0)
-    return np.linalg.norm(p - (a + t[:, None] * d), axis=1)
+    out: np.ndarray = np.linalg.norm(p - (a + t[:, None] * d), axis=1)
+    return out
 
 
 def cross_track_errors(
@@ -690,7 +692,8 @@ def cross_track_errors(
     if len(q) == 0:
         raise ValueError("path: is empty")
     if len(q) == 1:
-        return np.linalg.norm(p - q[0], axis=1)
+        to_q: np.ndarray = np.linalg.norm(p - q[0], axis=1)
+        return to_q
     err = np.full(m, np.inf)
     if segment_window is not None:
         w = np.asarray(segment_window, dtype=np.int64).reshape(-1, 2)
@@ -981,7 +984,8 @@ class StepDistances:
     def clearance(self, radius: float) -> np.ndarray:
         """Distance from the robot's disc to the nearest obstacle or the boundary, per step
         (m; negative: overlap)."""
-        return np.minimum(self.obstacle_distance, self.boundary_distance) - radius
+        out: np.ndarray = np.minimum(self.obstacle_distance, self.boundary_distance) - radius
+        return out
 
     @property
     def obstacle_is_nearest(self) -> np.ndarray:
