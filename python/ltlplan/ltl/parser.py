@@ -21,7 +21,7 @@ made of unary operator letters glued to a name is split: ``GFa`` is
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from .formula import (
     FALSE,
@@ -252,27 +252,25 @@ MAX_NESTING = 2000
 # Binding levels of the binary operators, loosest first; <->, -> and U/R/W/M associate to
 # the right, | and & are n-ary.
 _LEVEL = {"equiv": 0, "implies": 1, "or": 2, "and": 3, "U": 4, "R": 4, "W": 4, "M": 4}
-_TIGHTEST = 4
 _RIGHT_ASSOC = frozenset({0, 1, 4})  # the levels that nest (count towards MAX_NESTING)
 
 
-def _combine(operands: list[Formula], ops: list[str], level: int = 0) -> Formula:
+def _combine(operands: list[Formula], ops: list[str]) -> Formula:
     """The formula of a flat sequence ``operands[0] ops[0] operands[1] ...`` (one parenthesis
-    group, operators by kind), grouped by the operators' levels. Recurses once per level
-    (five at most), never per operator."""
-    if level > _TIGHTEST:
+    group, operators by kind), grouped by the operators' levels, loosest first. Recurses once
+    per level present (five at most), never per operator."""
+    if not ops:
         return operands[0]
+    level = min(_LEVEL[kind] for kind in ops)
     parts: list[Formula] = []
     joins: list[str] = []
     start = 0
     for k, kind in enumerate(ops):
         if _LEVEL[kind] == level:
-            parts.append(_combine(operands[start : k + 1], ops[start:k], level + 1))
+            parts.append(_combine(operands[start : k + 1], ops[start:k]))
             joins.append(kind)
             start = k + 1
-    parts.append(_combine(operands[start:], ops[start:], level + 1))
-    if len(parts) == 1:
-        return parts[0]
+    parts.append(_combine(operands[start:], ops[start:]))
     if level == 2:
         return Or(*parts)
     if level == 3:
@@ -289,17 +287,19 @@ def _combine(operands: list[Formula], ops: list[str], level: int = 0) -> Formula
     return f
 
 
-@dataclass
 class _Group:
     """One parenthesis group being read: its operands and operators so far, the levels of
     its right-associative operators whose right side is still open, and the ``(`` with the
     unary operators before it (none for the whole formula)."""
 
-    paren: _Tok | None = None
-    prefix: list[_Tok] = field(default_factory=list)
-    operands: list[Formula] = field(default_factory=list)
-    ops: list[str] = field(default_factory=list)
-    open_levels: list[int] = field(default_factory=list)
+    __slots__ = ("open_levels", "operands", "ops", "paren", "prefix")
+
+    def __init__(self, paren: _Tok | None = None, prefix: list[_Tok] | None = None) -> None:
+        self.paren = paren
+        self.prefix: list[_Tok] = prefix or []
+        self.operands: list[Formula] = []
+        self.ops: list[str] = []
+        self.open_levels: list[int] = []
 
 
 class _Parser:
