@@ -69,7 +69,16 @@ HELDOUT2 = [
 ]
 
 
-@pytest.mark.parametrize("row", ROWS + HELDOUT + HELDOUT2, ids=[r["id"] for r in ROWS + HELDOUT + HELDOUT2])
+HELDOUT3 = [
+    json.loads(line)
+    for line in (DIR.parent / "nl_heldout" / "heldout3.jsonl").read_text(encoding="utf-8").splitlines()
+    if line
+]
+
+ALL_ROWS = ROWS + HELDOUT + HELDOUT2 + HELDOUT3
+
+
+@pytest.mark.parametrize("row", ALL_ROWS, ids=[r["id"] for r in ALL_ROWS])
 def test_line(row: dict) -> None:
     assert set(row) <= {"id", "construction", "text", "ltl", "regions", "map", "expect"}
     assert ("map" in row) != ("regions" in row)
@@ -108,6 +117,23 @@ def test_second_heldout_set_is_separate_and_is_what_its_generator_writes(tmp_pat
     assert len(rows) == len(mod.LINES)
     for row, (construction, text, ltl, _regions) in zip(rows, mod.LINES):
         assert (row["construction"], row["text"], row["ltl"]) == (construction, text, ltl)
+
+
+def test_third_heldout_set_is_separate_and_is_what_its_generator_writes() -> None:
+    import importlib.util
+
+    assert len(HELDOUT3) >= 150
+    texts = {r["text"] for r in HELDOUT3}
+    assert len(texts) == len(HELDOUT3)
+    assert not texts & {r["text"] for r in ROWS + HELDOUT + HELDOUT2}
+    assert len({r["id"] for r in HELDOUT3}) == len(HELDOUT3)
+    path = DIR.parent / "nl_heldout" / "make_heldout3.py"
+    spec = importlib.util.spec_from_file_location("make_heldout3", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    assert len(HELDOUT3) == len(mod.LINES)
+    for row, (construction, text, ltl, regions) in zip(HELDOUT3, mod.LINES):
+        assert (row["construction"], row["text"], row["ltl"], row["regions"]) == (construction, text, ltl, regions)
 
 
 def test_maps_are_valid_ltlplan_maps() -> None:
