@@ -24,6 +24,7 @@ from ltlplan.nl.grammar import (
     lexicon,
     parse_lexicon,
     parse_task,
+    prepare,
     terminals,
 )
 from ltlplan.nl.grounding import region_index
@@ -323,6 +324,55 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("Visit the garden three times at most.", "!F(garden & F(!garden & F(garden & F(!garden & F(garden & F(!garden & F garden))))))"),
         ("Head to the office but not through the hall.", "F office & G !hall"),
     ],
+    "crowd register: run-on, informal frames, repeated adverbs": [
+        ('head on over to the garden', 'F garden'),
+        ('go to the office and once you are there go to the lobby', 'F(office & F lobby)'),
+        ('visit the kitchen and when you get there head to the garden', 'F(kitchen & F garden)'),
+        ('try not to go to g3', 'G !g3'),
+        ('under no circumstance enter the lobby', 'G !lobby'),
+        ('go to the kitchen and stay put', 'F G kitchen'),
+        ('stay put in the office until you reach the hall', 'office U hall'),
+        ('hang out in the hall until you reach the kitchen', 'hall U kitchen'),
+        ('go to g3 and dont leave it afterwards', 'F G g3'),
+        ('the kitchen can be visited at most 3 times', '!(F(kitchen & F(!kitchen & F(kitchen & F(!kitchen & F(kitchen & F(!kitchen & F kitchen)))))))'),
+        ('go to the office three times exactly', '(F(office & F(!office & F(office & F(!office & F office))))) & !(F(office & F(!office & F(office & F(!office & F(office & F(!office & F office)))))))'),
+        ('visit g1 exactly twice no more no less', '(F(g1 & F(!g1 & F g1))) & !(F(g1 & F(!g1 & F(g1 & F(!g1 & F g1)))))'),
+        ('visit the hall at the very least twice', 'F(hall & F(!hall & F hall))'),
+        ('whenever you visit the kitchen you have to go to the office after that', 'G(kitchen -> F office)'),
+        ('after every time you enter the garden go to the lobby eventually', 'G(garden -> F lobby)'),
+        ('whenever you go to the kitchen go to the office right after that', 'G(kitchen -> X office)'),
+        ('visit the kitchen then the office, each only once', '(!office U kitchen) & F office & (!kitchen U (kitchen U (!kitchen U office)))'),
+        ('go to g1 and g2 in that order only once each', '(!g2 U g1) & F g2 & (!g1 U (g1 U (!g1 U g2)))'),
+        ('go to the garden and stay there but not until you have visited the kitchen', '(!garden U kitchen) & F G garden'),
+        ('eventually stay in g3 forever but only after visiting g1', '(!g3 U g1) & F G g3'),
+        ('every time you see the hall make sure you go to g1 right after', 'G(hall -> X g1)'),
+        ('go to the lobby exactly two times no more and no less', '(F(lobby & F(!lobby & F lobby))) & !(F(lobby & F(!lobby & F(lobby & F(!lobby & F lobby)))))'),
+        ('keep visiting g1 g2 and g3', 'G F g1 & G F g2 & G F g3'),
+        ('reach the garden and remain there', 'F G garden'),
+        ('go to the lobby and stay there but not until you have been to the office', '(!lobby U office) & F G lobby'),
+        ('visit g2 then g3 each only once in this order', '(!g3 U g2) & F g3 & (!g2 U (g2 U (!g2 U g3)))'),
+        ('whenever you visit the kitchen then go to the office', 'G(kitchen -> F office)'),
+        ('every time you go to g1 then you must go to g2', 'G(g1 -> F g2)'),
+        ('go to the kitchen go to the office', 'F(kitchen & F office)'),
+        ('go to the kitchen you have to go to the office after that', 'F(kitchen & F office)'),
+        ('go to g1 go to g2 go to g3', 'F(g1 & F(g2 & F g3))'),
+        ("go to g2 and then at some point the hall", "F(g2 & F hall)"),
+        ("go to the kitchen, not until you have been to g1 though", "(!kitchen U g1) & F kitchen"),
+        ("go to g1 stay there", "F G g1"),
+        ("Go to the office passing through the hall.", "F(hall & F office)"),
+        ("go to the kitchen, passing by g2", "F(g2 & F kitchen)"),
+        ("you can only enter the kitchen after visiting the hall", "!kitchen W hall"),
+        ("take the hall to the garden", "F(hall & F garden)"),
+        ("keep going between the hall and g3", "G F hall & G F g3"),
+        ("visit g1 and g2 in a cycle", "G F g1 & G F g2"),
+        ("make two visits to the lobby", "F(lobby & F(!lobby & F lobby))"),
+        ("first go to g1 and after you have done that go to g2", "F(g1 & F g2)"),
+        ("go to the hall but on your way there do not go into the office", "F hall & G !office"),
+        ("head to the office keep away from the garden", "F office & G !garden"),
+        ("the office may be entered no more than twice", "!(F(office & F(!office & F(office & F(!office & F office)))))"),
+        ("go straight to the hall right after you visit g1", "F(g1 & X hall)"),
+        ("make sure not to visit the lobby until you have been to the hall", "(!lobby U hall) & F lobby"),
+    ],
 }
 
 ALL = [(c, t, f) for c, lst in CASES.items() for t, f in lst]
@@ -368,7 +418,6 @@ def test_ambiguous_commands_are_refused_with_readings(text: str) -> None:
         "Only move inside the hall to reach g1.",  # "only" restricts nothing the grammar reads
         "Go to g1, then stay in the hall until you reach g2.",  # held from g1 on: not read
         "Go to g1 and then g3, but not before g2.",  # not g1 before g2, or not g3?
-        "Go to the office passing through the hall.",  # no comma: not read as a route
     ],
 )
 def test_unresolved_reference_and_counted_order_are_refused(text: str) -> None:
@@ -449,8 +498,7 @@ def test_cached_derivations_match_a_fresh_parse(text: str) -> None:
 
     idx = region_index(REGIONS)
     toks = tokenize(text)
-    terms = terminals(toks, idx.find_mentions(toks))
-    terms = [t for k, t in enumerate(terms) if not (k == 0 and t.kind in ("COMMA", "PERIOD"))]
+    terms = prepare(terminals(toks, idx.find_mentions(toks)))
     cached = _derivations(tuple(t.kind for t in terms))
     try:
         fresh = list(_expand_tree(_parser().parse(terms), MAX_DERIVATIONS))
@@ -504,3 +552,19 @@ def test_translation_records_whether_embeddings_took_part(monkeypatch) -> None:
     with pytest.raises(UnknownReferenceError):
         translate("Go to the cooking room.", REGIONS, embeddings="auto")
     assert translate("Go to the lobby.", REGIONS, embeddings="auto").embeddings == "not needed"
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "go around the kitchen the office and the hall forever",  # "go around": not a verb of the grammar
+        "visit the garden forever",  # patrol, or reach and stay?
+        "go to g1 g2",  # two places, no list word
+        "go between the hall and g3",  # between them, or to and fro?
+        "go to the hall go to",  # a run-on verb without an object
+        "visit the kitchen zero times exactly",
+    ],
+)
+def test_crowd_phrasings_outside_the_grammar_are_refused(text: str) -> None:
+    with pytest.raises(TranslationError):
+        translate(text, REGIONS, embeddings=False)

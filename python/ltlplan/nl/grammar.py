@@ -41,6 +41,7 @@ __all__ = [
     "Reject",
     "lexicon",
     "parse_task",
+    "prepare",
     "terminals",
 ]
 
@@ -242,12 +243,14 @@ def _subject_pronoun(out: list[Terminal]) -> None:
 
 
 _RUN_ON_VERBS = frozenset({"GO", "VISIT", "AVOID", "STAY", "LEAVE", "KEEP"})
+_RUN_ON_START = frozenset({"GO", "VISIT", "STAY", "KEEP", "PATROL"})
 
 
 def _run_on(terms: list[Terminal]) -> list[Terminal]:
-    """A negative imperative run on without punctuation ("go to A then go to B dont go to
-    C"): after the object of a motion verb, "do not" / "never" + a verb, or "avoid",
-    starts a new clause (a comma is put in).  A subject ("A must not be entered") is not
+    """An imperative run on without punctuation ("go to A then go to B dont go to C", "go
+    to A go to B", "go to A stay there"): after the object of a motion verb, "do not" /
+    "never" + a verb, "avoid", a motion verb or a modal + a verb starts a new clause (a
+    comma is put in, and a comma joins clauses as "and" does).  A subject ("A must not be entered") is not
     an object, and "A, then B" lists are left alone."""
     out: list[Terminal] = []
     for k, t in enumerate(terms):
@@ -257,7 +260,19 @@ def _run_on(terms: list[Terminal]) -> list[Terminal]:
                 j -= 2
             obj = j >= 1 and terms[j - 1].kind in _GOAL_BEFORE
             neg_verb = t.kind in ("NOT", "NEVER") and k + 1 < len(terms) and terms[k + 1].kind in _RUN_ON_VERBS
-            if obj and (neg_verb or t.kind == "AVOID"):
+            # "go to A go to B", "go to A stay there": a new imperative run on without "and"
+            # (not a gerund, "go to B using A", except "going / passing through A": the way to B)
+            new_verb = (
+                t.kind in _RUN_ON_START
+                and not (
+                    t.words
+                    and t.words[0].endswith("ing")
+                    and not (t.kind == "GO" and k + 1 < len(terms) and terms[k + 1].kind == "THRU")
+                    and not (t.kind == "VISIT" and t.words[1:2] in (("through",), ("by",)))
+                )
+                and not (t.kind == "GO" and k + 1 < len(terms) and terms[k + 1].kind == "BACK")
+            ) or (t.kind == "MUST" and k + 1 < len(terms) and terms[k + 1].kind in _RUN_ON_VERBS)
+            if obj and (neg_verb or new_verb or t.kind == "AVOID"):
                 out.append(Terminal("COMMA", ()))
         out.append(t)
     return out
@@ -334,7 +349,8 @@ sent: lead? clause link*
 lead: (THEN | FINALLY | AND | BUT | FIRST | ALSO) COMMA?
 bare: TO? np mods
 bare_link: conn_then clause      -> l_then
-    | conn_then TO? np mods      -> l_ellip
+    | conn_then EVENTUALLY? TO? np mods -> l_ellip
+    | conn_and EVENTUALLY TO? np mods -> l_ellip
     | COMMA? AND? ONLYTHEN clause  -> l_only_then
     | COMMA? AND? ONLYTHEN TO? np  -> l_only_then
     | conn_and clause            -> l_and
@@ -342,7 +358,8 @@ link: conn_and clause            -> l_and
     | COMMA? BUT? (NOT | NEVER) (TO | THRU)? np -> l_not
     | conn_and np (THEN | FINALLY) -> l_ellip_after
     | conn_then clause           -> l_then
-    | conn_then TO? np mods      -> l_ellip
+    | conn_then EVENTUALLY? TO? np mods -> l_ellip
+    | conn_and EVENTUALLY TO? np mods -> l_ellip
     | conn_then TO? np mods COMMA? sub -> l_ellip_sub
     | conn_and np ell_mod+       -> l_ellip_and
     | conn_and TO np mods        -> l_ellip_to
@@ -351,9 +368,11 @@ link: conn_and clause            -> l_and
     | conn_and (NEVER | NOT)? vverb np OTHERWISE -> l_otherwise
     | COMMA? SOIS np                           -> l_so
     | COMMA? BUT? NOT BEFORE ev                -> l_notbefore
+    | COMMA? BUT? NOT UNTIL ev                 -> l_notbefore
+    | COMMA? AND? vverb? ONLY num EVERY (COMMA? INORDER)? -> l_each
     | COMMA? AND? ONLYTHEN clause                -> l_only_then
     | COMMA? AND? ONLYTHEN TO? np                -> l_only_then
-    | COMMA? AND? vverb? EVERY ONLY? num       -> l_each
+    | COMMA? AND? vverb? EVERY ONLY? num (COMMA? INORDER)? -> l_each
 ell_mod: count | LAST -> m_last | FIRST -> m_first
 conn_and: COMMA | AND | BUT | COMMA AND | COMMA BUT | AND BUT | COMMA? AND ALSO
 conn_then: COMMA? AND? (THEN | FINALLY) COMMA? | COMMA? BUT THEN COMMA? | COMMA? AND? FOLLOWED
@@ -401,6 +420,7 @@ posact: vverb np mods                           -> a_visit
       | KEEP PATROL np mods                     -> a_patrol
       | BE IN np mods                           -> a_be
       | MAKE count vnoun np mods                -> a_make
+      | MAKE num vnoun np mods                  -> a_make_n
       | ROUNDTRIP np mods                       -> a_roundtrip
       | vverb np ONLY? THRU np mods             -> a_route_after
       | vverb THRU np TO np mods                -> a_route
@@ -433,6 +453,8 @@ mod: count
    | ONTHEWAY                                   -> m_ontheway
    | EITHER                                     -> m_either
    | COMMA? vverb? EVERY ONLY? num              -> m_each
+   | COMMA? vverb? ONLY num EVERY               -> m_each
+   | AFTER                                      -> m_later
 
 count: ATMOST num                               -> c_atmost
      | ATLEAST num                              -> c_atleast
@@ -443,6 +465,9 @@ count: ATMOST num                               -> c_atmost
      | num_times                                -> c_plain
      | num_times ATMOST                         -> c_atmost
      | num_times ATLEAST                        -> c_atleast
+     | num_times EXACTLY NOMORENOLESS?          -> c_exactly
+     | EXACTLY num NOMORENOLESS                 -> c_exactly
+     | num_times NOMORENOLESS                   -> c_exactly
      | MORETHAN num                             -> c_more
      | FEWERTHAN num                            -> c_fewer
 num: NUM TIMES? | ONCE
@@ -454,6 +479,7 @@ sub: UNTIL ev                                   -> s_until
    | BEFORE EVER ev                             -> s_before_ever
    | NOT BEFORE ev                              -> s_notbefore
    | BUT NOT BEFORE ev                          -> s_notbefore
+   | BUT? NOT UNTIL ev                          -> s_notbefore
    | AFTER ev                                   -> s_after
    | AFTER ev (conn_then np)+                   -> s_after_seq
    | ONLY AFTER ev                              -> s_only_after
@@ -494,6 +520,8 @@ np: REG                                         -> np_one
   | BOTH REG COMMA? AND REG                     -> np_and
   | BOTH REG (COMMA REG)* COMMA? AND REG        -> np_and
   | REG (COMMA REG)* COMMA? OR REG              -> np_or
+  | REG REG+ AND REG                            -> np_and
+  | REG REG+ OR REG                             -> np_or
   | EITHER REG (COMMA REG)* COMMA? OR REG       -> np_or
   | REG (OR REG)+                               -> np_or
   | EITHER REG (COMMA REG)+                     -> np_or
@@ -507,7 +535,7 @@ np: REG                                         -> np_one
 %declare REPEAT FORBIDDEN EVERY FOLLOWED IMMEDIATELY ATMOST ATLEAST EXACTLY ONLY MORETHAN
 %declare FEWERTHAN ORMORE ORFEWER TIMES AND OR EITHER NEITHER NOR BOTH COMMA PERIOD BUT INORDER
 %declare ANYORDER BACK ONLYTHEN REG NUM EVER WHEN EVENTUALLY ALSO ALLOWED START FROM BY FORBID
-%declare CORRECTION MAKE ROUNDTRIP OTHERWISE COMES ONTHEWAY SOIS
+%declare CORRECTION MAKE ROUNDTRIP OTHERWISE COMES ONTHEWAY SOIS NOMORENOLESS
 """
 
 _DECLARED = frozenset(
@@ -601,6 +629,11 @@ class Task:
     stay_until: tuple[Formula, Formula] | None = None  # "stay in A until B" (the whole task)
 
 
+# modifiers a speaker may say twice with one meaning ("go straight to B right after",
+# "always avoid A at all times", "eventually reach A at some point")
+_REPEATABLE = frozenset({"immediately", "always", "eventually"})
+
+
 def _mods(mods: tuple) -> tuple[set[str], tuple[str, int] | None, int | None]:
     flags: set[str] = set()
     mods = tuple(m for m in mods if m[0] not in ("later", "either", "ontheway"))  # "afterwards", "either"
@@ -614,7 +647,7 @@ def _mods(mods: tuple) -> tuple[set[str], tuple[str, int] | None, int | None]:
         elif m[0] == "each":
             each = m[1]
         else:
-            if m[0] in flags:
+            if m[0] in flags and m[0] not in _REPEATABLE:
                 raise Reject("repeated modifier")
             flags.add(m[0])
     return flags, count, each
@@ -761,6 +794,17 @@ def act_task(act: Act, ctx: _Ctx) -> Task:
     raise Reject(f"no task reading of {act.kind} (negated={act.neg})")
 
 
+def _reach_stay(t: Task) -> bool:
+    """Whether a task is only "reach A and stay there"."""
+    return (
+        t.stay_here
+        and len(t.stages) == 1
+        and len(t.stages[0]) == 1
+        and not (t.cons or t.avoid or t.permits or t.first or t.last or t.back)
+        and t.stay is None
+    )
+
+
 def _single(t: Task) -> Formula:
     goals = [g for s in t.stages for g in s]
     if len(goals) != 1 or t.cons or t.avoid:
@@ -890,6 +934,13 @@ def attach(sub: Sub, act: Act, ctx: _Ctx) -> Task:
             g = _single(base)
             return Task(cons=[Globally(Implies(Next(g), p))], resp=(p, g))
         raise Reject("only right after")
+    if k in ("only_after", "notbefore") and _reach_stay(base):
+        # "eventually stay in B forever, but only after visiting A": B not before A
+        g = base.stages[0][0]
+        if g == p:
+            raise Reject("'A, but not before A'")
+        base.cons = base.cons + [Until(Not(g), p)]
+        return base
     if k == "only_after":  # "go to B, but only after you have visited A"
         if goal_kind:
             goals = [g for s in base.stages for g in s]
@@ -1158,7 +1209,7 @@ def _mods_of(tree, ctx: _Ctx) -> tuple:
     out = []
     for m in tree.children:
         if m.data == "m_each":
-            out.append(("each", _num(m.children[-1], ctx)))
+            out.append(("each", _num(next(c for c in m.children if getattr(c, "data", None) == "num"), ctx)))
             continue
         if m.data == "mod":  # a count
             c = m.children[0]
@@ -1213,7 +1264,11 @@ def _posact(tree, ctx: _Ctx, neg: bool = False) -> Act:
     back = any(t.type == "BACK" for c in sub if c.data == "vverb" for t in c.children)
     if d == "a_visit":
         vv = next(c for c in sub if c.data == "vverb")
-        act = Act("visit", nps[0], neg, mods, through=any(t.type == "THRU" for t in vv.children))
+        through = any(
+            t.type == "THRU" or (t.type == "VISIT" and _tok(ctx, t).words[1:2] in (("through",), ("by",)))
+            for t in vv.children
+        )  # "going through A", "passing through A", "passing by A": a place on the way
+        act = Act("visit", nps[0], neg, mods, through=through)
         act.again = back
         return act
     if d == "a_visit_adv":  # "go first to A", "go then to B"
@@ -1231,6 +1286,11 @@ def _posact(tree, ctx: _Ctx, neg: bool = False) -> Act:
         count = next(c for c in sub if c.data in ("count",) or c.data.startswith("c_"))
         extra = _mods_of(Tree("mods", [Tree("mod", [count])]), ctx)
         return Act("visit", nps[0], neg, extra + mods)
+    if d == "a_make_n":  # "make two visits to A": as "visit A twice"
+        n = _num(next(c for c in sub if c.data == "num"), ctx)
+        if n <= 0:
+            raise ZeroCount(n)
+        return Act("visit", nps[0], neg, ((("count", "atleast", n),) if n > 1 else ()) + mods)
     if d == "a_be":  # "be in A at the next step" (an entry), "always be in A" (a state)
         if any(m == ("immediately",) for m in mods):
             return Act("visit", nps[0], neg, mods)
@@ -1385,6 +1445,14 @@ def _core(tree, ctx: _Ctx) -> tuple[str, object]:
                 raise Reject("modal permission")
             if np.op == "nor":  # "neither A nor B may be visited"
                 return "act", Act("visit", NP("and", np.items), True, mods)
+            _flags, count, _each = _mods(mods)
+            if count is not None:
+                # "A may be visited at most twice": the bound is the rule, as in "you may visit A at most twice"
+                mode, n = count
+                if mode not in ("atmost", "exactly") or np.op != "and":
+                    raise Reject("a permission with a lower bound")
+                rest = tuple(m for m in mods if m[0] != "count")
+                return "act", Act("visit", np, False, (*rest, ("count", "atmost", n)))
             return "task", Task(permits=[(g, None) for g in np.items])
         neg = sum(1 for m in pmods if m in ("NOT", "NEVER")) % 2 == 1
         if sum(1 for m in pmods if m in ("NOT", "NEVER")) > 1:
@@ -1761,6 +1829,63 @@ class GrammarResult:
 MAX_DERIVATIONS = 48
 
 
+def prepare(terms: list[Terminal]) -> list[Terminal]:
+    """The terminal sequence the chart parser reads: punctuation that carries nothing
+    dropped, comma lists closed by "then" read as sequences, run-on clauses separated,
+    inverted modals put back in order."""
+    while terms and terms[0].kind in ("COMMA", "PERIOD"):
+        terms = terms[1:]
+    # "to" repeated inside a list ("go to A or to B") and commas at the end add nothing
+    terms = [
+        t
+        for k, t in enumerate(terms)
+        if not (
+            t.kind == "TO"
+            and 0 < k < len(terms) - 1
+            and terms[k - 1].kind == "OR"
+            and terms[k + 1].kind == "REG"
+        )
+    ]
+    # a sentence-final "though" ("..., not before B though") marks contrast, not a clause
+    terms = [
+        t
+        for k, t in enumerate(terms)
+        if not (t.kind == "BUT" and t.words == ("though",) and (k + 1 == len(terms) or terms[k + 1].kind == "PERIOD"))
+    ]
+    while terms and terms[-1].kind == "COMMA":
+        terms = terms[:-1]
+    terms = _comma_sequence(terms)
+    terms = _run_on(terms)
+    # "you can only enter B after A": the "only" bounds the clause after the verb, as in
+    # "you can enter B only after A"
+    for k in range(len(terms) - 2):
+        if terms[k].kind == "MAY" and terms[k + 1].kind == "ONLY" and terms[k + 2].kind in _VERBS:
+            j = k + 2
+            while j < len(terms) and terms[j].kind not in _CLAUSE_BOUNDARY and terms[j].kind not in ("AFTER", "ONCE", "WHEN"):
+                j += 1
+            if j < len(terms) and terms[j].kind in ("AFTER", "ONCE", "WHEN"):
+                only = terms[k + 1]
+                terms = terms[: k + 1] + terms[k + 2 : j] + [only] + terms[j:]
+            break
+    # "at no point should you enter A": the negation inverted before the modal
+    for k in range(len(terms) - 1):
+        if terms[k].kind == "NEVER" and terms[k + 1].kind == "MUST" and (k == 0 or terms[k - 1].kind in _CLAUSE_START):
+            terms[k], terms[k + 1] = terms[k + 1], terms[k]
+    # "and you should then go to B": the "then" joins the clauses
+    for k in range(len(terms) - 1):
+        if terms[k].kind == "MUST" and terms[k + 1].kind in ("THEN", "FINALLY"):
+            terms[k], terms[k + 1] = terms[k + 1], terms[k]
+    # a comma before a full stop adds nothing ("Go to A, please.")
+    terms = [t for k, t in enumerate(terms) if not (t.kind == "COMMA" and k + 1 < len(terms) and terms[k + 1].kind == "PERIOD")]
+    # a comma after a comma or a full stop adds nothing ("go to A; on the way, avoid B")
+    terms = [
+        t
+        for k, t in enumerate(terms)
+        if not (t.kind == "COMMA" and k and terms[k - 1].kind in ("COMMA", "PERIOD"))
+    ]
+    return terms
+
+
 def parse_task(
     tokens: Sequence[str], index: RegionIndex, mentions: Sequence[Mention] | None = None
 ) -> GrammarResult:
@@ -1784,39 +1909,7 @@ def parse_task(
             rest = rest[1:]
         terms = terms[:j] + rest
         used = [t.mention for t in terms if t.kind == "REG" and t.mention is not None]
-    while terms and terms[0].kind in ("COMMA", "PERIOD"):
-        terms = terms[1:]
-    # "to" repeated inside a list ("go to A or to B") and commas at the end add nothing
-    terms = [
-        t
-        for k, t in enumerate(terms)
-        if not (
-            t.kind == "TO"
-            and 0 < k < len(terms) - 1
-            and terms[k - 1].kind == "OR"
-            and terms[k + 1].kind == "REG"
-        )
-    ]
-    while terms and terms[-1].kind == "COMMA":
-        terms = terms[:-1]
-    terms = _comma_sequence(terms)
-    terms = _run_on(terms)
-    # "at no point should you enter A": the negation inverted before the modal
-    for k in range(len(terms) - 1):
-        if terms[k].kind == "NEVER" and terms[k + 1].kind == "MUST" and (k == 0 or terms[k - 1].kind in _CLAUSE_START):
-            terms[k], terms[k + 1] = terms[k + 1], terms[k]
-    # "and you should then go to B": the "then" joins the clauses
-    for k in range(len(terms) - 1):
-        if terms[k].kind == "MUST" and terms[k + 1].kind in ("THEN", "FINALLY"):
-            terms[k], terms[k + 1] = terms[k + 1], terms[k]
-    # a comma before a full stop adds nothing ("Go to A, please.")
-    terms = [t for k, t in enumerate(terms) if not (t.kind == "COMMA" and k + 1 < len(terms) and terms[k + 1].kind == "PERIOD")]
-    # a comma after a comma or a full stop adds nothing ("go to A; on the way, avoid B")
-    terms = [
-        t
-        for k, t in enumerate(terms)
-        if not (t.kind == "COMMA" and k and terms[k - 1].kind in ("COMMA", "PERIOD"))
-    ]
+    terms = prepare(terms)
     if unknown or not terms or any(t.kind not in _DECLARED for t in terms):
         return GrammarResult([], unknown, used, False)
     derivations = _derivations(tuple(t.kind for t in terms))

@@ -713,6 +713,93 @@ GENERAL4: dict[str, list[tuple[str, Ltl]]] = {
 }
 
 
+# Shapes in the register of crowd-written commands (lower case, no final punctuation, run-on
+# clauses, "then" chains, informal modal frames, repeated adverbs), added with the grammar
+# constructions they exercise; emitted last, in lower case, so the lines above keep their places.
+def _lst(kind: str, a: str, n: int) -> str:
+    return cnt(kind, a, n)
+
+
+GENERAL5: dict[str, list[tuple[str, Ltl]]] = {
+    "coordination": [
+        ("you gotta get to {a} at some point", "F {a}"),
+        ("head on over to {a} and then {b}", "F({a} & F {b})"),
+        ("go to {a} then {b} then {c}", "F({a} & F({b} & F {c}))"),
+        ("at some point visit {a} and then at some point {b}", "F({a} & F {b})"),
+        ("go to {a} and once you are there go to {b}", "F({a} & F {b})"),
+        ("visit {a} and when you get there head to {b}", "F({a} & F {b})"),
+        ("go to {a} and then go to {b} after", "F({a} & F {b})"),
+        ("keep visiting {a} {b} and {c}", "G F {a} & G F {b} & G F {c}"),
+        ("go to {a} {b} or {c}", "F({a} | {b} | {c})"),
+        ("go to {a} go to {b}", "F({a} & F {b})"),
+        ("visit {a} go to {b} then go to {c}", "F({a} & F({b} & F {c}))"),
+        ("go to {a} you have to go to {b} after that", "F({a} & F {b})"),
+        ("head to {a} keep away from {b}", "F {a} & G !{b}"),
+        ("go to {a} go to {b} and stay there", "F({a} & F G {b})"),
+        ("keep going between {a} and {b}", "G F {a} & G F {b}"),
+        ("cycle between {a} and {b}", "G F {a} & G F {b}"),
+        ("first go to {a} and after you have done that go to {b}", "F({a} & F {b})"),
+        ("go to {b} passing through {a}", "F({a} & F {b})"),
+        ("find {a}", "F {a}"),
+    ],
+    "permission": [
+        ("you can only enter {b} after visiting {a}", "(!{b} U {a}) | G !{b}"),
+        ("you may only go to {b} once you have been to {a}", "(!{b} U {a}) | G !{b}"),
+    ],
+    "fronted-clause": [
+        ("whenever you visit {a} then go to {b}", "G({a} -> F {b})"),
+        ("if you ever go to {a} then you have to go to {b} at some point", "G({a} -> F {b})"),
+    ],
+    "negation-scope": [
+        ("make sure not to enter {a}", "G !{a}"),
+        ("try not to go to {a} at all", "G !{a}"),
+        ("under no circumstance enter {a}", "G !{a}"),
+        ("go to {a} but make sure you do not go through {b}", "F {a} & G !{b}"),
+        ("you should go to {a} but on your way there do not go into {b}", "F {a} & G !{b}"),
+    ],
+    "ordering": [
+        ("make sure not to visit {b} until you have been to {a}", "(!{b} U {a}) & F {b}"),
+        ("go to {a} and stay there but not until you have visited {b}", "(!{a} U {b}) & F G {a}"),
+        ("eventually stay in {a} forever but only after visiting {b}", "(!{a} U {b}) & F G {a}"),
+        ("go to {b}, not until you have been to {a} though", "(!{b} U {a}) & F {b}"),
+        ("go to {a} and then {b} in that order only once each", STRICT_AB),
+        ("visit {a} then {b} each only once in this order", STRICT_AB),
+        ("go to {a} and {b} strictly in that order, each only once", STRICT_AB),
+    ],
+    "trailing-clause": [
+        ("stay put in {a} until you reach {b}", "{a} U {b}"),
+        ("keep staying in {a} until you get to {b}", "{a} U {b}"),
+        ("hang out in {a} until you reach {b}", "{a} U {b}"),
+        ("go to {a} and stay put", "F G {a}"),
+        ("get to {a} and stay put there", "F G {a}"),
+        ("go to {a} stay there", "F G {a}"),
+    ],
+    "counting": [
+        ("{a} can be visited at most 3 times", lambda a, **_: _lst("most", a, 3)),
+        ("go to {a} three times exactly", lambda a, **_: _lst("exactly", a, 3)),
+        ("visit {a} exactly twice no more no less", lambda a, **_: _lst("exactly", a, 2)),
+        ("visit {a} twice no more and no less", lambda a, **_: _lst("exactly", a, 2)),
+        ("visit {a} at the very least twice", lambda a, **_: _lst("least", a, 2)),
+        ("visit {a} twice at the very most", lambda a, **_: _lst("most", a, 2)),
+        ("{a} may be entered no more than twice", lambda a, **_: _lst("most", a, 2)),
+        ("make two visits to {a}", lambda a, **_: _lst("least", a, 2)),
+        ("make at least 3 trips to {a}", lambda a, **_: _lst("least", a, 3)),
+    ],
+    "quantified-event": [
+        ("every single time you go to {a} go to {b} at some point after", "G({a} -> F {b})"),
+        ("after every time you enter {a} go to {b} eventually", "G({a} -> F {b})"),
+        ("each time that you visit {a} you need to visit {b} later", "G({a} -> F {b})"),
+    ],
+    "right-after": [
+        ("whenever you go to {a} go to {b} right after that", "G({a} -> X {b})"),
+        ("every time you visit {a} go to {b} straight after", "G({a} -> X {b})"),
+        ("each time you enter {a} go directly to {b} after", "G({a} -> X {b})"),
+        ("if you ever go to {a} go straight to {b} right after", "G({a} -> X {b})"),
+        ("go to {a} and right after that go to {b}", "F({a} & X {b})"),
+    ],
+}
+
+
 def at_most_f(a: str, n: int) -> str:
     f = f"F {a}"
     for _ in range(n):
@@ -930,7 +1017,9 @@ def build() -> list[dict]:
         row.update(extra)
         rows.append(row)
 
-    def instances(construction: str, phrasings: list[tuple[str, Ltl]], per: int, typo: bool = False) -> None:
+    def instances(
+        construction: str, phrasings: list[tuple[str, Ltl]], per: int, typo: bool = False, lower: bool = False
+    ) -> None:
         for k, (text, ltl) in enumerate(phrasings):
             used_pools = [POOL_ORDER[(k + j) % len(POOL_ORDER)] for j in range(per)]
             for pool_name in used_pools:
@@ -956,7 +1045,7 @@ def build() -> list[dict]:
                 rng.shuffle(regions)
                 if "{s}" in (ltl if isinstance(ltl, str) else ""):
                     regions.append({"name": start[0], "description": start[2]})
-                emit(construction, cap(sentence), formula, regions)
+                emit(construction, sentence if lower else cap(sentence), formula, regions)
 
     instances("passive", P["passive"], 3)
     instances("fronted-clause", P["fronted-clause"], 3)
@@ -1008,6 +1097,8 @@ def build() -> list[dict]:
         instances(construction, shapes, 3)
     for construction, shapes in GENERAL4.items():
         instances(construction, shapes, 3)
+    for construction, shapes in GENERAL5.items():
+        instances(construction, shapes, 3, lower=True)
     return rows
 
 
