@@ -364,6 +364,19 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("you can only enter the kitchen after visiting the hall", "!kitchen W hall"),
         ("take the hall to the garden", "F(hall & F garden)"),
         ("keep going between the hall and g3", "G F hall & G F g3"),
+        ("as soon as you visit the kitchen go straight to the office, every time", "G(kitchen -> X office)"),
+        ("go to the hall after you visit the lobby each time", "G(lobby -> F hall)"),
+        ("go to the office right after the kitchen, never at any other time", "G((kitchen -> X office) & (X office -> kitchen))"),
+        (
+            "only go to the garden straight after the hall, and always go there straight after the hall",
+            "G((hall -> X garden) & (X garden -> hall))",
+        ),
+        ("always go to g2 right after you visit g1", "G(g1 -> X g2)"),
+        ("avoid the kitchen and the office and the hall", "G !kitchen & G !office & G !hall"),
+        ("visit g1 and g2 and g3", "F g1 & F g2 & F g3"),
+        ("only go to g2 right after g1", "G(X g2 -> g1)"),
+        ("visit the kitchen then the office but only once each", "(!office U kitchen) & F office & (!kitchen U (kitchen U (!kitchen U office)))"),
+        ("be in the hall the whole time until you make it to the office", "hall U office"),
         ("visit g1 and g2 in a cycle", "G F g1 & G F g2"),
         ("make two visits to the lobby", "F(lobby & F(!lobby & F lobby))"),
         ("first go to g1 and after you have done that go to g2", "F(g1 & F g2)"),
@@ -563,6 +576,8 @@ def test_translation_records_whether_embeddings_took_part(monkeypatch) -> None:
         "go between the hall and g3",  # between them, or to and fro?
         "go to the hall go to",  # a run-on verb without an object
         "visit the kitchen zero times exactly",
+        "go to the kitchen every time",  # every time of what?
+        "go to the office right after you go to the kitchen every time",
     ],
 )
 def test_crowd_phrasings_outside_the_grammar_are_refused(text: str) -> None:

@@ -369,10 +369,10 @@ link: conn_and clause            -> l_and
     | COMMA? SOIS np                           -> l_so
     | COMMA? BUT? NOT BEFORE ev                -> l_notbefore
     | COMMA? BUT? NOT UNTIL ev                 -> l_notbefore
-    | COMMA? AND? vverb? ONLY num EVERY (COMMA? INORDER)? -> l_each
+    | COMMA? (AND | BUT)? vverb? ONLY num EVERY (COMMA? INORDER)? -> l_each
     | COMMA? AND? ONLYTHEN clause                -> l_only_then
     | COMMA? AND? ONLYTHEN TO? np                -> l_only_then
-    | COMMA? AND? vverb? EVERY ONLY? num (COMMA? INORDER)? -> l_each
+    | COMMA? (AND | BUT)? vverb? EVERY ONLY? num (COMMA? INORDER)? -> l_each
 ell_mod: count | LAST -> m_last | FIRST -> m_first
 conn_and: COMMA | AND | BUT | COMMA AND | COMMA BUT | AND BUT | COMMA? AND ALSO
 conn_then: COMMA? AND? (THEN | FINALLY) COMMA? | COMMA? BUT THEN COMMA? | COMMA? AND? FOLLOWED
@@ -521,6 +521,7 @@ np: REG                                         -> np_one
   | BOTH REG (COMMA REG)* COMMA? AND REG        -> np_and
   | REG (COMMA REG)* COMMA? OR REG              -> np_or
   | REG REG+ AND REG                            -> np_and
+  | REG AND REG (AND REG)+                      -> np_and
   | REG REG+ OR REG                             -> np_or
   | EITHER REG (COMMA REG)* COMMA? OR REG       -> np_or
   | REG (OR REG)+                               -> np_or
@@ -884,17 +885,20 @@ def attach(sub: Sub, act: Act, ctx: _Ctx) -> Task:
     p = sub.place
     assert p is not None
     if "only" in flags:  # "only enter B after visiting A"
-        if k != "after":
+        imm = k == "imm_after" or (k == "after" and "immediately" in flags)
+        if k not in ("after", "imm_after"):
             raise Reject("'only' with this clause")
-        act = Act(
-            act.kind, act.np, act.neg, tuple(m for m in act.mods if m != ("only",)), act.via, act.via_first
-        )
-        return attach(Sub("only_after", place=p, state=sub.state), act, ctx)
-    if "always" in flags and k == "after" and act.kind == "visit" and not act.neg:
-        # "always go to B after you visit A", "never fail to go to B after A": a response
-        rest = tuple(m for m in act.mods if m != ("always",))
-        inner = act_task(Act("visit", act.np, False, rest), ctx)
-        return Task(cons=[Globally(Implies(p, Finally(_single(inner))))])
+        drop = {("only",), ("immediately",)} if imm else {("only",)}
+        act = Act(act.kind, act.np, act.neg, tuple(m for m in act.mods if m not in drop), act.via, act.via_first)
+        # "only go to B right after A": B comes only right after A
+        return attach(Sub("only_imm_after" if imm else "only_after", place=p, state=sub.state), act, ctx)
+    if "always" in flags and k in ("after", "imm_after") and act.kind == "visit" and not act.neg:
+        # "always go to B after you visit A", "never fail to go to B after A": a response;
+        # "always go to B right after A": an immediate one
+        imm = k == "imm_after" or "immediately" in flags
+        rest = tuple(m for m in act.mods if m not in (("always",), ("immediately",)))
+        g = _single(act_task(Act("visit", act.np, False, rest), ctx))
+        return Task(cons=[Globally(Implies(p, Next(g) if imm else Finally(g)))], resp=(p, g) if imm else None)
     base = act_task(act, ctx)
     goal_kind = (
         act.kind == "visit" and not act.neg and not count and not each and not (flags & {"always", "repeat"})
@@ -1829,6 +1833,32 @@ class GrammarResult:
 MAX_DERIVATIONS = 48
 
 
+def _every_time(terms: list[Terminal]) -> list[Terminal]:
+    out: list[Terminal] = []
+    start = 0
+    for end in [k for k, t in enumerate(terms) if t.kind == "PERIOD"] + [len(terms)]:
+        sent = terms[start:end]
+        tail = len(sent)
+        while tail and sent[tail - 1].kind == "COMMA":
+            tail -= 1
+        if tail >= 2 and sent[tail - 1].kind == "WHENEVER" and sent[tail - 1].words[-1:] == ("time",):
+            subs = [k for k, t in enumerate(sent[: tail - 1]) if t.kind in _SUBORDINATORS or t.kind == "WHENEVER"]
+            if (
+                len(subs) == 1
+                and sent[subs[0]].kind in ("AFTER", "WHEN", "ONCE", "IF")
+                and (subs[0] == 0 or sent[subs[0] - 1].kind not in ("IMMEDIATELY", "ONLY"))
+            ):
+                k = subs[0]
+                sent = [*sent[:k], Terminal("WHENEVER", sent[k].words), *sent[k + 1 : tail - 1]]
+                while sent and sent[-1].kind == "COMMA":
+                    sent = sent[:-1]
+        out += sent
+        if end < len(terms):
+            out.append(terms[end])
+        start = end + 1
+    return out
+
+
 def prepare(terms: list[Terminal]) -> list[Terminal]:
     """The terminal sequence the chart parser reads: punctuation that carries nothing
     dropped, comma lists closed by "then" read as sequences, run-on clauses separated,
@@ -1867,6 +1897,10 @@ def prepare(terms: list[Terminal]) -> list[Terminal]:
                 only = terms[k + 1]
                 terms = terms[: k + 1] + terms[k + 2 : j] + [only] + terms[j:]
             break
+    # "as soon as you reach A, go to B, every time" / "go to B after you visit A each time":
+    # a sentence-final "every time" makes the one subordinate clause of the sentence a
+    # "whenever" clause
+    terms = _every_time(terms)
     # "at no point should you enter A": the negation inverted before the modal
     for k in range(len(terms) - 1):
         if terms[k].kind == "NEVER" and terms[k + 1].kind == "MUST" and (k == 0 or terms[k - 1].kind in _CLAUSE_START):

@@ -741,6 +741,8 @@ GENERAL5: dict[str, list[tuple[str, Ltl]]] = {
         ("first go to {a} and after you have done that go to {b}", "F({a} & F {b})"),
         ("go to {b} passing through {a}", "F({a} & F {b})"),
         ("find {a}", "F {a}"),
+        ("visit {a} and {b} and {c}", "F {a} & F {b} & F {c}"),
+        ("keep visiting {a} and {b} and {c}", "G F {a} & G F {b} & G F {c}"),
     ],
     "permission": [
         ("you can only enter {b} after visiting {a}", "(!{b} U {a}) | G !{b}"),
@@ -764,12 +766,14 @@ GENERAL5: dict[str, list[tuple[str, Ltl]]] = {
         ("go to {b}, not until you have been to {a} though", "(!{b} U {a}) & F {b}"),
         ("go to {a} and then {b} in that order only once each", STRICT_AB),
         ("visit {a} then {b} each only once in this order", STRICT_AB),
+        ("visit {a} then {b} but only once each", STRICT_AB),
         ("go to {a} and {b} strictly in that order, each only once", STRICT_AB),
     ],
     "trailing-clause": [
         ("stay put in {a} until you reach {b}", "{a} U {b}"),
         ("keep staying in {a} until you get to {b}", "{a} U {b}"),
         ("hang out in {a} until you reach {b}", "{a} U {b}"),
+        ("be in {a} the whole time until you make it to {b}", "{a} U {b}"),
         ("go to {a} and stay put", "F G {a}"),
         ("get to {a} and stay put there", "F G {a}"),
         ("go to {a} stay there", "F G {a}"),
@@ -787,6 +791,8 @@ GENERAL5: dict[str, list[tuple[str, Ltl]]] = {
     ],
     "quantified-event": [
         ("every single time you go to {a} go to {b} at some point after", "G({a} -> F {b})"),
+        ("go to {b} after you visit {a} each time", "G({a} -> F {b})"),
+        ("once you get to {a} go to {b} every single time", "G({a} -> F {b})"),
         ("after every time you enter {a} go to {b} eventually", "G({a} -> F {b})"),
         ("each time that you visit {a} you need to visit {b} later", "G({a} -> F {b})"),
     ],
@@ -796,6 +802,12 @@ GENERAL5: dict[str, list[tuple[str, Ltl]]] = {
         ("each time you enter {a} go directly to {b} after", "G({a} -> X {b})"),
         ("if you ever go to {a} go straight to {b} right after", "G({a} -> X {b})"),
         ("go to {a} and right after that go to {b}", "F({a} & X {b})"),
+        ("as soon as you visit {a} go straight to {b}, every time", "G({a} -> X {b})"),
+        ("go to {b} right after {a}, never at any other time", "G(({a} -> X {b}) & (X {b} -> {a}))"),
+        ("every time you visit {a} go to {b} right after, and only go to {b} right after {a}",
+         "G(({a} -> X {b}) & (X {b} -> {a}))"),
+        ("only go to {b} straight after {a}, and always go there straight after {a}",
+         "G(({a} -> X {b}) & (X {b} -> {a}))"),
     ],
 }
 
