@@ -375,6 +375,8 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("avoid the kitchen and the office and the hall", "G !kitchen & G !office & G !hall"),
         ("visit g1 and g2 and g3", "F g1 & F g2 & F g3"),
         ("only go to g2 right after g1", "G(X g2 -> g1)"),
+        ("you may only enter the office right after the kitchen", "G(X office -> kitchen)"),
+        ("you can only go to the hall immediately after you visit g1", "G(X hall -> g1)"),
         ("visit the kitchen then the office but only once each", "(!office U kitchen) & F office & (!kitchen U (kitchen U (!kitchen U office)))"),
         ("be in the hall the whole time until you make it to the office", "hall U office"),
         ("visit g1 and g2 in a cycle", "G F g1 & G F g2"),

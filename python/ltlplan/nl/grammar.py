@@ -1563,6 +1563,12 @@ def _clause(tree, ctx: _Ctx) -> Task:
             # "you may enter B only after you have visited A": B is forbidden before A and
             # nothing is required
             return Task(cons=[WeakUntil(Not(g), s.place) for g, _ in val.permits])  # type: ignore[union-attr]
+        if s.kind == "only_imm_after" and s.place is not None:
+            # "you may enter B only right after A": B comes only right after A
+            gs = [g for g, _ in val.permits]  # type: ignore[union-attr]
+            if len(gs) != 1:
+                raise Reject("only right after, several places")
+            return Task(cons=[Globally(Implies(Next(gs[0]), s.place))], resp=(s.place, gs[0]))
         when = s.place if s.kind in ("after", "if", "whenever") else None
         return Task(permits=[(g, when) for g, _ in val.permits])  # type: ignore[union-attr]
     if kind != "act":
@@ -1894,6 +1900,8 @@ def prepare(terms: list[Terminal]) -> list[Terminal]:
             while j < len(terms) and terms[j].kind not in _CLAUSE_BOUNDARY and terms[j].kind not in ("AFTER", "ONCE", "WHEN"):
                 j += 1
             if j < len(terms) and terms[j].kind in ("AFTER", "ONCE", "WHEN"):
+                if terms[j - 1].kind == "IMMEDIATELY":  # "you can only enter B right after A"
+                    j -= 1
                 only = terms[k + 1]
                 terms = terms[: k + 1] + terms[k + 2 : j] + [only] + terms[j:]
             break

@@ -747,6 +747,7 @@ GENERAL5: dict[str, list[tuple[str, Ltl]]] = {
     "permission": [
         ("you can only enter {b} after visiting {a}", "(!{b} U {a}) | G !{b}"),
         ("you may only go to {b} once you have been to {a}", "(!{b} U {a}) | G !{b}"),
+        ("you can only enter {b} right after {a}", "G(X {b} -> {a})"),
     ],
     "fronted-clause": [
         ("whenever you visit {a} then go to {b}", "G({a} -> F {b})"),
