@@ -132,8 +132,9 @@ def test_third_heldout_set_is_separate_and_is_what_its_generator_writes() -> Non
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     assert len(HELDOUT3) == len(mod.LINES)
-    for row, (construction, text, ltl, regions) in zip(HELDOUT3, mod.LINES):
-        assert (row["construction"], row["text"], row["ltl"], row["regions"]) == (construction, text, ltl, regions)
+    for row, (construction, text, ltl, regions) in zip(HELDOUT3, mod.LINES, strict=True):
+        assert (row["construction"], row["text"], row["ltl"]) == (construction, text, ltl)
+        assert row["regions"] == regions
 
 
 def test_maps_are_valid_ltlplan_maps() -> None:

@@ -889,7 +889,8 @@ def attach(sub: Sub, act: Act, ctx: _Ctx) -> Task:
         if k not in ("after", "imm_after"):
             raise Reject("'only' with this clause")
         drop = {("only",), ("immediately",)} if imm else {("only",)}
-        act = Act(act.kind, act.np, act.neg, tuple(m for m in act.mods if m not in drop), act.via, act.via_first)
+        kept = tuple(m for m in act.mods if m not in drop)
+        act = Act(act.kind, act.np, act.neg, kept, act.via, act.via_first)
         # "only go to B right after A": B comes only right after A
         return attach(Sub("only_imm_after" if imm else "only_after", place=p, state=sub.state), act, ctx)
     if "always" in flags and k in ("after", "imm_after") and act.kind == "visit" and not act.neg:
@@ -943,7 +944,7 @@ def attach(sub: Sub, act: Act, ctx: _Ctx) -> Task:
         g = base.stages[0][0]
         if g == p:
             raise Reject("'A, but not before A'")
-        base.cons = base.cons + [Until(Not(g), p)]
+        base.cons = [*base.cons, Until(Not(g), p)]
         return base
     if k == "only_after":  # "go to B, but only after you have visited A"
         if goal_kind:
@@ -1451,7 +1452,8 @@ def _core(tree, ctx: _Ctx) -> tuple[str, object]:
                 return "act", Act("visit", NP("and", np.items), True, mods)
             _flags, count, _each = _mods(mods)
             if count is not None:
-                # "A may be visited at most twice": the bound is the rule, as in "you may visit A at most twice"
+                # "A may be visited at most twice": the bound is the rule, as in "you may
+                # visit A at most twice"
                 mode, n = count
                 if mode not in ("atmost", "exactly") or np.op != "and":
                     raise Reject("a permission with a lower bound")
@@ -1848,7 +1850,9 @@ def _every_time(terms: list[Terminal]) -> list[Terminal]:
         while tail and sent[tail - 1].kind == "COMMA":
             tail -= 1
         if tail >= 2 and sent[tail - 1].kind == "WHENEVER" and sent[tail - 1].words[-1:] == ("time",):
-            subs = [k for k, t in enumerate(sent[: tail - 1]) if t.kind in _SUBORDINATORS or t.kind == "WHENEVER"]
+            subs = [
+                k for k, t in enumerate(sent[: tail - 1]) if t.kind in _SUBORDINATORS or t.kind == "WHENEVER"
+            ]
             if (
                 len(subs) == 1
                 and sent[subs[0]].kind in ("AFTER", "WHEN", "ONCE", "IF")
@@ -1886,7 +1890,9 @@ def prepare(terms: list[Terminal]) -> list[Terminal]:
     terms = [
         t
         for k, t in enumerate(terms)
-        if not (t.kind == "BUT" and t.words == ("though",) and (k + 1 == len(terms) or terms[k + 1].kind == "PERIOD"))
+        if not (
+            t.kind == "BUT" and t.words == ("though",) and (k + 1 == len(terms) or terms[k + 1].kind == "PERIOD")
+        )
     ]
     while terms and terms[-1].kind == "COMMA":
         terms = terms[:-1]
@@ -1897,7 +1903,8 @@ def prepare(terms: list[Terminal]) -> list[Terminal]:
     for k in range(len(terms) - 2):
         if terms[k].kind == "MAY" and terms[k + 1].kind == "ONLY" and terms[k + 2].kind in _VERBS:
             j = k + 2
-            while j < len(terms) and terms[j].kind not in _CLAUSE_BOUNDARY and terms[j].kind not in ("AFTER", "ONCE", "WHEN"):
+            stop = _CLAUSE_BOUNDARY | {"AFTER", "ONCE", "WHEN"}
+            while j < len(terms) and terms[j].kind not in stop:
                 j += 1
             if j < len(terms) and terms[j].kind in ("AFTER", "ONCE", "WHEN"):
                 if terms[j - 1].kind == "IMMEDIATELY":  # "you can only enter B right after A"
