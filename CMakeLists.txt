@@ -41,6 +41,7 @@ add_library(ltlplan_core STATIC
   cpp/src/json_util.cpp
   cpp/src/map.cpp
   cpp/src/grid.cpp
+  cpp/src/polygon.cpp
   cpp/src/decomposition.cpp
   cpp/src/collision.cpp
   cpp/src/dfa.cpp
@@ -136,6 +137,7 @@ if(LTLPLAN_BUILD_TESTS)
     tests/cpp/test_geometry.cpp
     tests/cpp/test_map.cpp
     tests/cpp/test_grid.cpp
+    tests/cpp/test_polygon.cpp
     tests/cpp/test_decomposition.cpp
     tests/cpp/test_dfa.cpp
     tests/cpp/test_product.cpp

@@ -15,6 +15,20 @@ namespace ltlplan::bindings {
 
 namespace {
 
+std::vector<std::pair<double, double>> pointTuples(const std::vector<Vec2>& points) {
+  std::vector<std::pair<double, double>> out;
+  out.reserve(points.size());
+  for (const Vec2& p : points) out.emplace_back(p.x(), p.y());
+  return out;
+}
+
+std::vector<std::tuple<double, double, double, double>> rectTuples(const std::vector<Rect>& rects) {
+  std::vector<std::tuple<double, double, double, double>> out;
+  out.reserve(rects.size());
+  for (const Rect& r : rects) out.push_back(rectTuple(r));
+  return out;
+}
+
 // Where a value sits in the converted object ("obstacles[3].rect[1]"); only spelled out for an
 // error message, so a valid object costs no string building.
 struct JsonPath {
@@ -306,11 +320,25 @@ void bindMap(py::module_& m) {
       .def_readonly("target_tolerance", &Region::target_tolerance)
       .def_readonly("target_heading", &Region::target_heading)
       .def_readonly("heading_tolerance", &Region::heading_tolerance)
-      .def_readonly("kind", &Region::kind);
+      .def_readonly("kind", &Region::kind)
+      .def_property_readonly("polygon", [](const Region& r) -> py::object {
+        if (r.polygon.empty()) return py::none();
+        return py::cast(pointTuples(r.polygon));
+      }, "A polygon region's vertices (counter-clockwise), else None; rect is then its bounding box.")
+      .def_property_readonly("pieces", [](const Region& r) { return rectTuples(r.cover()); },
+                             "The rectangles (disjoint interiors) whose union is the region.");
 
   py::class_<Obstacle>(m, "Obstacle")
       .def_readonly("name", &Obstacle::name)
-      .def_property_readonly("rect", [](const Obstacle& o) { return rectTuple(o.rect); });
+      .def_property_readonly("rect", [](const Obstacle& o) { return rectTuple(o.rect); })
+      .def_readonly("outline", &Obstacle::outline,
+                    "For a piece of a polygon obstacle: its index in Map.obstacle_outlines, else -1.")
+      .def_readonly("part", &Obstacle::part);
+
+  py::class_<ObstacleOutline>(m, "ObstacleOutline")
+      .def_readonly("name", &ObstacleOutline::name)
+      .def_property_readonly("vertices", [](const ObstacleOutline& o) { return pointTuples(o.vertices); })
+      .def_readonly("index", &ObstacleOutline::index);
 
   py::class_<OneWayZone>(m, "OneWayZone")
       .def_readonly("name", &OneWayZone::name)
@@ -349,6 +377,7 @@ void bindMap(py::module_& m) {
       .def_readonly("robot_radius", &Map::robot_radius)
       .def_readonly("regions", &Map::regions)
       .def_readonly("obstacles", &Map::obstacles)
+      .def_readonly("obstacle_outlines", &Map::obstacle_outlines)
       .def_readonly("one_way", &Map::one_way)
       .def_readonly("warnings", &Map::warnings)
       .def_readonly("frame_id", &Map::frame_id)
@@ -439,7 +468,12 @@ void bindMap(py::module_& m) {
         std::vector<std::tuple<double, double, double, double>> out;
         for (std::size_t i = 0; i < d.map().regions.size(); ++i) out.push_back(rectTuple(d.visitRect(static_cast<int>(i))));
         return out;
-      }, "Per region (map order): its visit area [xmin, ymin, xmax, ymax].")
+      }, "Per region (map order): its visit area [xmin, ymin, xmax, ymax] (a polygon region's: the bounding box).")
+      .def_property_readonly("visit_pieces", [](const Decomposition& d) {
+        std::vector<std::vector<std::tuple<double, double, double, double>>> out;
+        for (std::size_t i = 0; i < d.map().regions.size(); ++i) out.push_back(rectTuples(d.visitPieces(static_cast<int>(i))));
+        return out;
+      }, "Per region (map order): its visit area as rectangles with disjoint interiors.")
       .def_property_readonly("visit_depths", [](const Decomposition& d) {
         std::vector<double> out;
         for (std::size_t i = 0; i < d.map().regions.size(); ++i) out.push_back(d.visitDepth(static_cast<int>(i)));

@@ -7,6 +7,8 @@
 #include <map>
 #include <tuple>
 
+#include "ltlplan/polygon.hpp"
+
 namespace ltlplan {
 
 std::string toString(Side s) {
@@ -126,9 +128,14 @@ void Decomposition::computeVisitAreas() {
   const Rect cb = m.configurationBounds();
   const std::vector<Rect> grown = m.inflatedObstacles();
   visit_rects_.clear();
+  visit_pieces_.clear();
   visit_depths_.clear();
   visit_notes_.clear();
   for (const Region& r : m.regions) {
+    if (r.isPolygon()) {
+      computePolygonVisitArea(r, depth, cb, grown);
+      continue;
+    }
     if (r.target) {
       const double h = r.target_tolerance / std::sqrt(2.0);
       const Vec2& t = *r.target;
@@ -161,6 +168,65 @@ void Decomposition::computeVisitAreas() {
       visit_notes_.push_back("region '" + r.name + "': " + why + "; a visit is the robot's centre inside it");
     }
   }
+  for (std::size_t i = visit_pieces_.size(); i < visit_rects_.size(); ++i) visit_pieces_.push_back({visit_rects_[i]});
+}
+
+void Decomposition::computePolygonVisitArea(const Region& r, double depth, const Rect& cb,
+                                            const std::vector<Rect>& grown) {
+  // A rectangle region's entries above are pushed in order; catch up first.
+  for (std::size_t i = visit_pieces_.size(); i < visit_rects_.size(); ++i) visit_pieces_.push_back({visit_rects_[i]});
+  std::vector<Rect> area;
+  double got = 0.0;
+  std::string why;
+  if (r.target) {
+    const double h = r.target_tolerance / std::sqrt(2.0);
+    const Vec2& t = *r.target;
+    const Rect square(t.x() - h, t.y() - h, t.x() + h, t.y() + h);
+    for (const Rect& p : r.pieces) {
+      if (p.overlapsInterior(square)) area.push_back(p.intersection(square));
+    }
+    got = -1.0;
+  } else if (depth == 0.0) {
+    area = r.pieces;
+  } else {
+    // The polygon eroded by the square of half-side depth: inside its erosion by the disc, so a
+    // visit keeps the robot's disc of radius depth inside the region (conservative near the
+    // polygon's reflex corners).
+    area = erodeRects(r.pieces, depth);
+    got = depth;
+    char buf[200];
+    if (area.empty()) {
+      std::snprintf(buf, sizeof buf, "no part of the polygon is deeper than visit_depth %.3g m", depth);
+      why = buf;
+    } else {
+      bool blocked = true;
+      for (const Rect& a : area) {
+        if (a.overlapsInterior(cb) && !regionFullyBlocked(a.intersection(cb), grown)) {
+          blocked = false;
+          break;
+        }
+      }
+      if (blocked) {
+        std::snprintf(buf, sizeof buf, "its part deeper than visit_depth %.3g m is blocked by obstacles", depth);
+        why = buf;
+      }
+    }
+    if (!why.empty()) {
+      area = r.pieces;
+      got = 0.0;
+      visit_notes_.push_back("region '" + r.name + "': " + why + "; a visit is the robot's centre inside it");
+    }
+  }
+  Rect box = area.empty() ? r.rect : area.front();
+  for (const Rect& a : area) {
+    box.xmin = std::min(box.xmin, a.xmin);
+    box.ymin = std::min(box.ymin, a.ymin);
+    box.xmax = std::max(box.xmax, a.xmax);
+    box.ymax = std::max(box.ymax, a.ymax);
+  }
+  visit_rects_.push_back(box);
+  visit_pieces_.push_back(std::move(area));
+  visit_depths_.push_back(got);
 }
 
 void Decomposition::buildMerged() {
@@ -177,9 +243,15 @@ void Decomposition::buildMerged() {
   for (std::size_t i = 0; i < m.obstacles.size(); ++i) {
     add(m.obstacles[i].rect.inflated(m.robot_radius), ItemKind::Obstacle, static_cast<int>(i));
   }
-  for (std::size_t i = 0; i < m.regions.size(); ++i) add(m.regions[i].rect, ItemKind::Region, static_cast<int>(i));
+  // A polygon region is the rectangles of its cover (disjoint interiors: where two of them
+  // meet, one item of the region ends and the next begins, so the label counts it once).
+  for (std::size_t i = 0; i < m.regions.size(); ++i) {
+    for (const Rect& p : m.regions[i].cover()) add(p, ItemKind::Region, static_cast<int>(i));
+  }
   for (std::size_t i = 0; i < m.one_way.size(); ++i) add(m.one_way[i].rect, ItemKind::Zone, static_cast<int>(i));
-  for (std::size_t i = 0; i < m.regions.size(); ++i) add(visit_rects_[i], ItemKind::Visit, static_cast<int>(i));
+  for (std::size_t i = 0; i < m.regions.size(); ++i) {
+    for (const Rect& p : visit_pieces_[i]) add(p, ItemKind::Visit, static_cast<int>(i));
+  }
 
   xs_.reserve(2 * items.size() + 2);
   xs_ = {cb.xmin, cb.xmax};

@@ -13,6 +13,7 @@
 
 #include "ltlplan/errors.hpp"
 #include "ltlplan/json_util.hpp"
+#include "ltlplan/polygon.hpp"
 
 namespace ltlplan {
 
@@ -93,7 +94,7 @@ bool isIdentifier(const std::string& s) {
   return std::all_of(s.begin(), s.end(), [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_'; });
 }
 
-const std::set<std::string> kRegionKeys = {"name",   "rect",           "description",       "aliases",
+const std::set<std::string> kRegionKeys = {"name",   "rect",           "polygon",           "description",       "aliases",
                                            "target", "target_tolerance", "target_heading", "heading_tolerance",
                                            "kind"};
 const std::set<std::string> kObstacleKeys = {"name", "type", "rect", "polygon"};
@@ -163,7 +164,37 @@ namespace {
 
 Map readMap(const nlohmann::json& j, const std::string& base_dir, const OccupancyGrid* given_grid);
 
+/// A polygon's vertices [[x, y], ...] (finite numbers; the geometry is checked by rectilinearPolygon).
+std::vector<Vec2> readPolygon(const nlohmann::json& v, const std::string& field) {
+  if (!v.is_array()) json_util::fail(field, "must be an array of vertices [[x, y], [x, y], ...]");
+  std::vector<Vec2> out;
+  out.reserve(v.size());
+  for (std::size_t k = 0; k < v.size(); ++k) out.push_back(json_util::getPoint(v[k], field + "[" + std::to_string(k) + "]"));
+  return out;
+}
+
 }  // namespace
+
+void Map::addPolygonObstacle(const std::string& obstacle_name, const std::vector<Vec2>& vertices, std::size_t index) {
+  RectilinearPolygon p = rectilinearPolygon(vertices, "obstacles[" + std::to_string(index) + "].polygon");
+  ObstacleOutline outline;
+  outline.name = obstacle_name;
+  outline.vertices = std::move(p.vertices);
+  outline.index = index;
+  outline.reversed = p.reversed;
+  const int id = static_cast<int>(obstacle_outlines.size());
+  obstacle_outlines.push_back(std::move(outline));
+  obstacles.reserve(obstacles.size() + p.pieces.size());
+  for (std::size_t k = 0; k < p.pieces.size(); ++k) {
+    Obstacle ob;
+    ob.name = obstacle_name;
+    ob.shape = ObstacleShape::PolygonPiece;
+    ob.rect = p.pieces[k];
+    ob.outline = id;
+    ob.part = static_cast<int>(k);
+    obstacles.push_back(std::move(ob));
+  }
+}
 
 Map Map::fromJson(const nlohmann::json& j, const std::string& base_dir) { return readMap(j, base_dir, nullptr); }
 
@@ -242,8 +273,15 @@ Map readMap(const nlohmann::json& j, const std::string& base_dir, const Occupanc
       Region reg;
       if (!r.contains("name")) fail(where() + ".name", "is missing");
       reg.name = json_util::getStringLazy(r.at("name"), [&] { return where() + ".name"; });
-      if (!r.contains("rect")) fail(where() + ".rect", "is missing");
-      reg.rect = json_util::getRectLazy(r.at("rect"), [&] { return where() + ".rect"; });
+      if (r.contains("rect") && r.contains("polygon")) {
+        fail(where(), "has both \"rect\" and \"polygon\"; give one of them");
+      }
+      if (r.contains("polygon")) {
+        reg.polygon = readPolygon(r.at("polygon"), where() + ".polygon");
+      } else {
+        if (!r.contains("rect")) fail(where() + ".rect", "is missing (or give \"polygon\": [[x, y], ...])");
+        reg.rect = json_util::getRectLazy(r.at("rect"), [&] { return where() + ".rect"; });
+      }
       if (r.contains("description")) {
         reg.description = json_util::getStringLazy(r.at("description"), [&] { return where() + ".description"; });
       }
@@ -288,12 +326,23 @@ Map readMap(const nlohmann::json& j, const std::string& base_dir, const Occupanc
                                    : "obstacle_" + std::to_string(i);
       std::string type = "rect";
       if (o.contains("type")) type = json_util::getStringLazy(o.at("type"), [&] { return where() + ".type"; });
-      if (type == "polygon" || o.contains("polygon")) {
-        fail(where(), "polygon obstacles are not supported yet; describe the obstacle as one or more "
-                      "rectangles (\"rect\": [xmin, ymin, xmax, ymax]; overlapping rectangles are fine)");
+      if (type != "rect" && type != "polygon") {
+        fail(where() + ".type", "is '" + type + "'; the supported types are \"rect\" and \"polygon\"");
       }
-      if (type != "rect") fail(where() + ".type", "is '" + type + "'; the supported type is \"rect\"");
-      if (!o.contains("rect")) fail(where() + ".rect", "is missing");
+      if (o.contains("rect") && o.contains("polygon")) {
+        fail(where(), "has both \"rect\" and \"polygon\"; give one of them");
+      }
+      if (type == "polygon" && !o.contains("polygon")) {
+        fail(where() + ".polygon", "is missing (type \"polygon\" needs \"polygon\": [[x, y], ...])");
+      }
+      if (o.contains("polygon")) {
+        if (type == "rect" && o.contains("type")) {
+          fail(where() + ".type", "is \"rect\" but the obstacle gives \"polygon\"; use \"polygon\" or leave it out");
+        }
+        m.addPolygonObstacle(ob.name, readPolygon(o.at("polygon"), where() + ".polygon"), i);
+        continue;
+      }
+      if (!o.contains("rect")) fail(where() + ".rect", "is missing (or give \"polygon\": [[x, y], ...])");
       ob.rect = json_util::getRectLazy(o.at("rect"), [&] { return where() + ".rect"; });
       m.obstacles.push_back(std::move(ob));
     }
@@ -361,8 +410,18 @@ nlohmann::json Map::toJson() const {
   if (robot_radius != 0.0) j["robot_radius"] = robot_radius;
   if (frame_id != "map") j["frame_id"] = frame_id;
   j["regions"] = json::array();
+  auto polygon = [](const std::vector<Vec2>& vs) {
+    json a = json::array();
+    for (const Vec2& p : vs) a.push_back(json::array({p.x(), p.y()}));
+    return a;
+  };
   for (const auto& r : regions) {
-    json jr = {{"name", r.name}, {"rect", rect(r.rect)}};
+    json jr = {{"name", r.name}};
+    if (r.polygon.empty()) {
+      jr["rect"] = rect(r.rect);
+    } else {
+      jr["polygon"] = polygon(r.polygon);
+    }
     if (!r.description.empty()) jr["description"] = r.description;
     if (!r.aliases.empty()) jr["aliases"] = r.aliases;
     if (r.target) {
@@ -377,7 +436,14 @@ nlohmann::json Map::toJson() const {
     j["regions"].push_back(jr);
   }
   j["obstacles"] = json::array();
-  for (const auto& o : obstacles) j["obstacles"].push_back({{"name", o.name}, {"rect", rect(o.rect)}});
+  for (const auto& o : obstacles) {
+    if (o.outline < 0) {
+      j["obstacles"].push_back({{"name", o.name}, {"rect", rect(o.rect)}});
+    } else if (o.part == 0) {  // a polygon obstacle once, as its outline
+      const ObstacleOutline& out = obstacle_outlines.at(static_cast<std::size_t>(o.outline));
+      j["obstacles"].push_back({{"name", out.name}, {"polygon", polygon(out.vertices)}});
+    }
+  }
   if (!one_way.empty()) {
     j["one_way"] = json::array();
     for (const auto& z : one_way) {
@@ -410,7 +476,8 @@ void Map::validate() {
   const std::size_t region_dup = firstDuplicateName(regions);
   for (std::size_t i = 0; i < regions.size(); ++i) {
     auto where = [i] { return "regions[" + std::to_string(i) + "]"; };  // for error messages
-    const Region& r = regions[i];
+    Region& r = regions[i];
+    const std::string shape = r.polygon.empty() ? ".rect" : ".polygon";
     if (!isIdentifier(r.name)) {
       fail(where() + ".name", "'" + r.name +
                                 "' is not a valid proposition name; use lowercase letters, digits "
@@ -420,21 +487,61 @@ void Map::validate() {
       fail(where() + ".name", "'" + r.name + "' is reserved in LTL; choose another name");
     }
     if (i == region_dup) fail(where() + ".name", "duplicate region name '" + r.name + "'");
+    if (!r.polygon.empty()) {
+      RectilinearPolygon p = rectilinearPolygon(r.polygon, where() + ".polygon");
+      r.polygon = std::move(p.vertices);
+      r.rect = p.bounds;
+      r.pieces = p.pieces.size() > 1 ? std::move(p.pieces) : std::vector<Rect>{};
+      r.polygon_reversed = r.polygon_reversed || p.reversed;
+    } else {
+      r.pieces.clear();
+    }
     if (!r.rect.isValid()) fail(where() + ".rect", "must be finite with xmin < xmax and ymin < ymax");
     if (!workspace.containsRect(r.rect)) {
-      fail(where() + ".rect", r.rect.str() + " is outside the workspace " + workspace.str());
+      fail(where() + shape, (r.polygon.empty() ? r.rect.str() : "the polygon (bounding box " + r.rect.str() + ")") +
+                                " is outside the workspace " + workspace.str());
     }
   }
-  const std::size_t obstacle_dup = firstDuplicateName(obstacles);
+  // Obstacle i of the vector is obstacle `index` of the map file (polygons' pieces follow each
+  // other under one number); names repeat only among the pieces of one polygon.
+  std::vector<std::size_t> file_index(obstacles.size());
+  std::vector<std::size_t> named;  // the first piece of each polygon and every rectangle
+  {
+    std::size_t next = 0;
+    for (std::size_t i = 0; i < obstacles.size(); ++i) {
+      const Obstacle& o = obstacles[i];
+      if (o.outline >= 0 && static_cast<std::size_t>(o.outline) >= obstacle_outlines.size()) {
+        fail("obstacles[" + std::to_string(i) + "]", "names an outline that does not exist");
+      }
+      if (o.outline >= 0 && o.part > 0) {
+        file_index[i] = file_index[i - 1];
+        continue;
+      }
+      file_index[i] = o.outline >= 0 ? obstacle_outlines[static_cast<std::size_t>(o.outline)].index : next;
+      next = file_index[i] + 1;
+      named.push_back(i);
+    }
+  }
+  std::size_t obstacle_dup = std::string::npos;
+  {
+    std::vector<std::size_t> order = named;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return obstacles[a].name < obstacles[b].name; });
+    for (std::size_t k = 1; k < order.size(); ++k) {
+      if (obstacles[order[k]].name == obstacles[order[k - 1]].name) obstacle_dup = std::min(obstacle_dup, order[k]);
+    }
+  }
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
-    auto where = [i] { return "obstacles[" + std::to_string(i) + "]"; };
     const Obstacle& o = obstacles[i];
+    const std::string shape = o.outline >= 0 ? ".polygon" : ".rect";
+    auto where = [&] { return "obstacles[" + std::to_string(file_index[i]) + "]"; };
     if (i == obstacle_dup) {
       fail(where() + ".name", "duplicate obstacle name '" + o.name + "'");
     }
-    if (!o.rect.isValid()) fail(where() + ".rect", "must be finite with xmin < xmax and ymin < ymax");
+    if (!o.rect.isValid()) fail(where() + shape, "must be finite with xmin < xmax and ymin < ymax");
     if (!workspace.containsRect(o.rect)) {
-      fail(where() + ".rect", o.rect.str() + " is outside the workspace " + workspace.str());
+      fail(where() + shape, (o.outline >= 0 ? "its piece " : "") + o.rect.str() + " is outside the workspace " +
+                                workspace.str());
     }
     if (pointRectDistance(start, o.rect) <= robot_radius) {
       fail("start", o.rect.containsStrict(start) || robot_radius == 0.0
@@ -463,8 +570,10 @@ void Map::validate() {
     char at[96];
     std::snprintf(at, sizeof at, "(%g, %g)", t.x(), t.y());
     if (!std::isfinite(t.x()) || !std::isfinite(t.y())) fail(where() + ".target", "must be finite");
-    if (!r.rect.contains(t)) {
-      fail(where() + ".target", std::string(at) + " is outside the region '" + r.name + "' " + r.rect.str() +
+    const std::vector<Rect> cover = r.cover();
+    if (std::none_of(cover.begin(), cover.end(), [&](const Rect& p) { return p.contains(t); })) {
+      fail(where() + ".target", std::string(at) + " is outside the region '" + r.name + "' " +
+                                    (r.polygon.empty() ? r.rect.str() : std::string("(a polygon)")) +
                                     "; put the target inside its region");
     }
     if (!configurationBounds().contains(t)) {
@@ -482,10 +591,23 @@ void Map::validate() {
     }
   }
   for (const Region& r : regions) {
-    if (regionFullyBlocked(r.rect, grown)) {
+    const std::vector<Rect> cover = r.cover();
+    if (std::all_of(cover.begin(), cover.end(), [&](const Rect& p) { return regionFullyBlocked(p, grown); })) {
       warnings.push_back("region '" + r.name + "' is entirely covered by obstacles" +
                          (robot_radius > 0.0 ? " (grown by robot_radius)" : std::string()) +
                          "; no task can visit it");
+    }
+  }
+  for (std::size_t i = 0; i < regions.size(); ++i) {
+    if (regions[i].polygon_reversed) {
+      warnings.push_back("regions[" + std::to_string(i) + "].polygon: the vertices of region '" + regions[i].name +
+                         "' run clockwise; they were reversed to counter-clockwise");
+    }
+  }
+  for (const ObstacleOutline& o : obstacle_outlines) {
+    if (o.reversed) {
+      warnings.push_back("obstacles[" + std::to_string(o.index) + "].polygon: the vertices of obstacle '" + o.name +
+                         "' run clockwise; they were reversed to counter-clockwise");
     }
   }
   const std::size_t zone_dup = firstDuplicateName(one_way);

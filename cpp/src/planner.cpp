@@ -726,6 +726,18 @@ void planGoalScheduling(const TransitionSystem& ts, const SamplingPlanner& plann
     r->message = (schedule.satisfiable ? "goal scheduling cannot plan this task: " : "") + schedule.reason;
     return;
   }
+  for (const auto& leg : schedule.legs) {
+    std::vector<std::string> names = leg.excluded;
+    names.push_back(leg.goal);
+    for (const auto& n : names) {
+      if (m.regions[static_cast<std::size_t>(m.regionIndex(n))].isPolygon()) {
+        r->status = PlanStatus::UnsupportedTask;
+        r->message = "goal scheduling (high_level \"none\") supports rectangle regions only so far; region '" + n +
+                     "' is a polygon: use high_level \"dijkstra\" or \"bfs\"";
+        return;
+      }
+    }
+  }
   Vec2 p = m.start;
   std::vector<ProblemFactory> factories;
   const CellClearances clearances = std::make_shared<const std::vector<double>>(cellClearances(d, o.clearance));

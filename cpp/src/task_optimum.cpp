@@ -447,6 +447,12 @@ TaskOptimum taskOptimum(const Map& map, const Dfa& dfa, const TaskOptimumOptions
   for (const auto& p : dfa.propositions()) {
     if (map.regionIndex(p) < 0) throw std::invalid_argument("dfa: proposition '" + p + "' is not a region of the map");
   }
+  for (const Region& r : map.regions) {
+    if (r.isPolygon()) {
+      throw std::invalid_argument("map: the task optimum supports rectangle regions only so far; region '" + r.name +
+                                  "' is a polygon (polygon obstacles are fine)");
+    }
+  }
   for (int q = 0; q < dfa.numStates(); ++q) {
     for (int l = 0; l < dfa.numLetters(); ++l) {
       const int q1 = dfa.step(q, l);

@@ -11,7 +11,7 @@ from __future__ import annotations
 from . import _core
 from ._core import Dfa, decompose, search_product
 from .labels import label_trace, visit_run
-from .map import Map, MapWarning, ObstacleSpec, OneWaySpec, RegionSpec
+from .map import Map, MapWarning, ObstacleOutline, ObstacleSpec, OneWaySpec, RegionSpec
 from .plan import HIGH_LEVEL, PLANNERS, PlanResult, PlanStatus, default_options, plan
 
 __version__ = "0.1.0"
@@ -22,6 +22,7 @@ __all__ = [
     "Dfa",
     "Map",
     "MapWarning",
+    "ObstacleOutline",
     "ObstacleSpec",
     "OneWaySpec",
     "PlanResult",

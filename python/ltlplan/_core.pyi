@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Cell', 'CellEdge', 'DEFAULT_MAX_CELLS', 'DeadlineExceeded', 'Decomposition', 'Dfa', 'GoalSchedule', 'IoError', 'Map', 'Obstacle', 'OneWayZone', 'PlanResult', 'Region', 'Route', 'ScheduledLeg', 'Stage', 'StageResult', 'cell_letters', 'decompose', 'default_plan_options_json', 'goal_schedule', 'has_ompl', 'plan', 'planner_names', 'run_config_file', 'search_product', 'segment_rect_distance', 'shortest_path', 'task_optimum', 'timeout_result', 'visit_dfa']
+__all__: list[str] = ['Cell', 'CellEdge', 'DEFAULT_MAX_CELLS', 'DeadlineExceeded', 'Decomposition', 'Dfa', 'GoalSchedule', 'IoError', 'Map', 'Obstacle', 'ObstacleOutline', 'OneWayZone', 'PlanResult', 'Region', 'Route', 'ScheduledLeg', 'Stage', 'StageResult', 'cell_letters', 'decompose', 'default_plan_options_json', 'goal_schedule', 'has_ompl', 'plan', 'planner_names', 'run_config_file', 'search_product', 'segment_rect_distance', 'shortest_path', 'task_optimum', 'timeout_result', 'visit_dfa']
 class Region:
     @property
     def aliases(self) -> list[str]:
@@ -24,6 +24,16 @@ class Region:
     def name(self) -> str:
         ...
     @property
+    def pieces(self) -> list[tuple[float, float, float, float]]:
+        """
+        The rectangles (disjoint interiors) whose union is the region.
+        """
+    @property
+    def polygon(self) -> typing.Any:
+        """
+        A polygon region's vertices (counter-clockwise), else None; rect is then its bounding box.
+        """
+    @property
     def rect(self) -> tuple[float, float, float, float]:
         ...
     @property
@@ -40,7 +50,25 @@ class Obstacle:
     def name(self) -> str:
         ...
     @property
+    def outline(self) -> int:
+        """
+        For a piece of a polygon obstacle: its index in Map.obstacle_outlines, else -1.
+        """
+    @property
+    def part(self) -> int:
+        ...
+    @property
     def rect(self) -> tuple[float, float, float, float]:
+        ...
+class ObstacleOutline:
+    @property
+    def index(self) -> int:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def vertices(self) -> list[tuple[float, float]]:
         ...
 class OneWayZone:
     @property
@@ -77,6 +105,9 @@ class Map:
         ...
     @property
     def name(self) -> str:
+        ...
+    @property
+    def obstacle_outlines(self) -> list[ObstacleOutline]:
         ...
     @property
     def obstacles(self) -> list[Obstacle]:
@@ -233,9 +264,14 @@ class Decomposition:
     def visit_notes(self) -> list[str]:
         ...
     @property
+    def visit_pieces(self) -> list[list[tuple[float, float, float, float]]]:
+        """
+        Per region (map order): its visit area as rectangles with disjoint interiors.
+        """
+    @property
     def visit_rects(self) -> list[tuple[float, float, float, float]]:
         """
-        Per region (map order): its visit area [xmin, ymin, xmax, ymax].
+        Per region (map order): its visit area [xmin, ymin, xmax, ymax] (a polygon region's: the bounding box).
         """
 class DeadlineExceeded(TimeoutError):
     pass

@@ -690,14 +690,18 @@ def _zone_of_crossing(m: Map, d: _core.Decomposition, a: int, b: int) -> dict[st
     return None
 
 
-def _obstacles_over(m: Map, rect: Sequence[float]) -> list[str]:
-    x0, y0, x1, y1 = rect
+def _obstacles_over(m: Map, rects: Sequence[Sequence[float]]) -> list[str]:
+    """Names of the obstacles (grown by the radius) over any of the rectangles, each once."""
     r = m.robot_radius
-    return [
+    names = [
         o.name
         for o in m.obstacles
-        if o.rect[0] - r < x1 and x0 < o.rect[2] + r and o.rect[1] - r < y1 and y0 < o.rect[3] + r
+        if any(
+            o.rect[0] - r < x1 and x0 < o.rect[2] + r and o.rect[1] - r < y1 and y0 < o.rect[3] + r
+            for x0, y0, x1, y1 in rects
+        )
     ]
+    return list(dict.fromkeys(names))  # the pieces of a polygon obstacle share its name
 
 
 def _region_free_area(d: _core.Decomposition, name: str) -> float:
@@ -875,8 +879,8 @@ def _explain(
     blocked = [r for r in regions if r in covered]
     if regions and not start_violates and (blocked if both else len(blocked) == len(regions)):
         name = blocked[0]
-        rect = m.region(name).rect
-        obstacles = _obstacles_over(m, rect)
+        spec = m.region(name)
+        obstacles = _obstacles_over(m, spec.pieces or (spec.rect,))
         numbers = {"robot_radius": m.robot_radius}
         why = f"{lead}: {name} is covered by obstacles ({', '.join(repr(o) for o in obstacles)})"
         if m.robot_radius > 0:

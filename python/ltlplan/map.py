@@ -45,12 +45,30 @@ class RegionSpec:
     heading_tolerance: float = 0.1
     #: What the region is for: "goal", "unsafe", "zone", "start" or free text; "" when not given.
     kind: str = ""
+    #: A polygon region's vertices (counter-clockwise), else None; ``rect`` is then its
+    #: bounding box.
+    polygon: tuple[tuple[float, float], ...] | None = None
+    #: The rectangles (disjoint interiors) whose union is the region: ``(rect,)`` for a
+    #: rectangle region, the exact cover of a polygon region.
+    pieces: tuple[Rect, ...] = ()
 
 
 @dataclass(frozen=True)
 class ObstacleSpec:
+    """One obstacle rectangle. A polygon obstacle is the rectangles of its exact cover, each
+    with the polygon's name and its outline in ``polygon`` (see :attr:`Map.obstacle_outlines`)."""
+
     name: str
     rect: Rect
+    polygon: tuple[tuple[float, float], ...] | None = None
+
+
+@dataclass(frozen=True)
+class ObstacleOutline:
+    """A polygon obstacle as the map gives it: its name and counter-clockwise vertices."""
+
+    name: str
+    polygon: tuple[tuple[float, float], ...]
 
 
 @dataclass(frozen=True)
@@ -231,6 +249,8 @@ class Map:
                 r.target_heading,
                 float(r.heading_tolerance),
                 r.kind,
+                None if r.polygon is None else tuple(tuple(p) for p in r.polygon),
+                tuple(tuple(p) for p in r.pieces),  # type: ignore[misc]
             )
             for r in self._core.regions
         )
@@ -247,7 +267,21 @@ class Map:
 
     @property
     def obstacles(self) -> tuple[ObstacleSpec, ...]:
-        return tuple(ObstacleSpec(o.name, tuple(o.rect)) for o in self._core.obstacles)  # type: ignore[arg-type]
+        """The obstacle rectangles (what collision checks use); a polygon obstacle's pieces
+        carry its outline."""
+        outlines = [o.polygon for o in self.obstacle_outlines]
+        return tuple(
+            ObstacleSpec(o.name, tuple(o.rect), None if o.outline < 0 else outlines[o.outline])  # type: ignore[arg-type]
+            for o in self._core.obstacles
+        )
+
+    @property
+    def obstacle_outlines(self) -> tuple[ObstacleOutline, ...]:
+        """The polygon obstacles as the map gives them (vertices counter-clockwise)."""
+        return tuple(
+            ObstacleOutline(o.name, tuple(tuple(p) for p in o.vertices))  # type: ignore[misc]
+            for o in self._core.obstacle_outlines
+        )
 
     @property
     def one_way(self) -> tuple[OneWaySpec, ...]:
@@ -330,7 +364,10 @@ def map_fingerprint(m: Any) -> str:
         "workspace": list(m.workspace),
         "start": list(m.start),
         "robot_radius": m.robot_radius,
-        "regions": [[r.name, list(r.rect)] for r in m.regions],
+        "regions": [
+            [r.name, list(r.rect)] + ([] if r.polygon is None else [[list(p) for p in r.polygon]])
+            for r in m.regions
+        ],
         "obstacles": [list(o.rect) for o in m.obstacles],
         "one_way": [[list(z.rect), z.direction] for z in m.one_way],
     }

@@ -75,6 +75,12 @@ def _rect_patch(rect: Sequence[float], **kw: Any) -> Any:
     return Rectangle((x0, y0), x1 - x0, y1 - y0, **kw)
 
 
+def _polygon_patch(vertices: Sequence[Sequence[float]], **kw: Any) -> Any:
+    from matplotlib.patches import Polygon
+
+    return Polygon([tuple(v) for v in vertices], closed=True, **kw)
+
+
 #: The kind a region without one is drawn as.
 DEFAULT_REGION_KIND = "goal"
 
@@ -141,15 +147,28 @@ def plot_map(ax: Axes, m: Map, *, labels: bool = True, title: str | None = None)
     x0, y0, x1, y1 = m.workspace
     ax.add_patch(_rect_patch(m.workspace, fill=False, edgecolor="black", linewidth=1.5, gid="workspace"))
     for o in m.obstacles:
-        ax.add_patch(_rect_patch(o.rect, facecolor="black", edgecolor="black", gid=f"obstacle:{o.name}"))
+        if o.polygon is None:  # a polygon obstacle is drawn once, as its outline (below)
+            ax.add_patch(_rect_patch(o.rect, facecolor="black", edgecolor="black", gid=f"obstacle:{o.name}"))
+    for outline in m.obstacle_outlines:
+        ax.add_patch(
+            _polygon_patch(
+                outline.polygon, facecolor="black", edgecolor="black", gid=f"obstacle:{outline.name}"
+            )
+        )
     for r in m.regions:
         style = dict(_region_style(r))
         label_color = style.pop("label_color")
-        ax.add_patch(_rect_patch(r.rect, gid=f"region:{r.name}", **style))
+        if r.polygon is None:
+            ax.add_patch(_rect_patch(r.rect, gid=f"region:{r.name}", **style))
+        else:
+            ax.add_patch(_polygon_patch(r.polygon, gid=f"region:{r.name}", **style))
         if labels:
-            cx, cy = (r.rect[0] + r.rect[2]) / 2, (r.rect[1] + r.rect[3]) / 2
-            if r.rect[0] <= m.start[0] <= r.rect[2] and r.rect[1] <= m.start[1] <= r.rect[3]:
-                cy = r.rect[3] - 0.2 * (r.rect[3] - r.rect[1])  # above the start marker
+            # the label sits in the region's largest rectangle (a polygon's bounding box may
+            # hold none of it at its centre)
+            box = max(r.pieces or (r.rect,), key=lambda p: (p[2] - p[0]) * (p[3] - p[1]))
+            cx, cy = (box[0] + box[2]) / 2, (box[1] + box[3]) / 2
+            if box[0] <= m.start[0] <= box[2] and box[1] <= m.start[1] <= box[3]:
+                cy = box[3] - 0.2 * (box[3] - box[1])  # above the start marker
             ax.text(
                 cx,
                 cy,

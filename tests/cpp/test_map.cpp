@@ -79,7 +79,8 @@ TEST(Map, ErrorsNameTheField) {
 
   j = baseMap();
   j["obstacles"][0] = {{"polygon", {{0, 0}, {1, 0}, {0, 1}}}};
-  EXPECT_NE(errorOf(j).find("polygon obstacles are not supported yet"), std::string::npos);
+  EXPECT_NE(errorOf(j).find("obstacles[0].polygon: edge 1 from (1, 0) to (0, 1) is slanted"), std::string::npos)
+      << errorOf(j);
 
   j = baseMap();
   j["robot_radius"] = -1;

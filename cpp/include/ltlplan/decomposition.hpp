@@ -133,7 +133,14 @@ class Decomposition : public std::enable_shared_from_this<Decomposition> {
 
   /// The visit area of region `region`: where the robot's centre counts as visiting it (the
   /// region shrunk by its visit depth, the square around its target, or the region itself).
+  /// For a polygon region, the bounding box of its visit area (see visitPieces).
   const Rect& visitRect(int region) const { return visit_rects_.at(static_cast<std::size_t>(region)); }
+  /// The visit area as rectangles with disjoint interiors (one for a rectangle region). For a
+  /// polygon region with a visit depth: the polygon eroded by the square of half-side depth,
+  /// inside its erosion by the disc (the robot's disc stays inside the region).
+  const std::vector<Rect>& visitPieces(int region) const {
+    return visit_pieces_.at(static_cast<std::size_t>(region));
+  }
   /// The depth (m) a visit of region `region` reaches at least: visit_depth, 0 after the fallback
   /// for a small region, -1 for a region with a target (visited at its target).
   double visitDepth(int region) const { return visit_depths_.at(static_cast<std::size_t>(region)); }
@@ -157,6 +164,7 @@ class Decomposition : public std::enable_shared_from_this<Decomposition> {
   };
   Decomposition() = default;
   void computeVisitAreas();
+  void computePolygonVisitArea(const Region& r, double depth, const Rect& cb, const std::vector<Rect>& grown);
   void buildMerged();
   void buildAdjacency();
   void finish();
@@ -174,6 +182,7 @@ class Decomposition : public std::enable_shared_from_this<Decomposition> {
   int start_cell_ = -1;
   std::unique_ptr<CollisionChecker> collision_;
   std::vector<Rect> visit_rects_;
+  std::vector<std::vector<Rect>> visit_pieces_;
   std::vector<double> visit_depths_;
   std::vector<std::string> visit_notes_;
   bool has_bands_ = false;

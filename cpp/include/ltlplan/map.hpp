@@ -15,6 +15,7 @@ namespace ltlplan {
 /// A named area of the workspace; its name is an LTL proposition.
 struct Region {
   std::string name;
+  /// The region's rectangle; for a polygon region, the bounding box of its polygon.
   Rect rect;
   std::string description;
   std::vector<std::string> aliases;
@@ -33,15 +34,46 @@ struct Region {
   /// What the region is for: "goal", "unsafe", "zone", "start" or free text; empty when not
   /// given. Figures style regions by kind; planning does not read it.
   std::string kind;
+  /// A polygon region's vertices, counter-clockwise (validate() checks them, drops a repeated
+  /// closing vertex and reverses clockwise ones); empty for a rectangle region. Only
+  /// rectilinear polygons (every edge horizontal or vertical) are supported so far.
+  std::vector<Vec2> polygon;
+  /// A polygon region's exact cover by rectangles with disjoint interiors (filled by
+  /// validate()); empty for a rectangle region. Use cover().
+  std::vector<Rect> pieces;
+  /// The polygon was given clockwise and validate() reversed it (a warning).
+  bool polygon_reversed = false;
+  /// The rectangles whose union is the region: `pieces`, or `rect` alone.
+  std::vector<Rect> cover() const { return pieces.empty() ? std::vector<Rect>{rect} : pieces; }
+  /// A polygon that is not a single rectangle (a rectangle given as 4 vertices is one).
+  bool isPolygon() const { return pieces.size() > 1; }
 };
 
-/// Obstacle shapes. Only rectangles are supported; the type field keeps the format open.
-enum class ObstacleShape { Rectangle };
+/// Obstacle shapes: a rectangle, or a rectangle of a polygon obstacle's cover.
+enum class ObstacleShape { Rectangle, PolygonPiece };
 
+/// One rectangle of obstacle. A polygon obstacle of the map file becomes the rectangles of its
+/// exact cover (`shape` PolygonPiece, all with the polygon's name, `outline` its index in
+/// Map::obstacle_outlines), so every check against obstacles stays a disc-vs-rectangle check.
 struct Obstacle {
   std::string name;
   ObstacleShape shape = ObstacleShape::Rectangle;
   Rect rect;
+  /// Index into Map::obstacle_outlines for a polygon's piece, else -1.
+  int outline = -1;
+  /// Number of the piece within its polygon (0, 1, ...), else -1.
+  int part = -1;
+};
+
+/// A polygon obstacle as the map gives it (its pieces are in Map::obstacles).
+struct ObstacleOutline {
+  std::string name;
+  /// Counter-clockwise vertices, without a repeated closing vertex.
+  std::vector<Vec2> vertices;
+  /// Position of the obstacle in the map file's "obstacles" (for messages: obstacles[i].polygon).
+  std::size_t index = 0;
+  /// The vertices were given clockwise and have been reversed (a warning).
+  bool reversed = false;
 };
 
 /// Direction of travel allowed inside a one-way zone.
@@ -69,6 +101,8 @@ struct Map {
   double robot_radius = 0.0;
   std::vector<Region> regions;
   std::vector<Obstacle> obstacles;
+  /// The polygon obstacles' outlines (for figures and toJson); their pieces are in `obstacles`.
+  std::vector<ObstacleOutline> obstacle_outlines;
   std::vector<OneWayZone> one_way;
   /// Example tasks shipped with the map ({"name": {"text": ..., "ltl": ...}}); not interpreted.
   nlohmann::json tasks = nlohmann::json::object();
@@ -91,8 +125,13 @@ struct Map {
   static Map fromFile(const std::string& path);
   nlohmann::json toJson() const;
 
-  /// Check all fields; throws std::invalid_argument. Recomputes `warnings`.
+  /// Check all fields; throws std::invalid_argument. Recomputes `warnings`, and the pieces of
+  /// polygon regions.
   void validate();
+  /// Append a polygon obstacle, number `index` of the map file's obstacles: validates
+  /// `vertices` (rectilinearPolygon; messages name obstacles[index].polygon), records its
+  /// outline and appends its pieces to `obstacles`. Call validate() after.
+  void addPolygonObstacle(const std::string& obstacle_name, const std::vector<Vec2>& vertices, std::size_t index);
 
   /// Index of the region with this name, or -1.
   int regionIndex(const std::string& region_name) const;

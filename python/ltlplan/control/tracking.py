@@ -1041,27 +1041,47 @@ def obstacle_distances(core_map: Any, points: ArrayLike) -> StepDistances:
     return StepDistances(near.distance, near.obstacle, wall, near.reach)
 
 
-def _letter_at(m: np.ndarray, regions: Sequence[tuple[str, Rect, Rect]]) -> tuple[str, ...]:
-    """The three-valued letter at point m: visited regions, then the others containing it + '?'."""
-    inside = [(n, v) for n, r, v in regions if r[0] < m[0] < r[2] and r[1] < m[1] < r[3]]
-    sure = sorted(n for n, v in inside if v[0] < m[0] < v[2] and v[1] < m[1] < v[3])
-    band = sorted(n + "?" for n, v in inside if not (v[0] < m[0] < v[2] and v[1] < m[1] < v[3]))
+def _in_pieces(m: np.ndarray, pieces: Sequence[Rect]) -> bool:
+    """Whether point m lies in the union of rectangles with disjoint interiors as a region:
+    strictly inside one, or on the seam of two (the union's interior); not on its outline."""
+    closed = 0
+    for r in pieces:
+        if r[0] <= m[0] <= r[2] and r[1] <= m[1] <= r[3]:
+            if r[0] < m[0] < r[2] and r[1] < m[1] < r[3]:
+                return True
+            closed += 1
+            if closed >= 2:
+                return True
+    return False
+
+
+def _letter_at(
+    m: np.ndarray, regions: Sequence[tuple[str, Sequence[Rect], Sequence[Rect]]]
+) -> tuple[str, ...]:
+    """The three-valued letter at point m: visited regions, then the others containing it + '?'.
+    ``regions``: (name, the region's rectangles, its visit area's rectangles)."""
+    inside = [(n, v) for n, r, v in regions if _in_pieces(m, r)]
+    sure = sorted(n for n, v in inside if _in_pieces(m, v))
+    band = sorted(n + "?" for n, v in inside if not _in_pieces(m, v))
     return tuple(sure + band)
 
 
 def _letters_along(
     a: np.ndarray,
     b: np.ndarray,
-    regions: Sequence[tuple[str, Rect, Rect]],
+    regions: Sequence[tuple[str, Sequence[Rect], Sequence[Rect]]],
     blocks: np.ndarray | None = None,
 ) -> list[tuple[str, ...]]:
     """The letters (regions and visit areas containing them) of the points of segment [a, b],
-    in order along it. ``regions``: (name, rect, visit area). ``blocks`` (an (K, 4) array of
+    in order along it. ``regions``: (name, its rectangles, its visit area's rectangles; one
+    each for a rectangle region, the pieces of a polygon region). ``blocks`` (an (K, 4) array of
     rectangles, optional): only the parts of the segment inside one of them count (the parts
     outside every cell, where the obstacles were grown into rectangles)."""
     d = b - a
     cuts = {0.0, 1.0}
-    edges = [(r, v) for _, r, v in regions]
+    edges: list[tuple[Sequence[float], Sequence[float]]] = [
+        (p, p) for _, rs, vs in regions for p in (*rs, *vs)
+    ]
     if blocks is not None:
         lo, hi = np.minimum(a, b), np.maximum(a, b)
         near = blocks[
@@ -1125,8 +1145,12 @@ def _trace(
                 entries.append(None)
         return cells, [list(decomposition.visit_label_names(c)) for c in cells], entries
     regions = [
-        (str(r.name), tuple(float(v) for v in r.rect), tuple(float(v) for v in vr))
-        for r, vr in zip(core_map.regions, decomposition.visit_rects, strict=True)
+        (
+            str(r.name),
+            [tuple(float(v) for v in p) for p in r.pieces],
+            [tuple(float(v) for v in p) for p in vp],
+        )
+        for r, vp in zip(core_map.regions, decomposition.visit_pieces, strict=True)
     ]
     radius = float(core_map.robot_radius)
     blocks = np.array([tuple(o.rect) for o in core_map.obstacles], dtype=float).reshape(-1, 4)
@@ -1313,7 +1337,7 @@ def verify_trajectory(
     cells, label_trace, entry_steps = _trace(decomposition, core_map, pts)
     # a region with a target_heading is visited only where the robot also has that heading
     # (within heading_tolerance): elsewhere in its visit area the letter is the band's
-    for r, vr in zip(core_map.regions, decomposition.visit_rects, strict=True):
+    for r, vp in zip(core_map.regions, decomposition.visit_pieces, strict=True):
         if r.target_heading is None:
             continue
         name = str(r.name)
@@ -1328,7 +1352,11 @@ def verify_trajectory(
                 p0 = int(idx[a])
                 p1 = int(idx[later[0]]) if later and later[0] < len(idx) else len(poses)
                 seg = poses[p0 : max(p1, p0 + 1)]
-                inside = (vr[0] < seg[:, 0]) & (seg[:, 0] < vr[2]) & (vr[1] < seg[:, 1]) & (seg[:, 1] < vr[3])
+                inside = np.zeros(len(seg), dtype=bool)
+                for vr in vp:  # the visit area's rectangles (one for a rectangle region)
+                    inside |= (
+                        (vr[0] < seg[:, 0]) & (seg[:, 0] < vr[2]) & (vr[1] < seg[:, 1]) & (seg[:, 1] < vr[3])
+                    )
                 err = np.abs((seg[:, 2] - h + np.pi) % (2.0 * np.pi) - np.pi)
                 ok = bool(np.any(inside & (err <= htol)))
             if not ok:

@@ -336,7 +336,15 @@ def view_data(
             "start": list(m.start),
             "robot_radius": float(m.robot_radius),
             "obstacles": [{"name": o.name, "rect": list(o.rect)} for o in m.obstacles],
-            "regions": [{"name": r.name, "rect": list(r.rect)} for r in m.regions],
+            "regions": [
+                {"name": r.name, "rect": list(r.rect)}
+                | (
+                    {}
+                    if r.polygon is None
+                    else {"polygon": [list(v) for v in r.polygon], "pieces": [list(p) for p in r.pieces]}
+                )
+                for r in m.regions
+            ],
             "one_way": [{"name": z.name, "rect": list(z.rect), "direction": z.direction} for z in m.one_way],
         },
         "status": str(doc.get("status")),

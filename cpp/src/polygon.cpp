@@ -1,0 +1,336 @@
+#include "ltlplan/polygon.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <utility>
+
+#include "ltlplan/json_util.hpp"
+
+namespace ltlplan {
+
+namespace {
+
+using json_util::fail;
+
+std::string pointStr(const Vec2& p) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%g, %g)", p.x(), p.y());
+  return buf;
+}
+
+/// Open runs of a slab sweep: y-intervals that continue into the next slab when unchanged.
+class RunMerger {
+ public:
+  explicit RunMerger(std::vector<Rect>* out) : out_(out) {}
+  /// The free (or covered) intervals of the slab [x0, x1], sorted and disjoint.
+  void slab(double x0, double x1, const std::vector<std::pair<double, double>>& intervals) {
+    next_.clear();
+    std::size_t p = 0;
+    for (const auto& [lo, hi] : intervals) {
+      while (p < open_.size() && open_[p].lo < lo) close(open_[p++]);
+      if (p < open_.size() && open_[p].lo == lo && open_[p].hi == hi && open_[p].x1 == x0) {
+        Run r = open_[p++];
+        r.x1 = x1;
+        next_.push_back(r);
+      } else {
+        next_.push_back({lo, hi, x0, x1});
+      }
+    }
+    while (p < open_.size()) close(open_[p++]);
+    std::swap(open_, next_);
+  }
+  void finish() {
+    for (const Run& r : open_) out_->emplace_back(r.x0, r.lo, r.x1, r.hi);
+    open_.clear();
+  }
+
+ private:
+  struct Run {
+    double lo;
+    double hi;
+    double x0;
+    double x1;
+  };
+  void close(const Run& r) { out_->emplace_back(r.x0, r.lo, r.x1, r.hi); }
+  std::vector<Rect>* out_;
+  std::vector<Run> open_;
+  std::vector<Run> next_;
+};
+
+/// An edge of the outline after merging straight runs: from a to b, made of the given edges
+/// first..first+count-1 (cyclically, numbers as given).
+struct Edge {
+  Vec2 a;
+  Vec2 b;
+  std::size_t first;
+  std::size_t count;
+  bool horizontal() const { return a.y() == b.y(); }
+  double xmin() const { return std::min(a.x(), b.x()); }
+  double xmax() const { return std::max(a.x(), b.x()); }
+  double ymin() const { return std::min(a.y(), b.y()); }
+  double ymax() const { return std::max(a.y(), b.y()); }
+};
+
+/// Direction of an axis-aligned edge: 0 +x, 1 +y, 2 -x, 3 -y.
+int direction(const Vec2& a, const Vec2& b) {
+  if (a.y() == b.y()) return b.x() > a.x() ? 0 : 2;
+  return b.y() > a.y() ? 1 : 3;
+}
+
+/// The first point the two closed axis-aligned segments share, if any.
+bool contact(const Edge& e, const Edge& f, Vec2* at) {
+  if (e.xmin() > f.xmax() || f.xmin() > e.xmax() || e.ymin() > f.ymax() || f.ymin() > e.ymax()) return false;
+  // Their bounding boxes meet, and each segment is its own bounding box (axis-aligned): the
+  // segments meet in the boxes' intersection; its lower-left corner is a common point.
+  *at = Vec2(std::max(e.xmin(), f.xmin()), std::max(e.ymin(), f.ymin()));
+  return true;
+}
+
+}  // namespace
+
+double shoelaceArea(const std::vector<Vec2>& v) {
+  double twice = 0.0;
+  const std::size_t n = v.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2& a = v[i];
+    const Vec2& b = v[(i + 1) % n];
+    twice += a.x() * b.y() - b.x() * a.y();
+  }
+  return 0.5 * twice;
+}
+
+RectilinearPolygon rectilinearPolygon(const std::vector<Vec2>& given, const std::string& field) {
+  std::vector<Vec2> v = given;
+  if (v.size() < 3) {
+    fail(field, "needs at least 3 vertices [[x, y], ...], got " + std::to_string(v.size()));
+  }
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    if (!std::isfinite(v[k].x()) || !std::isfinite(v[k].y())) {
+      fail(field + "[" + std::to_string(k) + "]", "must be finite");
+    }
+  }
+  if (v.front() == v.back()) v.pop_back();  // an explicit closing vertex
+  if (v.size() < 3) {
+    fail(field, "needs at least 3 distinct vertices (the closing vertex, equal to the first, is dropped)");
+  }
+  if (v.size() > kMaxPolygonVertices) {
+    fail(field, "has " + std::to_string(v.size()) + " vertices; at most " + std::to_string(kMaxPolygonVertices) +
+                    " are supported (split the polygon into several)");
+  }
+  const std::size_t n = v.size();
+  auto edgeName = [n](std::size_t k) { return std::to_string(k % n); };
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2& a = v[k];
+    const Vec2& b = v[(k + 1) % n];
+    if (a == b) {
+      fail(field, "vertices " + std::to_string(k) + " and " + std::to_string((k + 1) % n) + " are the same point " +
+                      pointStr(a) + " (a zero-length edge); remove one");
+    }
+    if (a.x() != b.x() && a.y() != b.y()) {
+      fail(field, "edge " + edgeName(k) + " from " + pointStr(a) + " to " + pointStr(b) +
+                      " is slanted; only polygons whose edges are all horizontal or vertical (axis-aligned) "
+                      "are supported so far: describe a slanted wall as a staircase of axis-aligned edges");
+    }
+  }
+  // Merge straight runs (a vertex in the middle of a straight edge) into one edge each.
+  std::vector<int> dir(n);
+  for (std::size_t k = 0; k < n; ++k) dir[k] = direction(v[k], v[(k + 1) % n]);
+  std::size_t start = n;
+  for (std::size_t k = 0; k < n; ++k) {
+    if ((dir[k] - dir[(k + n - 1) % n] + 4) % 2 != 0) {  // a turn at vertex k
+      start = k;
+      break;
+    }
+  }
+  if (start == n) {
+    // No turn: every edge is on one line (it doubles back somewhere).
+    std::size_t k = 0;
+    while (dir[(k + 1) % n] == dir[k]) ++k;
+    fail(field, "edges " + edgeName(k) + " and " + edgeName(k + 1) +
+                    " overlap: the outline runs back along itself (all vertices lie on one line)");
+  }
+  std::vector<Edge> edges;
+  for (std::size_t i = 0; i < n;) {
+    const std::size_t k = (start + i) % n;
+    std::size_t count = 1;
+    while (i + count < n && dir[(k + count) % n] == dir[k]) ++count;
+    const std::size_t next = (k + count) % n;
+    if ((dir[next] - dir[k] + 4) % 4 == 2) {
+      fail(field, "edges " + edgeName(next + n - 1) + " and " + edgeName(next) + " overlap at " + pointStr(v[next]) +
+                      ": the outline turns back along itself");
+    }
+    edges.push_back({v[k], v[(k + count) % n], k, count});
+    i += count;
+  }
+  // No two edges that are not neighbours on the outline may meet; neighbours meet only at
+  // their common vertex (they are perpendicular). A sweep in x prunes the pairs.
+  const std::size_t m = edges.size();
+  std::vector<std::size_t> order(m);
+  for (std::size_t i = 0; i < m; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return edges[a].xmin() < edges[b].xmin(); });
+  // The given edge of merged edge e that holds p (for the message).
+  auto givenEdge = [&](const Edge& e, const Vec2& p) {
+    for (std::size_t c = 0; c < e.count; ++c) {
+      const std::size_t k = (e.first + c) % n;
+      const Vec2& a = v[k];
+      const Vec2& b = v[(k + 1) % n];
+      if (p.x() >= std::min(a.x(), b.x()) && p.x() <= std::max(a.x(), b.x()) && p.y() >= std::min(a.y(), b.y()) &&
+          p.y() <= std::max(a.y(), b.y())) {
+        return k;
+      }
+    }
+    return e.first;
+  };
+  for (std::size_t oi = 0; oi < m; ++oi) {
+    const std::size_t i = order[oi];
+    const Edge& e = edges[i];
+    for (std::size_t oj = oi + 1; oj < m && edges[order[oj]].xmin() <= e.xmax(); ++oj) {
+      const std::size_t j = order[oj];
+      if (j == (i + 1) % m || i == (j + 1) % m) continue;
+      const Edge& f = edges[j];
+      Vec2 at;
+      if (!contact(e, f, &at)) continue;
+      std::size_t ke = givenEdge(e, at);
+      std::size_t kf = givenEdge(f, at);
+      if (ke > kf) std::swap(ke, kf);
+      const bool same_line = e.horizontal() == f.horizontal();
+      fail(field, "edges " + std::to_string(ke) + " and " + std::to_string(kf) +
+                      (same_line ? " overlap at " : " cross at ") + pointStr(at) +
+                      ": the outline of a polygon must not cross or touch itself");
+    }
+  }
+  RectilinearPolygon out;
+  const double area = shoelaceArea(v);
+  if (area < 0.0) {
+    std::reverse(v.begin(), v.end());
+    out.reversed = true;
+  }
+  double x0 = v[0].x();
+  double x1 = x0;
+  double y0 = v[0].y();
+  double y1 = y0;
+  for (const Vec2& p : v) {
+    x0 = std::min(x0, p.x());
+    x1 = std::max(x1, p.x());
+    y0 = std::min(y0, p.y());
+    y1 = std::max(y1, p.y());
+  }
+  out.bounds = Rect(x0, y0, x1, y1);
+  // Pieces: sweep the slabs between consecutive vertex x's; a vertical line inside a slab
+  // crosses the horizontal edges that span the slab, and the polygon is inside between the
+  // first and second crossing, the third and fourth, ... (even-odd).
+  struct Span {
+    double x0;
+    double x1;
+    double y;
+  };
+  std::vector<Span> spans;
+  std::vector<double> xs;
+  for (const Edge& e : edges) {
+    if (e.horizontal()) spans.push_back({e.xmin(), e.xmax(), e.a.y()});
+    xs.push_back(e.a.x());
+  }
+  std::sort(xs.begin(), xs.end());
+  xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
+  std::sort(spans.begin(), spans.end(), [](const Span& a, const Span& b) { return a.x0 < b.x0; });
+  std::vector<std::size_t> active;  // the spans covering the slab
+  std::vector<double> ys;
+  std::vector<std::pair<double, double>> inside;
+  std::size_t next_span = 0;
+  RunMerger runs(&out.pieces);
+  for (std::size_t k = 0; k + 1 < xs.size(); ++k) {
+    const double xa = xs[k];
+    const double xb = xs[k + 1];
+    // Spans starting at xa enter, spans ending at xa leave.
+    while (next_span < spans.size() && spans[next_span].x0 <= xa) active.push_back(next_span++);
+    active.erase(std::remove_if(active.begin(), active.end(), [&](std::size_t s) { return spans[s].x1 <= xa; }),
+                 active.end());
+    ys.clear();
+    for (std::size_t s : active) ys.push_back(spans[s].y);
+    std::sort(ys.begin(), ys.end());
+    if (ys.size() % 2 != 0) throw std::logic_error(field + ": odd number of crossings in a slab");
+    inside.clear();
+    for (std::size_t i = 0; i < ys.size(); i += 2) inside.emplace_back(ys[i], ys[i + 1]);
+    runs.slab(xa, xb, inside);
+  }
+  runs.finish();
+  out.vertices = std::move(v);
+  return out;
+}
+
+std::vector<Rect> subtractRects(const Rect& area, const std::vector<Rect>& blocks) {
+  std::vector<Rect> out;
+  if (!(area.xmin < area.xmax) || !(area.ymin < area.ymax)) return out;
+  std::vector<Rect> near;
+  std::vector<double> xs = {area.xmin, area.xmax};
+  for (const Rect& b : blocks) {
+    if (!b.overlapsInterior(area)) continue;
+    const Rect c = b.intersection(area);
+    near.push_back(c);
+    xs.push_back(c.xmin);
+    xs.push_back(c.xmax);
+  }
+  std::sort(xs.begin(), xs.end());
+  xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
+  std::sort(near.begin(), near.end(), [](const Rect& a, const Rect& b) { return a.xmin < b.xmin; });
+  std::vector<std::pair<double, double>> ys;
+  std::vector<std::pair<double, double>> free;
+  std::vector<std::size_t> active;
+  std::size_t next = 0;
+  RunMerger runs(&out);
+  for (std::size_t k = 0; k + 1 < xs.size(); ++k) {
+    const double xa = xs[k];
+    const double xb = xs[k + 1];
+    while (next < near.size() && near[next].xmin <= xa) active.push_back(next++);
+    active.erase(std::remove_if(active.begin(), active.end(), [&](std::size_t i) { return near[i].xmax <= xa; }),
+                 active.end());
+    ys.clear();
+    for (std::size_t i : active) ys.emplace_back(near[i].ymin, near[i].ymax);
+    std::sort(ys.begin(), ys.end());
+    free.clear();
+    double reached = area.ymin;
+    for (const auto& [lo, hi] : ys) {
+      if (lo > reached) free.emplace_back(reached, lo);
+      reached = std::max(reached, hi);
+    }
+    if (reached < area.ymax) free.emplace_back(reached, area.ymax);
+    runs.slab(xa, xb, free);
+  }
+  runs.finish();
+  return out;
+}
+
+std::vector<Rect> erodeRects(const std::vector<Rect>& pieces, double depth) {
+  std::vector<Rect> out;
+  if (pieces.empty()) return out;
+  if (pieces.size() == 1) {
+    const Rect r = pieces[0].inflated(-depth);
+    if (r.xmin < r.xmax && r.ymin < r.ymax) out.push_back(r);
+    return out;
+  }
+  Rect box = pieces[0];
+  for (const Rect& p : pieces) {
+    box.xmin = std::min(box.xmin, p.xmin);
+    box.ymin = std::min(box.ymin, p.ymin);
+    box.xmax = std::max(box.xmax, p.xmax);
+    box.ymax = std::max(box.ymax, p.ymax);
+  }
+  // The complement of the union within its box, grown by the square, cut out of the box
+  // shrunk by the depth (the complement outside the box grown by the square is the box's band).
+  std::vector<Rect> holes = subtractRects(box, pieces);
+  for (Rect& h : holes) h = h.inflated(depth);
+  return subtractRects(box.inflated(-depth), holes);
+}
+
+bool insidePieces(const std::vector<Rect>& pieces, const Vec2& p) {
+  int closed = 0;
+  for (const Rect& r : pieces) {
+    if (r.containsStrict(p)) return true;
+    if (r.contains(p) && ++closed >= 2) return true;
+  }
+  return false;
+}
+
+}  // namespace ltlplan

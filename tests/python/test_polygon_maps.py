@@ -1,0 +1,254 @@
+"""Polygon obstacles and regions: read by the core's single map reader (dicts included), covered
+exactly by rectangles, planned with every planner and verified, drawn as their outlines."""
+
+from __future__ import annotations
+
+import copy
+import json
+import random
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+import pytest
+from matplotlib.path import Path as MplPath
+
+import ltlplan
+from ltlplan import _core
+from ltlplan.plotting import plot_map
+
+ROOT = Path(__file__).resolve().parents[2]
+FLOORPLAN = ROOT / "examples" / "floorplan" / "floorplan.json"
+PLANNERS = ["rrt", "rrtconnect", "prm", "rrtstar", "prmstar"]
+
+L_ROOM = [[7, 5], [11, 5], [11, 9], [9, 9], [9, 7], [7, 7]]
+U_BLOCK = [[3, 2], [7, 2], [7, 6], [6, 6], [6, 3], [4, 3], [4, 6], [3, 6]]
+
+
+def floor(**extra) -> dict:
+    d = {
+        "schema_version": 1,
+        "workspace": {"rect": [0, 0, 12, 10]},
+        "start": [1, 1],
+        "robot_radius": 0.3,
+        "regions": [
+            {"name": "ell", "polygon": copy.deepcopy(L_ROOM)},
+            {"name": "dock", "rect": [1, 7, 3, 9]},
+            {"name": "pocket", "polygon": [[4, 3], [6, 3], [6, 6], [4, 6]]},
+        ],
+        "obstacles": [{"name": "u", "polygon": copy.deepcopy(U_BLOCK)}],
+    }
+    d.update(extra)
+    return d
+
+
+def error_of(data: dict) -> str:
+    with pytest.raises(ValueError) as e:
+        ltlplan.Map.from_dict(data)
+    return str(e.value)
+
+
+# --- the reader -------------------------------------------------------------------------------
+
+
+def test_dict_path_reaches_the_core_reader_and_both_paths_agree():
+    for fast in (True, False):
+        m = _core.Map.from_dict(floor(), fast=fast)
+        assert [o.name for o in m.obstacles] == ["u", "u", "u"]  # the U's two arms and its base
+        assert m.regions[0].polygon == [tuple(map(float, p)) for p in L_ROOM]
+    assert (
+        _core.Map.from_dict(floor(), fast=True).to_json_text()
+        == _core.Map.from_dict(floor(), fast=False).to_json_text()
+    )
+
+
+@pytest.mark.parametrize(
+    ("where", "polygon", "message"),
+    [
+        (
+            "obstacles",
+            [[0, 0], [1, 0]],
+            "obstacles[0].polygon: needs at least 3 vertices [[x, y], ...], got 2",
+        ),
+        (
+            "obstacles",
+            [[1, 1], [2, 1], [1.5, 2]],
+            "obstacles[0].polygon: edge 1 from (2, 1) to (1.5, 2) is slanted",
+        ),
+        (
+            "regions",
+            [[1, 1], [2, 1], [1.5, 2]],
+            "regions[0].polygon: edge 1 from (2, 1) to (1.5, 2) is slanted",
+        ),
+        (
+            "regions",
+            [[2, 2], [4, 2], [4, 4], [3, 4], [3, 1], [2, 1]],
+            "regions[0].polygon: edges 0 and 3 cross at (3, 2)",
+        ),
+        (
+            "obstacles",
+            [[2, 2], [4, 2], [4, 2], [4, 4], [2, 4]],
+            "obstacles[0].polygon: vertices 1 and 2 are the same point",
+        ),
+        (
+            "obstacles",
+            [[2, 2], [4, 2], [4, 4], [4, 5], [4, 3], [2, 3]],
+            "obstacles[0].polygon: edges 2 and 3 overlap",
+        ),
+        ("obstacles", [[2, 2], [4, 2], "x"], "obstacles[0].polygon[2]"),
+        ("regions", "square", "regions[0].polygon: must be an array of vertices"),
+        ("obstacles", [[2, 2], [14, 2], [14, 3], [2, 3]], "obstacles[0].polygon: its piece [2, 2, 14, 3]"),
+    ],
+)
+def test_each_rule_has_an_error_naming_the_field(where, polygon, message):
+    d = floor(regions=[], obstacles=[])
+    d[where] = [{"name": "p", "polygon": polygon}]
+    assert message in error_of(d)
+
+
+def test_non_finite_vertices_are_refused_naming_the_vertex():
+    d = floor(regions=[], obstacles=[{"name": "p", "polygon": [[2, 2], [4, 2], [4, float("nan")], [2, 4]]}])
+    assert "obstacles[0].polygon[2][1]" in error_of(d)
+
+
+def test_clockwise_is_reversed_with_a_map_warning_and_the_closing_vertex_dropped():
+    d = floor()
+    d["regions"][0]["polygon"] = [*L_ROOM[::-1], L_ROOM[-1]]  # clockwise, closed explicitly
+    with pytest.warns(
+        ltlplan.MapWarning, match=r"regions\[0\]\.polygon: the vertices of region 'ell' run clockwise"
+    ):
+        m = ltlplan.Map.from_dict(d)
+    ell = m.region("ell")
+    assert len(ell.polygon) == 6
+    assert set(ell.polygon) == {tuple(map(float, p)) for p in L_ROOM}
+    x, y = np.array(ell.polygon).T
+    assert 0.5 * np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y) > 0  # counter-clockwise now
+    # written back counter-clockwise: read again without a warning
+    again = ltlplan.Map.from_dict(m.to_dict())
+    assert again.warnings == [] and again.region("ell").polygon == ell.polygon
+
+
+def test_pieces_area_is_the_shoelace_area_and_plot_draws_the_outline():
+    m = ltlplan.Map.from_dict(floor())
+    ell = m.region("ell")
+    assert ell.rect == (7.0, 5.0, 11.0, 9.0)  # the bounding box
+    assert sum((p[2] - p[0]) * (p[3] - p[1]) for p in ell.pieces) == pytest.approx(12.0)
+    assert [o.polygon for o in m.obstacle_outlines] == [tuple(tuple(map(float, p)) for p in U_BLOCK)]
+    fig, ax = plt.subplots()
+    plot_map(ax, m)
+    patches = {p.get_gid(): p for p in ax.patches}
+    assert type(patches["region:ell"]).__name__ == "Polygon"
+    assert np.allclose(patches["region:ell"].get_xy()[:6], L_ROOM)
+    assert type(patches["obstacle:u"]).__name__ == "Polygon"
+    assert np.allclose(patches["obstacle:u"].get_xy()[:8], U_BLOCK)
+    # one patch for the U, not one per rectangle of its cover
+    assert sum(1 for p in ax.patches if p.get_gid() == "obstacle:u") == 1
+    plt.close(fig)
+
+
+def test_point_in_polygon_oracle_against_the_cells():
+    """Matplotlib's point-in-polygon test (an independent implementation) against the labels of
+    the cells that contain 1,000 random points, on the floor plan example."""
+    m = ltlplan.Map.from_json(FLOORPLAN)
+    d = m.decompose(visit_depth=0.0)
+    rng = random.Random(5)
+    paths = {r.name: MplPath(np.array(r.polygon)) for r in m.regions if r.polygon is not None}
+    checked = 0
+    for _ in range(1000):
+        p = (rng.uniform(0, 20), rng.uniform(0, 12))
+        c = d.locate(p)
+        if c < 0:
+            continue  # in an obstacle grown by the radius
+        labels = set(d.label_names(c))
+        for name, path in paths.items():
+            assert (name in labels) == path.contains_point(p), (name, p)
+        checked += 1
+    assert checked > 800
+
+
+# --- planning ----------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("planner", PLANNERS)
+def test_l_shaped_room_and_u_obstacle_with_every_planner_verified(planner):
+    m = ltlplan.Map.from_dict(floor())
+    # the L, then into the U's pocket, then the dock
+    res = ltlplan.plan(m, "F(ell & F(pocket & F(dock)))", planner=planner, seed=3, verify=True)
+    assert res.solved, f"{res.status}: {res.message}"
+    rep = res.tracking
+    assert rep.passed, rep.reason
+    assert rep.collision is None and rep.min_obstacle_distance >= -rep.options.collision_tolerance
+    # the L's visit keeps the robot's disc inside the L (the conservative erosion)
+    ell = MplPath(np.array(L_ROOM))
+    angles = np.linspace(0, 2 * np.pi, 24, endpoint=False)
+    assert any(
+        all(ell.contains_point((x + 0.299 * np.cos(a), y + 0.299 * np.sin(a))) for a in angles)
+        for x, y in res.path
+    )
+
+
+@pytest.mark.parametrize("planner", PLANNERS)
+def test_floor_plan_example_with_every_planner_verified(planner):
+    m = ltlplan.Map.from_json(FLOORPLAN)
+    res = ltlplan.plan(m, m.tasks["rounds"]["ltl"], planner=planner, seed=2, verify=True)
+    assert res.solved, f"{res.status}: {res.message}"
+    assert res.tracking.passed, res.tracking.reason
+    wet = MplPath(np.array(m.region("wet").polygon))
+    assert not any(wet.contains_point(tuple(p)) for p in res.tracking.trajectory[:, :2])
+
+
+def rect_as_polygon(item: dict) -> dict:
+    x0, y0, x1, y1 = item.pop("rect")
+    item["polygon"] = [[x0, y0], [x1, y0], [x1, y1], [x0, y1]]
+    return item
+
+
+@pytest.mark.parametrize("planner", PLANNERS)
+def test_rectangles_given_as_polygons_plan_the_same(planner):
+    rects = json.loads((ROOT / "examples" / "paper.json").read_text())
+    rects["robot_radius"] = 0.2
+    polys = copy.deepcopy(rects)
+    polys["regions"] = [rect_as_polygon(r) for r in polys["regions"]]
+    polys["obstacles"] = [rect_as_polygon(o) for o in polys["obstacles"]]
+    a, b = ltlplan.Map.from_dict(rects), ltlplan.Map.from_dict(polys)
+    da, db = a.decompose(), b.decompose()
+    assert [(c.rect, da.label_names(c.id)) for c in da.cells] == [
+        (c.rect, db.label_names(c.id)) for c in db.cells
+    ]
+    task = rects["tasks"]["sequential_with_safety"]["ltl"]
+    ra = ltlplan.plan(a, task, planner=planner, seed=4)
+    rb = ltlplan.plan(b, task, planner=planner, seed=4)
+    assert ra.solved and rb.solved
+    assert np.array_equal(ra.path, rb.path)
+    assert ra.route == rb.route
+
+
+def test_region_with_an_obstacle_hole_and_goal_scheduling_refusal():
+    d = floor(
+        regions=[
+            {"name": "hall", "polygon": [[2, 2], [10, 2], [10, 8], [8, 8], [8, 4], [4, 4], [4, 8], [2, 8]]}
+        ],
+        obstacles=[{"name": "pillar", "rect": [5, 2.5, 7, 3.5]}],
+        robot_radius=0.1,
+    )
+    m = ltlplan.Map.from_dict(d)
+    dec = m.decompose(visit_depth=0.0)
+    assert dec.locate((6, 3)) == -1
+    hall = sum(c.area for c in dec.cells if "hall" in dec.label_names(c.id))
+    assert hall == pytest.approx(32.0 - 2.2 * 1.2)
+    res = ltlplan.plan(m, "F hall", planner="rrt", seed=1, verify=True)
+    assert res.solved and res.tracking.passed, res.message
+    none = ltlplan.plan(m, "F hall", high_level="none")
+    assert none.status == "unsupported_task" and "region 'hall' is a polygon" in none.message
+
+
+def test_task_optimum_refuses_polygon_regions_clearly():
+    from ltlplan.plan import resolve_task
+
+    m = ltlplan.Map.from_dict(floor())
+    dfa, _ = resolve_task("F ell", m, m.decompose())
+    with pytest.raises(ValueError, match="region 'ell' is a polygon"):
+        _core.task_optimum(m.core, dfa)
