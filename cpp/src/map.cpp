@@ -513,7 +513,7 @@ void Map::validate() {
       if (o.outline >= 0 && static_cast<std::size_t>(o.outline) >= obstacle_outlines.size()) {
         fail("obstacles[" + std::to_string(i) + "]", "names an outline that does not exist");
       }
-      if (o.outline >= 0 && o.part > 0) {
+      if (o.outline >= 0 && o.part > 0 && i > 0 && obstacles[i - 1].outline == o.outline) {
         file_index[i] = file_index[i - 1];
         continue;
       }

@@ -6,6 +6,7 @@ from __future__ import annotations
 import copy
 import json
 import random
+import warnings
 from pathlib import Path
 
 import matplotlib
@@ -14,6 +15,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 from matplotlib.path import Path as MplPath
 
 import ltlplan
@@ -252,3 +255,125 @@ def test_task_optimum_refuses_polygon_regions_clearly():
     dfa, _ = resolve_task("F ell", m, m.decompose())
     with pytest.raises(ValueError, match="region 'ell' is a polygon"):
         _core.task_optimum(m.core, dfa)
+
+
+# --- the validator, fuzzed against a brute-force oracle -----------------------------------------
+
+DOCUMENTED = (
+    "needs at least 3 vertices",
+    "needs at least 3 distinct vertices",
+    "must be finite",
+    "are the same point",
+    "is slanted; only polygons whose edges are all horizontal or vertical",
+    "cross at",
+    "overlap",
+    "is outside the workspace",
+)
+
+
+def simple_by_brute_force(v: list[tuple[float, float]]) -> bool:
+    """Whether a polygon whose edges are all axis-aligned and of positive length is simple: no
+    two neighbouring edges run back along each other, no two other edges share a point."""
+    n = len(v)
+    edges = [(v[i], v[(i + 1) % n]) for i in range(n)]
+
+    def box(e):
+        (ax, ay), (bx, by) = e
+        return min(ax, bx), min(ay, by), max(ax, bx), max(ay, by)
+
+    for i in range(n):
+        (ax, ay), (bx, by) = edges[i]
+        (cx, cy), (dx, dy) = edges[(i + 1) % n]
+        if (bx - ax) * (dx - cx) + (by - ay) * (dy - cy) < 0:  # collinear and opposite
+            return False
+    for i in range(n):
+        for j in range(i + 1, n):
+            if j == i + 1 or (i == 0 and j == n - 1):
+                continue
+            a, b = box(edges[i]), box(edges[j])
+            if a[0] <= b[2] and b[0] <= a[2] and a[1] <= b[3] and b[1] <= a[3]:
+                return False
+    return True
+
+
+def ray_inside(v, p) -> bool:
+    inside = False
+    for i in range(len(v)):
+        (xi, yi), (xj, yj) = v[i], v[i - 1]
+        if (yi > p[1]) != (yj > p[1]) and p[0] < (xj - xi) * (p[1] - yi) / (yj - yi) + xi:
+            inside = not inside
+    return inside
+
+
+def walk_polygon(moves: list[int], scale: float) -> list[tuple[float, float]]:
+    """Vertices of a closed rectilinear walk: alternating x and y moves from (0, 0), closed by
+    an x move back to x = 0 and the implicit y move to the start."""
+    x = y = 0.0
+    v = [(x, y)]
+    for k, d in enumerate(moves):
+        if k % 2 == 0:
+            x += d * scale
+        else:
+            y += d * scale
+        v.append((x, y))
+    if len(moves) % 2 == 1:  # end with a y move
+        v.append((x, y))
+    v.append((0.0, y))
+    return v
+
+
+@settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    moves=st.lists(st.integers(-6, 6), min_size=1, max_size=24),
+    scale=st.sampled_from([1.0, 0.25, 1e-3]),
+    slant=st.one_of(st.none(), st.tuples(st.integers(0, 30), st.floats(-0.5, 0.5, allow_nan=False))),
+    closing=st.booleans(),
+    reverse=st.booleans(),
+)
+def test_fuzz_validator_gives_only_documented_errors_and_exact_covers(moves, scale, slant, closing, reverse):
+    v = walk_polygon(moves, scale)
+    if reverse:
+        v = v[::-1]
+    if slant is not None and slant[1] != 0.0:
+        k = slant[0] % len(v)
+        v[k] = (v[k][0] + slant[1] * scale, v[k][1])
+    given_v = [list(p) for p in v] + ([list(v[0])] if closing else [])
+    base = {"schema_version": 1, "workspace": {"rect": [-200, -200, 200, 200]}, "start": [199, 199]}
+    for where in ("regions", "obstacles"):
+        data = dict(base, **{where: [{"name": "p", "polygon": copy.deepcopy(given_v)}]})
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", ltlplan.MapWarning)
+                m = ltlplan.Map.from_dict(data)
+        except ValueError as e:
+            msg = str(e)
+            assert msg.startswith(f"{where}[0].polygon"), msg
+            assert any(d in msg for d in DOCUMENTED), msg
+            accepted = False
+        else:
+            accepted = True
+        # the oracle: the same decision
+        w = [tuple(p) for p in given_v]
+        if len(w) > 1 and w[0] == w[-1]:  # one explicit closing vertex is dropped
+            w.pop()
+        n = len(w)
+        zero = any(w[i] == w[(i + 1) % n] for i in range(n))
+        slanted = any(w[i][0] != w[(i + 1) % n][0] and w[i][1] != w[(i + 1) % n][1] for i in range(n))
+        expect = n >= 3 and not zero and not slanted and simple_by_brute_force(w)
+        assert accepted == expect, (where, w)
+        if not accepted:
+            continue
+        pieces = m.region("p").pieces if where == "regions" else tuple(o.rect for o in m.obstacles)
+        xs, ys = np.array(w).T
+        shoelace = abs(0.5 * float(np.sum(xs * np.roll(ys, -1) - np.roll(xs, -1) * ys)))
+        area = sum((p[2] - p[0]) * (p[3] - p[1]) for p in pieces)
+        assert area == pytest.approx(shoelace, rel=1e-12, abs=1e-12)
+        for i, a in enumerate(pieces):
+            for b in pieces[i + 1 :]:
+                assert not (a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3])
+        rng = random.Random(len(w))
+        x0, x1, y0, y1 = xs.min(), xs.max(), ys.min(), ys.max()
+        for _ in range(50):
+            p = (rng.uniform(x0, x1), rng.uniform(y0, y1))
+            in_pieces = any(q[0] < p[0] < q[2] and q[1] < p[1] < q[3] for q in pieces)
+            assert in_pieces == ray_inside(w, p), (w, p)
