@@ -377,3 +377,23 @@ def test_fuzz_validator_gives_only_documented_errors_and_exact_covers(moves, sca
             p = (rng.uniform(x0, x1), rng.uniform(y0, y1))
             in_pieces = any(q[0] < p[0] < q[2] and q[1] < p[1] < q[3] for q in pieces)
             assert in_pieces == ray_inside(w, p), (w, p)
+
+
+def test_target_in_a_polygon_region_near_its_reflex_corner():
+    d = floor()
+    d["regions"][0]["target"] = [8.9, 6.9]
+    d["regions"][0]["target_tolerance"] = 0.4
+    m = ltlplan.Map.from_dict(d)
+    dec = m.decompose()
+    h = 0.4 / np.sqrt(2)
+    got = sorted(tuple(p) for p in dec.visit_pieces[0])
+    # the target's square cut to the L: its part in the notch above the lower arm is left out
+    want = sorted([(8.9 - h, 6.9 - h, 9.0, 7.0), (9.0, 6.9 - h, 8.9 + h, 6.9 + h)])
+    assert np.allclose(got, want)
+    assert dec.visit_depths[0] == -1.0
+    res = ltlplan.plan(m, "F ell", planner="rrtconnect", seed=1, verify=True)
+    assert res.solved and res.tracking.passed, res.message
+    assert min(np.hypot(x - 8.9, y - 6.9) for x, y in res.path) <= 0.4
+    # a target in the notch is outside the polygon
+    d["regions"][0]["target"] = [8.5, 8.5]
+    assert "regions[0].target: (8.5, 8.5) is outside the region 'ell' (a polygon)" in error_of(d)
