@@ -397,3 +397,40 @@ def test_target_in_a_polygon_region_near_its_reflex_corner():
     # a target in the notch is outside the polygon
     d["regions"][0]["target"] = [8.5, 8.5]
     assert "regions[0].target: (8.5, 8.5) is outside the region 'ell' (a polygon)" in error_of(d)
+
+
+def test_visit_depth_fallbacks_for_polygon_regions():
+    thin = [[1, 5], [5, 5], [5, 5.4], [1.4, 5.4], [1.4, 8], [1, 8]]  # an L of 0.4 m wide arms
+    blocked = [[7, 1], [11, 1], [11, 4], [9, 4], [9, 2], [7, 2]]  # an L under an obstacle
+    d = floor(
+        regions=[{"name": "thin", "polygon": thin}, {"name": "hidden", "polygon": blocked}],
+        obstacles=[{"name": "cover", "rect": [6.5, 0.5, 11.5, 4.5]}],
+    )
+    with pytest.warns(ltlplan.MapWarning, match="region 'hidden' is entirely covered by obstacles"):
+        m = ltlplan.Map.from_dict(d)
+    dec = m.decompose()  # visit depth = the radius, 0.3 m
+    notes = " ".join(dec.visit_notes)
+    assert "region 'thin': no part of the polygon is deeper than visit_depth 0.3 m" in notes
+    assert "region 'hidden': its part deeper than visit_depth 0.3 m is blocked by obstacles" in notes
+    assert list(dec.visit_depths) == [0.0, 0.0]
+    assert sorted(map(tuple, dec.visit_pieces[0])) == sorted(m.region("thin").pieces)
+    # a depth the arms allow: the erosion keeps the disc inside the L
+    dec = m.decompose(visit_depth=0.15)
+    assert dec.visit_depths[0] == 0.15
+    area = sum((p[2] - p[0]) * (p[3] - p[1]) for p in dec.visit_pieces[0])
+    # the arms shrunk by 0.15 on each side: 3.7 x 0.1 and 0.1 x 2.7, sharing 0.1 x 0.1
+    assert area == pytest.approx(0.37 + 0.27 - 0.01, abs=1e-9)
+
+
+@pytest.mark.parametrize("merge", [True, False])
+def test_cells_match_the_polygons_with_and_without_merging(merge):
+    m = ltlplan.Map.from_json(FLOORPLAN)
+    d = m.decompose(merge, visit_depth=0.0)
+    paths = {r.name: MplPath(np.array(r.polygon)) for r in m.regions if r.polygon is not None}
+    for c in d.cells:
+        x0, y0, x1, y1 = c.rect
+        centre = ((x0 + x1) / 2, (y0 + y1) / 2)
+        for name, path in paths.items():
+            assert (name in d.label_names(c.id)) == path.contains_point(centre), (merge, name, c.rect)
+    free = sum(c.area for c in d.cells)
+    assert free == pytest.approx(m.decompose(not merge, visit_depth=0.0).free_area)
