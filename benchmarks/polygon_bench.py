@@ -6,6 +6,7 @@ sides) in the lower half of a 100 m x 50 m workspace and one polygon region of N
 upper half; the robot (radius 0.05 m) plans "F r" from the lower-left corner.
 
     python benchmarks/polygon_bench.py --vertices 10 100 500 1000 2000 --seeds 3
+    python benchmarks/polygon_bench.py --vertices 10 --seeds 1 --combs 500 2500 4999   # worst cases
 """
 
 from __future__ import annotations
@@ -62,11 +63,25 @@ def polygon_map(vertices: int, seed: int) -> dict:
     }
 
 
+def comb(teeth: int, distinct: bool) -> list[list[float]]:
+    """A comb of `teeth` long horizontal teeth on a vertical spine (4 teeth + 2 vertices): the
+    worst case of a pairwise self-intersection test (every tooth overlaps every other in x);
+    with `distinct` lengths also of the rectangle cover's sweep (every slab crossed by many)."""
+    s = 0.009
+    v = [[0.0, 0.0]]
+    for k in range(teeth):
+        length = 2 + (k * 7919 % teeth) * (90.0 / teeth) if distinct else 90.0
+        v += [[length, 2 * k * s], [length, (2 * k + 1) * s], [1.0, (2 * k + 1) * s], [1.0, (2 * k + 2) * s]]
+    v.append([0.0, 2 * teeth * s])
+    return v
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--vertices", type=int, nargs="+", default=[10, 50, 100, 500, 1000, 2000])
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--planner", default="rrtconnect")
+    ap.add_argument("--combs", type=int, nargs="*", default=[], help="also read combs of these many teeth")
     args = ap.parse_args()
     print(
         "| vertices (obstacle, region) | obstacle rectangles | region rectangles | read ms | decompose ms "
@@ -100,6 +115,26 @@ def main() -> None:
             f"| {counts[0]}, {counts[1]} | {counts[2]} | {counts[3]} | {1e3 * med(read):.2f} "
             f"| {1e3 * med(dec):.2f} | {int(med(cells))} | {1e3 * med(plan_t):.1f} | {solved}/{args.seeds} |"
         )
+
+    if args.combs:
+        print()
+        print("| comb | vertices | rectangles | read ms |")
+        print("|---|---|---|---|")
+    for teeth in args.combs:
+        for distinct in (False, True):
+            data = {
+                "schema_version": 1,
+                "workspace": {"rect": [-1, -1, 100, 100]},
+                "start": [99, 99],
+                "obstacles": [{"name": "comb", "polygon": comb(teeth, distinct)}],
+            }
+            t = time.perf_counter()
+            m = ltlplan.Map.from_dict(data)
+            ms = 1e3 * (time.perf_counter() - t)
+            kind = "teeth of distinct lengths" if distinct else "equal teeth"
+            print(
+                f"| {teeth} {kind} | {len(data['obstacles'][0]['polygon'])} | {len(m.obstacles)} | {ms:.1f} |"
+            )
 
 
 if __name__ == "__main__":

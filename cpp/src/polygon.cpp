@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <stdexcept>
 #include <utility>
 
@@ -165,11 +166,8 @@ RectilinearPolygon rectilinearPolygon(const std::vector<Vec2>& given, const std:
     i += count;
   }
   // No two edges that are not neighbours on the outline may meet; neighbours meet only at
-  // their common vertex (they are perpendicular). A sweep in x prunes the pairs.
+  // their common vertex (they are perpendicular, and parallel edges are never neighbours).
   const std::size_t m = edges.size();
-  std::vector<std::size_t> order(m);
-  for (std::size_t i = 0; i < m; ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return edges[a].xmin() < edges[b].xmin(); });
   // The given edge of merged edge e that holds p (for the message).
   auto givenEdge = [&](const Edge& e, const Vec2& p) {
     for (std::size_t c = 0; c < e.count; ++c) {
@@ -183,22 +181,73 @@ RectilinearPolygon rectilinearPolygon(const std::vector<Vec2>& given, const std:
     }
     return e.first;
   };
-  for (std::size_t oi = 0; oi < m; ++oi) {
-    const std::size_t i = order[oi];
+  auto report = [&](std::size_t i, std::size_t j) {
     const Edge& e = edges[i];
-    for (std::size_t oj = oi + 1; oj < m && edges[order[oj]].xmin() <= e.xmax(); ++oj) {
-      const std::size_t j = order[oj];
-      if (j == (i + 1) % m || i == (j + 1) % m) continue;
-      const Edge& f = edges[j];
-      Vec2 at;
-      if (!contact(e, f, &at)) continue;
-      std::size_t ke = givenEdge(e, at);
-      std::size_t kf = givenEdge(f, at);
-      if (ke > kf) std::swap(ke, kf);
-      const bool same_line = e.horizontal() == f.horizontal();
-      fail(field, "edges " + std::to_string(ke) + " and " + std::to_string(kf) +
-                      (same_line ? " overlap at " : " cross at ") + pointStr(at) +
-                      ": the outline of a polygon must not cross or touch itself");
+    const Edge& f = edges[j];
+    Vec2 at;
+    contact(e, f, &at);
+    std::size_t ke = givenEdge(e, at);
+    std::size_t kf = givenEdge(f, at);
+    if (ke > kf) std::swap(ke, kf);
+    fail(field, "edges " + std::to_string(ke) + " and " + std::to_string(kf) +
+                    (e.horizontal() == f.horizontal() ? " overlap at " : " cross at ") + pointStr(at) +
+                    ": the outline of a polygon must not cross or touch itself");
+  };
+  // Parallel edges on one line, in order along it: each must begin after the ones before end.
+  for (const bool horizontal : {true, false}) {
+    std::vector<std::size_t> ids;
+    for (std::size_t i = 0; i < m; ++i) {
+      if (edges[i].horizontal() == horizontal) ids.push_back(i);
+    }
+    auto line = [&](std::size_t i) { return horizontal ? edges[i].a.y() : edges[i].a.x(); };
+    auto lo = [&](std::size_t i) { return horizontal ? edges[i].xmin() : edges[i].ymin(); };
+    auto hi = [&](std::size_t i) { return horizontal ? edges[i].xmax() : edges[i].ymax(); };
+    std::sort(ids.begin(), ids.end(), [&](std::size_t a, std::size_t b) {
+      return line(a) != line(b) ? line(a) < line(b) : lo(a) < lo(b);
+    });
+    for (std::size_t k = 1, reach = ids.empty() ? 0 : ids[0]; k < ids.size(); ++k) {
+      const std::size_t i = ids[k];
+      if (line(i) == line(reach) && lo(i) <= hi(reach)) report(reach, i);
+      if (line(i) != line(reach) || hi(i) > hi(reach)) reach = i;
+    }
+  }
+  // Horizontal against vertical edges: a sweep in x over the horizontal edges, each active on
+  // [xmin, xmax] (closed), keyed by y; a vertical edge meets those in its y range, of which
+  // only its two neighbours may touch it (at its ends).
+  {
+    struct Event {
+      double x;
+      int kind;  // 0 a horizontal edge starts, 1 a vertical edge, 2 a horizontal edge ends
+      std::size_t edge;
+    };
+    std::vector<Event> events;
+    events.reserve(m + m / 2 + 1);
+    for (std::size_t i = 0; i < m; ++i) {
+      if (edges[i].horizontal()) {
+        events.push_back({edges[i].xmin(), 0, i});
+        events.push_back({edges[i].xmax(), 2, i});
+      } else {
+        events.push_back({edges[i].a.x(), 1, i});
+      }
+    }
+    std::sort(events.begin(), events.end(), [](const Event& a, const Event& b) {
+      return a.x != b.x ? a.x < b.x : (a.kind != b.kind ? a.kind < b.kind : a.edge < b.edge);
+    });
+    std::multimap<double, std::size_t> active;
+    std::vector<std::multimap<double, std::size_t>::iterator> at(m, active.end());
+    for (const Event& ev : events) {
+      const Edge& e = edges[ev.edge];
+      if (ev.kind == 0) {
+        at[ev.edge] = active.emplace(e.a.y(), ev.edge);
+      } else if (ev.kind == 2) {
+        active.erase(at[ev.edge]);
+      } else {
+        for (auto it = active.lower_bound(e.ymin()); it != active.end() && it->first <= e.ymax(); ++it) {
+          const std::size_t h = it->second;
+          if (h == (ev.edge + 1) % m || ev.edge == (h + 1) % m) continue;  // a neighbour, at an end
+          report(h, ev.edge);
+        }
+      }
     }
   }
   RectilinearPolygon out;
@@ -235,21 +284,26 @@ RectilinearPolygon rectilinearPolygon(const std::vector<Vec2>& given, const std:
   std::sort(xs.begin(), xs.end());
   xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
   std::sort(spans.begin(), spans.end(), [](const Span& a, const Span& b) { return a.x0 < b.x0; });
-  std::vector<std::size_t> active;  // the spans covering the slab
+  // The y's of the spans covering the slab, kept sorted (no two are equal: they would overlap).
   std::vector<double> ys;
+  std::vector<std::size_t> by_end(spans.size());
+  for (std::size_t i = 0; i < by_end.size(); ++i) by_end[i] = i;
+  std::sort(by_end.begin(), by_end.end(), [&](std::size_t a, std::size_t b) { return spans[a].x1 < spans[b].x1; });
   std::vector<std::pair<double, double>> inside;
   std::size_t next_span = 0;
+  std::size_t next_end = 0;
   RunMerger runs(&out.pieces);
   for (std::size_t k = 0; k + 1 < xs.size(); ++k) {
     const double xa = xs[k];
     const double xb = xs[k + 1];
-    // Spans starting at xa enter, spans ending at xa leave.
-    while (next_span < spans.size() && spans[next_span].x0 <= xa) active.push_back(next_span++);
-    active.erase(std::remove_if(active.begin(), active.end(), [&](std::size_t s) { return spans[s].x1 <= xa; }),
-                 active.end());
-    ys.clear();
-    for (std::size_t s : active) ys.push_back(spans[s].y);
-    std::sort(ys.begin(), ys.end());
+    // Spans ending at xa leave, spans starting at xa enter.
+    for (; next_end < by_end.size() && spans[by_end[next_end]].x1 <= xa; ++next_end) {
+      const auto it = std::lower_bound(ys.begin(), ys.end(), spans[by_end[next_end]].y);
+      if (it != ys.end() && *it == spans[by_end[next_end]].y) ys.erase(it);
+    }
+    for (; next_span < spans.size() && spans[next_span].x0 <= xa; ++next_span) {
+      ys.insert(std::lower_bound(ys.begin(), ys.end(), spans[next_span].y), spans[next_span].y);
+    }
     if (ys.size() % 2 != 0) throw std::logic_error(field + ": odd number of crossings in a slab");
     inside.clear();
     for (std::size_t i = 0; i < ys.size(); i += 2) inside.emplace_back(ys[i], ys[i + 1]);

@@ -329,8 +329,13 @@ def walk_polygon(moves: list[int], scale: float) -> list[tuple[float, float]]:
     slant=st.one_of(st.none(), st.tuples(st.integers(0, 30), st.floats(-0.5, 0.5, allow_nan=False))),
     closing=st.booleans(),
     reverse=st.booleans(),
+    zero=st.sampled_from([False, False, False, True]),
 )
-def test_fuzz_validator_gives_only_documented_errors_and_exact_covers(moves, scale, slant, closing, reverse):
+def test_fuzz_validator_gives_only_documented_errors_and_exact_covers(
+    moves, scale, slant, closing, reverse, zero
+):
+    if not zero:  # most walks without zero-length moves, so that crossings and covers are tested
+        moves = [d or 1 for d in moves]
     v = walk_polygon(moves, scale)
     if reverse:
         v = v[::-1]

@@ -21,8 +21,9 @@ struct RectilinearPolygon {
   Rect bounds;
 };
 
-/// The most vertices a polygon may have (the self-intersection test is quadratic in the worst
-/// case: a comb of long edges).
+/// The most vertices a polygon may have. The self-intersection test is a sweep, O(n log n); the
+/// rectangle cover costs the number of slabs times the edges crossing them (quadratic for a
+/// comb of long teeth of different lengths).
 constexpr std::size_t kMaxPolygonVertices = 20000;
 
 /// Validate `vertices` as a simple rectilinear polygon and cover it by rectangles. Rules, each
