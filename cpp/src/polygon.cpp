@@ -251,8 +251,13 @@ RectilinearPolygon rectilinearPolygon(const std::vector<Vec2>& given, const std:
     }
   }
   RectilinearPolygon out;
-  const double area = shoelaceArea(v);
-  if (area < 0.0) {
+  // Orientation without arithmetic (the shoelace sum can overflow): at the lowest, then
+  // leftmost vertex (a corner), a counter-clockwise outline leaves along the bottom (+x).
+  std::size_t low = 0;
+  for (std::size_t k = 1; k < n; ++k) {
+    if (v[k].y() < v[low].y() || (v[k].y() == v[low].y() && v[k].x() < v[low].x())) low = k;
+  }
+  if (dir[low] != 0) {
     std::reverse(v.begin(), v.end());
     out.reversed = true;
   }

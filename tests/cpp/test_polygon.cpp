@@ -188,6 +188,17 @@ TEST(Polygon, ClockwiseIsReversedWithAWarningAndClosingVertexDropped) {
   EXPECT_EQ(again.toJson(), m.toJson());
 }
 
+TEST(Polygon, OrientationOfHugeCoordinatesNeedsNoArithmetic) {
+  // The shoelace sum overflows here; the orientation is read off the lowest-leftmost corner.
+  std::vector<Vec2> ccw;
+  for (const auto& [x, y] : kL) ccw.emplace_back(1e300 * x, 1e300 * y);
+  EXPECT_FALSE(rectilinearPolygon(ccw, "p").reversed);
+  const RectilinearPolygon cw = rectilinearPolygon(std::vector<Vec2>(ccw.rbegin(), ccw.rend()), "p");
+  EXPECT_TRUE(cw.reversed);
+  EXPECT_EQ(cw.vertices, ccw);
+  EXPECT_EQ(cw.pieces.size(), 2U);
+}
+
 TEST(Polygon, AreaOfPiecesIsTheShoelaceAreaAndPiecesAreDisjoint) {
   std::mt19937 rng(7);
   for (int trial = 0; trial < 200; ++trial) {
