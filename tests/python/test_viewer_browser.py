@@ -393,3 +393,20 @@ def test_demo_index_and_pages_open(browser, tmp_path) -> None:
             == 34
         )
     assert errors == [], errors
+
+
+def test_polygon_regions_are_drawn_as_polygons(browser, tmp_path) -> None:
+    """The floor plan's polygon regions are SVG polygons with their vertices, not bounding boxes."""
+    page = tmp_path / "floorplan.html"
+    floorplan = str(ROOT / "examples" / "floorplan" / "floorplan.json")
+    assert main(["plan", floorplan, "--ltl", "F(lab & F(kitchen))", "--verify", "--html", str(page)]) == 0
+    errors = _open(browser, page)
+    assert errors == [], errors
+    points = _js(
+        browser,
+        "return Array.from(document.querySelectorAll('g.region')).map("
+        "g => [g.getAttribute('data-name'), g.querySelector('polygon') ? "
+        "g.querySelector('polygon').getAttribute('points').split(' ').length : 0])",
+    )
+    assert dict(points) == {"home": 0, "lab": 6, "kitchen": 6, "dock": 0, "wet": 8}
+    _shot(browser, "floorplan.png")
