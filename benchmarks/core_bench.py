@@ -1,9 +1,11 @@
-"""Time the core's phases on the paper map: decomposition, product search, each planner.
+"""Time the core's phases on the paper map: reading maps, decomposition, product search, each planner.
 
 Every row is the median (and interquartile range) of repeated, seeded runs measured in one
-process, so rows can be compared as ratios.
+process, so rows can be compared as ratios. The "read" rows time ``Map.from_dict`` (a dict
+converted to a JSON document, then the C++ map reader) on the map and on the large random
+benchmark maps.
 
-    python benchmarks/core_bench.py [--repeats 50] [--map examples/paper.json]
+    python benchmarks/core_bench.py [--repeats 50] [--map examples/paper.json] [--phases read,plan]
 """
 
 from __future__ import annotations
@@ -35,12 +37,38 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--map", default=str(ROOT / "examples" / "paper.json"))
     ap.add_argument("--repeats", type=int, default=50)
+    ap.add_argument(
+        "--phases",
+        default="read,plan",
+        help="comma-separated: read (map reading), plan (decomposition, product search, planners)",
+    )
     args = ap.parse_args()
+    phases = set(args.phases.split(","))
+    rows = []
+    if "read" in phases:
+        for path in (Path(args.map), *(ROOT / "benchmarks" / "maps" / f"random{n}.json" for n in (2000, 10000))):
+            data = json.loads(path.read_text())
+            rows.append(
+                (
+                    f"read {path.name} ({len(data.get('obstacles', []))} obstacles, Map.from_dict)",
+                    *measure(lambda i, d=data: ltlplan.Map.from_dict(d), args.repeats),
+                )
+            )
+    if "plan" in phases:
+        rows += plan_rows(args)
+    width = max(len(r[0]) for r in rows)
+    print(f"{'phase':<{width}}  {'median ms':>10}  {'q1 ms':>8}  {'q3 ms':>8}")
+    for name, med, q1, q3 in rows:
+        print(f"{name:<{width}}  {med * 1e3:>10.3f}  {q1 * 1e3:>8.3f}  {q3 * 1e3:>8.3f}")
+
+
+def plan_rows(args: argparse.Namespace) -> list[tuple[str, float, float, float]]:
+    """Decomposition, product search and planner rows on ``args.map``."""
     m = ltlplan.Map.from_json(args.map)
     letters = [set(x) for x in m.decompose().letters()]
     dfa = _core.Dfa.from_json_text(ltl.to_dfa(SEQUENTIAL, letters=letters).to_json())
     task = SEQUENTIAL
-    rows = []
+    rows: list[tuple[str, float, float, float]] = []
     for merge in (True, False):
         d = _core.decompose(m.core, merge)
         name = "merged" if merge else "grid"
@@ -85,10 +113,7 @@ def main() -> None:
                 *measure(lambda i, p=planner: ltlplan.plan(m, task, planner=p, seed=i), args.repeats),
             )
         )
-    width = max(len(r[0]) for r in rows)
-    print(f"{'phase':<{width}}  {'median ms':>10}  {'q1 ms':>8}  {'q3 ms':>8}")
-    for name, med, q1, q3 in rows:
-        print(f"{name:<{width}}  {med * 1e3:>10.3f}  {q1 * 1e3:>8.3f}  {q3 * 1e3:>8.3f}")
+    return rows
 
 
 if __name__ == "__main__":

@@ -54,9 +54,9 @@ class OneWayZone:
         ...
 class Map:
     @staticmethod
-    def from_dict(data: dict, fast: bool = True, base_dir: str = '') -> Map:
+    def from_dict(data: dict, base_dir: str = '') -> Map:
         """
-        Parse and validate a map from a dict (raises ValueError). fast: read a well-formed dict directly (False: always through a JSON document; the result is the same). base_dir: where a relative "grid" path is read from.
+        Parse and validate a map from a dict with the JSON format's keys (raises ValueError naming the field). base_dir: where a relative "grid" path is read from.
         """
     @staticmethod
     def from_grid(values: typing.Annotated[numpy.typing.ArrayLike, numpy.int32], resolution: typing.SupportsFloat | typing.SupportsIndex, origin: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], data: dict, occupied_thresh: typing.SupportsFloat | typing.SupportsIndex = 0.65, free_thresh: typing.SupportsFloat | typing.SupportsIndex = 0.196) -> Map:

@@ -90,7 +90,7 @@ class Map:
         """
         if not isinstance(data, dict):
             raise ValueError("map: must be a JSON object (a dict), got " + type(data).__name__)
-        return cls(_core.Map.from_dict(data, True, "" if base_dir is None else os.fspath(base_dir)), source)
+        return cls(_core.Map.from_dict(data, "" if base_dir is None else os.fspath(base_dir)), source)
 
     @classmethod
     def from_grid(

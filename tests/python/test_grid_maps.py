@@ -234,24 +234,25 @@ def test_office_floors_plan_and_verify_with_every_planner(planner: str, size, se
     assert d.first_collision(res.path, 0.0) is None
 
 
-def test_region_kinds_read_by_both_readers() -> None:
+def test_region_kinds_read_from_a_dict_and_from_text() -> None:
     doc = json.loads((ROOT / "examples" / "paper.json").read_text())
-    fast = ltlplan.Map.from_dict(doc)
-    slow = ltlplan.Map(ltlplan._core.Map.from_dict(doc, False))
+    from_dict = ltlplan.Map.from_dict(doc)
+    from_text = ltlplan.Map(ltlplan._core.Map.from_json_text(json.dumps(doc)))
     assert (
-        [r.kind for r in fast.regions]
-        == [r.kind for r in slow.regions]
+        [r.kind for r in from_dict.regions]
+        == [r.kind for r in from_text.regions]
         == ["start", "goal", "goal", "goal", "goal", "unsafe"]
     )
-    assert region_kind(fast.region("us")) == "unsafe"
+    assert region_kind(from_dict.region("us")) == "unsafe"
     doc["regions"][1].pop("kind")
     assert region_kind(ltlplan.Map.from_dict(doc).region("g1")) == "goal"  # the documented default
     doc["regions"][1]["kind"] = "charging dock"  # free text
     assert ltlplan.Map.from_dict(doc).region("g1").kind == "charging dock"
     doc["regions"][1]["kind"] = ""
-    for fast_path in (True, False):
-        with pytest.raises(ValueError, match=r"regions\[1\].kind"):
-            ltlplan._core.Map.from_dict(doc, fast_path)
+    with pytest.raises(ValueError, match=r"regions\[1\].kind"):
+        ltlplan._core.Map.from_dict(doc)
+    with pytest.raises(ValueError, match=r"regions\[1\].kind"):
+        ltlplan._core.Map.from_json_text(json.dumps(doc))
     doc["regions"][1]["kind"] = "goal"
     doc["frame_id"] = "odom"
     assert ltlplan.Map.from_dict(doc).frame_id == "odom"

@@ -4,6 +4,7 @@ the robust reading of the task's DFA (planning, the label trace and verification
 from __future__ import annotations
 
 import itertools
+import json
 import math
 
 import numpy as np
@@ -225,7 +226,7 @@ def test_a_region_target_is_reached():
         assert np.hypot(driven[:, 0] - 9.2, driven[:, 1] - 0.8).min() <= 0.05 + 1e-6
 
 
-def test_the_target_is_carried_through_both_map_readers():
+def test_the_target_is_read_the_same_from_a_dict_and_from_text():
     dock = {
         "name": "dock",
         "rect": [7.0, 0.0, 10.0, 4.0],
@@ -241,13 +242,13 @@ def test_the_target_is_carried_through_both_map_readers():
         "robot_radius": 0.3,
         "regions": [dock],
     }
-    fast = _core.Map.from_dict(data, fast=True)
-    slow = _core.Map.from_dict(data, fast=False)
-    for cm in (fast, slow):
+    from_dict = _core.Map.from_dict(data)
+    from_text = _core.Map.from_json_text(json.dumps(data))
+    for cm in (from_dict, from_text):
         r = cm.regions[0]
         assert r.target == (9.0, 1.0) and r.target_tolerance == 0.2
         assert r.target_heading == 1.5 and r.heading_tolerance == 0.3
-    assert fast.to_json_text() == slow.to_json_text()
+    assert from_dict.to_json_text() == from_text.to_json_text()
     spec = ltlplan.Map.from_dict(data).regions[0]
     assert spec.target == (9.0, 1.0) and spec.target_heading == 1.5
 
@@ -268,8 +269,8 @@ BAD_TARGETS = [
 
 
 @pytest.mark.parametrize(("extra", "field", "words"), BAD_TARGETS)
-@pytest.mark.parametrize("fast", [True, False])
-def test_bad_targets_are_value_errors_naming_the_field(extra, field, words, fast):
+@pytest.mark.parametrize("text", [False, True])
+def test_bad_targets_are_value_errors_naming_the_field(extra, field, words, text):
     data = {
         "schema_version": 1,
         "workspace": {"rect": [0, 0, 10, 4]},
@@ -279,7 +280,10 @@ def test_bad_targets_are_value_errors_naming_the_field(extra, field, words, fast
         "obstacles": [{"name": "pillar", "rect": [8.0, 1.8, 8.3, 2.2]}],
     }
     with pytest.raises(ValueError, match=r"regions\[0\]\.") as e:
-        _core.Map.from_dict(data, fast=fast)
+        if text:
+            _core.Map.from_json_text(json.dumps(data))
+        else:
+            _core.Map.from_dict(data)
     assert str(e.value).startswith(field), str(e.value)
     assert words in str(e.value)
 
