@@ -18,6 +18,7 @@ from pathlib import Path
 
 import ltlplan
 from ltlplan import _core, ltl
+from ltlplan.automaton import core_dfa
 
 ROOT = Path(__file__).resolve().parents[1]
 SEQUENTIAL = "F(g1 & F(g2 & F(g3 & F g4))) & G(g1 -> G !us)"
@@ -66,7 +67,7 @@ def plan_rows(args: argparse.Namespace) -> list[tuple[str, float, float, float]]
     """Decomposition, product search and planner rows on ``args.map``."""
     m = ltlplan.Map.from_json(args.map)
     letters = [set(x) for x in m.decompose().letters()]
-    dfa = _core.Dfa.from_json_text(ltl.to_dfa(SEQUENTIAL, letters=letters).to_json())
+    dfa = core_dfa(ltl.to_dfa(SEQUENTIAL, letters=letters))
     task = SEQUENTIAL
     rows: list[tuple[str, float, float, float]] = []
     for merge in (True, False):

@@ -108,11 +108,12 @@ def case_dfa(family: str, n: int) -> dict:
 def case_search(n_rects: int, n_goals: int, algorithm: str) -> dict:
     import ltlplan
     from ltlplan import _core, ltl
+    from ltlplan.automaton import core_dfa
 
     m = ltlplan.Map.from_dict(random_map(n_rects))
     d = m.decompose()
     dfa = ltl.to_dfa(coverage(n_goals), letters=[set(x) for x in d.letters()])
-    core = _core.Dfa.from_json_text(dfa.to_json())
+    core = core_dfa(dfa)
     base = peak_mb()
     t0 = time.perf_counter()
     r = _core.search_product(d, core, algorithm)

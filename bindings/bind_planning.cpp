@@ -1,6 +1,8 @@
 // DFA tables, product search, goal scheduling and the planner.
 
 #include <csignal>
+#include <cstdint>
+#include <limits>
 
 #include "common.hpp"
 #include "ltlplan/json_io.hpp"
@@ -20,6 +22,77 @@ py::array_t<int> edgesToArray(const std::vector<std::pair<int, int>>& edges) {
     w(static_cast<py::ssize_t>(i), 1) = edges[i].second;
   }
   return a;
+}
+
+/// Integers read from a Python array-like (a numpy array of an integer dtype, a list or tuple
+/// of ints) through numpy, without a silent cast: floats, booleans and objects are refused
+/// with the field's name. `ndim`: the array's rank (an empty input is always accepted).
+py::array_t<std::int64_t> integerArray(const py::object& obj, int ndim, const std::string& field, const char* shape) {
+  py::array a;
+  try {
+    a = py::module_::import("numpy").attr("asarray")(obj);
+  } catch (const py::error_already_set&) {
+    throw py::value_error(field + ": must be " + shape + " (rows of equal length)");
+  }
+  const char kind = a.dtype().kind();
+  if (a.size() == 0) return py::array_t<std::int64_t>(std::vector<py::ssize_t>(static_cast<std::size_t>(ndim), 0));
+  if (kind != 'i' && kind != 'u') {
+    throw py::value_error(field + ": must hold integers (state indices), got " +
+                          std::string(py::str(a.dtype())) + " values");
+  }
+  if (a.ndim() != ndim) {
+    throw py::value_error(field + ": must be " + shape + ", got a " + std::to_string(a.ndim()) + "-D array");
+  }
+  return py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>(a);
+}
+
+/// One int, or the error the Dfa constructor gives for a state that does not exist.
+int stateIndex(std::int64_t v, const std::string& field) {
+  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) {
+    throw py::value_error(field + ": state " + std::to_string(v) + " does not exist");
+  }
+  return static_cast<int>(v);
+}
+
+/// A DFA's transition table: a (num_states, num_letters) integer array (or rows of ints) as rows.
+std::vector<std::vector<int>> stateTable(const py::object& obj, const std::string& field) {
+  const auto a = integerArray(obj, 2, field, "a (num_states, num_letters) table of state indices");
+  const auto r = a.unchecked<2>();
+  std::vector<std::vector<int>> rows(static_cast<std::size_t>(a.shape(0)),
+                                     std::vector<int>(static_cast<std::size_t>(a.shape(1))));
+  for (py::ssize_t q = 0; q < a.shape(0); ++q) {
+    for (py::ssize_t l = 0; l < a.shape(1); ++l) {
+      rows[static_cast<std::size_t>(q)][static_cast<std::size_t>(l)] =
+          stateIndex(r(q, l), field + "[" + std::to_string(q) + "][" + std::to_string(l) + "]");
+    }
+  }
+  return rows;
+}
+
+/// A list of states: a 1-D integer array, or a list, tuple, set or frozenset of ints.
+std::vector<int> stateList(const py::object& obj, const std::string& field) {
+  const bool is_set = PyAnySet_Check(obj.ptr()) != 0;
+  const auto a = integerArray(is_set ? py::object(py::module_::import("builtins").attr("sorted")(obj)) : obj, 1, field,
+                              "a list of state indices");
+  const auto r = a.unchecked<1>();
+  std::vector<int> out(static_cast<std::size_t>(a.shape(0)));
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) out[static_cast<std::size_t>(i)] = stateIndex(r(i), field);
+  return out;
+}
+
+/// The trap argument: None (no trap) or a state index.
+int trapState(const py::object& trap) {
+  if (trap.is_none()) return -1;
+  if (PyBool_Check(trap.ptr()) || PyIndex_Check(trap.ptr()) == 0) {
+    throw py::value_error("dfa.trap: must be a state index or None, got " +
+                          std::string(py::str(py::type::handle_of(trap).attr("__name__"))));
+  }
+  const py::int_ i(trap);
+  int overflow = 0;
+  const long long v = PyLong_AsLongLongAndOverflow(i.ptr(), &overflow);
+  // Negative values mean "none" / "find it" to the constructor: not for Python callers.
+  if (overflow != 0 || v < 0) throw py::value_error("dfa.trap: is not a state index");
+  return stateIndex(v, "dfa.trap");
 }
 
 std::atomic<bool>* g_sigint_flag = nullptr;
@@ -57,16 +130,25 @@ class SigintToFlag {
 void bindPlanning(py::module_& m) {
   py::class_<Dfa, std::shared_ptr<Dfa>>(m, "Dfa")
       .def(py::init([](std::vector<std::string> propositions, std::vector<std::vector<std::string>> letters, int num_states,
-                       int initial, std::vector<int> accepting, std::vector<std::vector<int>> transitions, py::object trap) {
-             const int t = trap.is_none() ? -1 : trap.cast<int>();
+                       int initial, const py::object& accepting, const py::object& transitions, const py::object& trap,
+                       std::vector<std::string> state_formulas) {
              return std::make_shared<Dfa>(std::move(propositions), std::move(letters), num_states, initial,
-                                          std::move(accepting), std::move(transitions), t);
+                                          stateList(accepting, "dfa.accepting"),
+                                          stateTable(transitions, "dfa.transitions"), trapState(trap),
+                                          std::move(state_formulas));
            }),
            py::arg("propositions"), py::arg("letters"), py::arg("num_states"), py::arg("initial"), py::arg("accepting"),
-           py::arg("transitions"), py::arg("trap") = py::none(),
-           "A DFA table: transitions[state][letter]; letters are lists of proposition names.")
+           py::arg("transitions"), py::arg("trap") = py::none(), py::arg("state_formulas") = std::vector<std::string>{},
+           "A DFA table, built directly (no JSON): transitions[state][letter] as a (num_states, num_letters) integer "
+           "array or rows of ints; accepting as integers; letters are lists of proposition names; trap: the "
+           "non-accepting sink or None (none); state_formulas: one text per state or none. Raises ValueError naming "
+           "the field.")
       .def_static("from_json_text", [](const std::string& text) { return std::make_shared<Dfa>(Dfa::fromJsonText(text)); },
-                  py::arg("text"))
+                  py::arg("text"), "Read the \"ltlplan.dfa\" JSON format (raises ValueError naming the field).")
+      .def_static("from_dict", [](const py::dict& d) { return std::make_shared<Dfa>(Dfa::fromJson(toJson(d, "dfa"))); },
+                  py::arg("data"),
+                  "Read an \"ltlplan.dfa\" document given as a dict: converted once into a JSON document and read "
+                  "by the same reader as from_json_text (raises ValueError naming the field).")
       .def("to_json_text", [](const Dfa& d) { return d.toJson().dump(); })
       .def_property_readonly("num_states", &Dfa::numStates)
       .def_property_readonly("num_letters", &Dfa::numLetters)

@@ -243,11 +243,18 @@ class IoError(OSError):
     pass
 class Dfa:
     @staticmethod
-    def from_json_text(text: str) -> Dfa:
-        ...
-    def __init__(self, propositions: collections.abc.Sequence[str], letters: collections.abc.Sequence[collections.abc.Sequence[str]], num_states: typing.SupportsInt | typing.SupportsIndex, initial: typing.SupportsInt | typing.SupportsIndex, accepting: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], transitions: collections.abc.Sequence[collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex]], trap: typing.Any = None) -> None:
+    def from_dict(data: dict) -> Dfa:
         """
-        A DFA table: transitions[state][letter]; letters are lists of proposition names.
+        Read an "ltlplan.dfa" document given as a dict: converted once into a JSON document and read by the same reader as from_json_text (raises ValueError naming the field).
+        """
+    @staticmethod
+    def from_json_text(text: str) -> Dfa:
+        """
+        Read the "ltlplan.dfa" JSON format (raises ValueError naming the field).
+        """
+    def __init__(self, propositions: collections.abc.Sequence[str], letters: collections.abc.Sequence[collections.abc.Sequence[str]], num_states: typing.SupportsInt | typing.SupportsIndex, initial: typing.SupportsInt | typing.SupportsIndex, accepting: typing.Any, transitions: typing.Any, trap: typing.Any = None, state_formulas: collections.abc.Sequence[str] = []) -> None:
+        """
+        A DFA table, built directly (no JSON): transitions[state][letter] as a (num_states, num_letters) integer array or rows of ints; accepting as integers; letters are lists of proposition names; trap: the non-accepting sink or None (none); state_formulas: one text per state or none. Raises ValueError naming the field.
         """
     def accepts(self, trace: collections.abc.Sequence[collections.abc.Sequence[str]]) -> bool:
         ...

@@ -48,6 +48,7 @@ from typing import Any
 import numpy as np
 
 from . import _core
+from .automaton import core_dfa
 from .map import Map, MapWarning
 
 CAUSES = (
@@ -461,7 +462,7 @@ class _Task:
         if key not in self._dfas:
             # No warnings: an unsatisfiable relaxed task is an answer here, not the user's mistake.
             table = ltl.to_dfa(ltl.parse(text), letters=[set(x) for x in key[1]], warn=False)
-            self._dfas[key] = _core.Dfa.from_json_text(table.to_json())
+            self._dfas[key] = core_dfa(table)
         return self._dfas[key]
 
     def automaton(self, d: _core.Decomposition, formula: Any = None) -> _Automaton:

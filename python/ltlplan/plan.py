@@ -17,6 +17,7 @@ import numpy as np
 
 from . import _core
 from . import export as _export
+from .automaton import core_dfa
 from .labels import label_trace
 from .map import Map
 
@@ -201,7 +202,7 @@ def resolve_task(task: Any, m: Map, decomposition: _core.Decomposition) -> tuple
     if isinstance(task, _core.Dfa):
         return task, None
     if isinstance(task, dict):
-        return _core.Dfa.from_json_text(json.dumps(task)), None
+        return _core.Dfa.from_dict(task), None
     if isinstance(task, str):
         if not task.strip():
             raise ValueError("task: the formula is empty")
@@ -211,7 +212,7 @@ def resolve_task(task: Any, m: Map, decomposition: _core.Decomposition) -> tuple
     from . import ltl  # the LTL package; imported here so the core loads without it
 
     if isinstance(task, ltl.Dfa):
-        return _core.Dfa.from_json_text(task.to_json()), None
+        return core_dfa(task), None
     if isinstance(task, ltl.Formula):
         formula = task
     else:
@@ -255,8 +256,7 @@ def _formula_dfa(formula: str, letters: tuple[tuple[str, ...], ...]) -> _core.Df
     map with the same letters reuses it)."""
     from . import ltl
 
-    dfa = ltl.to_dfa(ltl.parse(formula), letters=[set(x) for x in letters])
-    return _core.Dfa.from_json_text(dfa.to_json())
+    return core_dfa(ltl.to_dfa(ltl.parse(formula), letters=[set(x) for x in letters]))
 
 
 def _timeout_result(
