@@ -75,9 +75,12 @@ endif()
 target_include_directories(ltlplan_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # nanoflann is used by the sources only (header-only, behind a pointer in sampling/nearest.hpp);
+# nlohmann-json by the sources and the internal headers (json_formats.hpp, json_util.hpp,
+# json_io.hpp) only: the public headers offer the formats as text and files;
 # yaml-cpp and stb_image read occupancy grid maps (sources only).
-target_link_libraries(ltlplan_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-                      PRIVATE fcl $<BUILD_INTERFACE:nanoflann::nanoflann> yaml-cpp ${STB_LIBRARY})
+target_link_libraries(ltlplan_core PUBLIC Eigen3::Eigen
+                      PRIVATE fcl $<BUILD_INTERFACE:nanoflann::nanoflann> nlohmann_json::nlohmann_json yaml-cpp
+                              ${STB_LIBRARY})
 target_include_directories(ltlplan_core SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 
 set(LTLPLAN_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
@@ -98,13 +101,13 @@ if(LTLPLAN_BUILD_FUZZERS)
   endif()
   target_compile_options(ltlplan_core PUBLIC $<BUILD_INTERFACE:-fsanitize=fuzzer-no-link>)
   add_executable(fuzz_config cpp/fuzz/fuzz_config.cpp)
-  target_link_libraries(fuzz_config PRIVATE ltlplan::core)
+  target_link_libraries(fuzz_config PRIVATE ltlplan::core nlohmann_json::nlohmann_json)
   target_compile_options(fuzz_config PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_config PRIVATE -fsanitize=fuzzer)
 endif()
 
 add_executable(ltlplan-run cpp/apps/ltlplan_run.cpp)
-target_link_libraries(ltlplan-run PRIVATE ltlplan::core)
+target_link_libraries(ltlplan-run PRIVATE ltlplan::core nlohmann_json::nlohmann_json)
 target_compile_options(ltlplan-run PRIVATE ${LTLPLAN_WARNINGS})
 
 if(LTLPLAN_INSTALL)
@@ -122,7 +125,7 @@ if(LTLPLAN_BUILD_PYTHON OR SKBUILD)
     bindings/bind_map.cpp
     bindings/bind_planning.cpp
   )
-  target_link_libraries(_core PRIVATE ltlplan::core)
+  target_link_libraries(_core PRIVATE ltlplan::core nlohmann_json::nlohmann_json)
   if(SKBUILD)
     install(TARGETS _core LIBRARY DESTINATION ltlplan)
     install(TARGETS ltlplan-run RUNTIME DESTINATION ${SKBUILD_SCRIPTS_DIR})
@@ -151,7 +154,8 @@ if(LTLPLAN_BUILD_TESTS)
     tests/cpp/test_hoa.cpp
     tests/cpp/test_library.cpp
   )
-  target_link_libraries(ltlplan_tests PRIVATE ltlplan::core GTest::gtest GTest::gtest_main ${STB_LIBRARY})
+  target_link_libraries(ltlplan_tests PRIVATE ltlplan::core nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main
+                        ${STB_LIBRARY})
   target_include_directories(ltlplan_tests SYSTEM PRIVATE ${STB_INCLUDE_DIR})
   target_compile_definitions(ltlplan_tests PRIVATE LTLPLAN_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   include(GoogleTest)

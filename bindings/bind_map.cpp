@@ -7,6 +7,7 @@
 #include "common.hpp"
 #include "ltlplan/decomposition.hpp"
 #include "ltlplan/errors.hpp"
+#include "ltlplan/json_formats.hpp"
 #include "ltlplan/map.hpp"
 #include "ltlplan/product.hpp"
 #include "ltlplan/visibility.hpp"
@@ -133,7 +134,7 @@ void bindMap(py::module_& m) {
                   py::arg("text"), "Parse and validate a map from JSON text (raises ValueError).")
       .def_static("from_dict", [](const py::dict& d, const std::string& base_dir) {
         // One reader: the dict becomes a JSON document, read by the core's map reader.
-        return std::make_shared<Map>(Map::fromJson(toJson(d, "map"), base_dir));
+        return std::make_shared<Map>(mapFromJson(toJson(d, "map"), base_dir));
       }, py::arg("data"), py::arg("base_dir") = "",
       "Parse and validate a map from a dict with the JSON format's keys (raises ValueError naming the field). "
       "base_dir: where a relative \"grid\" path is read from.")
@@ -146,12 +147,12 @@ void bindMap(py::module_& m) {
         std::vector<int> v(values.data(), values.data() + values.size());
         const OccupancyGrid g = OccupancyGrid::fromOccupancy(v, w, h, resolution, gridOrigin(origin, "origin"),
                                                              occupied_thresh, free_thresh);
-        return std::make_shared<Map>(Map::fromJsonWithGrid(toJson(d, "map"), g));
+        return std::make_shared<Map>(mapFromJsonWithGrid(toJson(d, "map"), g));
       }, py::arg("values"), py::arg("resolution"), py::arg("origin"), py::arg("data"),
       py::arg("occupied_thresh") = 0.65, py::arg("free_thresh") = 0.196,
       "A grid map from nav_msgs/OccupancyGrid values (integers, rows from the bottom; -1 unknown, 0..100) and "
       "a dict of the other map keys (raises ValueError).")
-      .def("to_json_text", [](const Map& self) { return self.toJson().dump(1); })
+      .def("to_json_text", [](const Map& self) { return self.toJsonText(1); })
       .def_readonly("name", &Map::name)
       .def_property_readonly("workspace", [](const Map& self) { return rectTuple(self.workspace); })
       .def_property_readonly("start", [](const Map& self) { return std::make_pair(self.start.x(), self.start.y()); })
@@ -161,7 +162,7 @@ void bindMap(py::module_& m) {
       .def_readonly("one_way", &Map::one_way)
       .def_readonly("warnings", &Map::warnings)
       .def_readonly("frame_id", &Map::frame_id)
-      .def_property_readonly("tasks_json", [](const Map& self) { return self.tasks.dump(); })
+      .def_property_readonly("tasks_json", [](const Map& self) { return self.tasks_json; })
       .def("region_names", &Map::regionNames);
 
   py::class_<Cell>(m, "Cell")

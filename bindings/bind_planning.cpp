@@ -145,11 +145,11 @@ void bindPlanning(py::module_& m) {
            "the field.")
       .def_static("from_json_text", [](const std::string& text) { return std::make_shared<Dfa>(Dfa::fromJsonText(text)); },
                   py::arg("text"), "Read the \"ltlplan.dfa\" JSON format (raises ValueError naming the field).")
-      .def_static("from_dict", [](const py::dict& d) { return std::make_shared<Dfa>(Dfa::fromJson(toJson(d, "dfa"))); },
+      .def_static("from_dict", [](const py::dict& d) { return std::make_shared<Dfa>(dfaFromJson(toJson(d, "dfa"))); },
                   py::arg("data"),
                   "Read an \"ltlplan.dfa\" document given as a dict: converted once into a JSON document and read "
                   "by the same reader as from_json_text (raises ValueError naming the field).")
-      .def("to_json_text", [](const Dfa& d) { return d.toJson().dump(); })
+      .def("to_json_text", [](const Dfa& d) { return d.toJsonText(); })
       .def_property_readonly("num_states", &Dfa::numStates)
       .def_property_readonly("num_letters", &Dfa::numLetters)
       .def_property_readonly("initial", &Dfa::initial)
@@ -291,8 +291,8 @@ void bindPlanning(py::module_& m) {
       .def_readonly("replans", &PlanResult::replans)
       .def_readonly("stages", &PlanResult::stages)
       .def_readonly("route", &PlanResult::route)
-      .def("to_json_text", [](const PlanResult& r) { return r.toJson().dump(); })
-      .def_property_readonly("options_json", [](const PlanResult& r) { return r.options.toJson().dump(); })
+      .def("to_json_text", [](const PlanResult& r) { return r.toJsonText(); })
+      .def_property_readonly("options_json", [](const PlanResult& r) { return r.options.toJsonText(); })
       .def_property_readonly("timings", [](const PlanResult& r) {
         py::dict d;
         d["decomposition_s"] = r.timings.decomposition_s;
@@ -316,7 +316,7 @@ void bindPlanning(py::module_& m) {
 
   m.def("plan", [](const Decomposition& d, const Dfa& dfa, const py::object& options, bool handle_sigint, double elapsed_s) {
     // Options as a dict (converted without going through text) or as JSON text.
-    PlanOptions o = PlanOptions::fromJson(py::isinstance<py::str>(options)
+    PlanOptions o = planOptionsFromJson(py::isinstance<py::str>(options)
                                               ? parseJson(options.cast<std::string>(), "options")
                                               : toJson(options, "options"));
     o.cancel = std::make_shared<std::atomic<bool>>(false);
@@ -339,7 +339,7 @@ void bindPlanning(py::module_& m) {
     PlanResult r;
     r.status = PlanStatus::Timeout;
     r.message = message;
-    r.options = PlanOptions::fromJson(py::isinstance<py::str>(options) ? parseJson(options.cast<std::string>(), "options")
+    r.options = planOptionsFromJson(py::isinstance<py::str>(options) ? parseJson(options.cast<std::string>(), "options")
                                                                        : toJson(options, "options"));
     r.timings.decomposition_s = decomposition_s;
     r.timings.total_s = total_s;
@@ -379,7 +379,7 @@ void bindPlanning(py::module_& m) {
   m.def("planner_names", &samplingPlannerNames, "Low-level planners this build offers.");
   m.def("has_ompl", &hasOmpl, "Whether the OMPL backend (planner=\"ompl:<Name>\") was built in.");
 
-  m.def("default_plan_options_json", []() { return PlanOptions().toJson().dump(); });
+  m.def("default_plan_options_json", []() { return PlanOptions().toJsonText(); });
 
   m.def("run_config_file", [](const std::string& path) {
     py::gil_scoped_release release;

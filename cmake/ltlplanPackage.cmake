@@ -14,7 +14,7 @@ set_target_properties(ltlplan_shared PROPERTIES
   SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 target_include_directories(ltlplan_shared PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(ltlplan_shared PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE fcl yaml-cpp ${STB_LIBRARY})
+target_link_libraries(ltlplan_shared PUBLIC Eigen3::Eigen PRIVATE fcl nlohmann_json::nlohmann_json yaml-cpp ${STB_LIBRARY})
 target_compile_features(ltlplan_shared PUBLIC cxx_std_17)
 target_compile_features(ltlplan_core PUBLIC cxx_std_17)
 if(LTLPLAN_WITH_OMPL)
@@ -32,12 +32,14 @@ install(TARGETS ltlplan_shared ltlplan_core
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS ltlplan-run RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT ltlplan_runtime)
 
-# Public headers: the project's own types. json_util.hpp (reading helpers of the sources) and
-# json_io.hpp (ltlplan-run's config) are internal and not installed.
+# Public headers: the project's own types (no nlohmann-json, nanoflann or FCL). json_formats.hpp
+# (the formats as JSON documents), json_util.hpp (reading helpers of the sources) and json_io.hpp
+# (ltlplan-run's config) are internal and not installed.
 install(DIRECTORY cpp/include/ltlplan
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
   COMPONENT ltlplan_development
   FILES_MATCHING PATTERN "*.hpp"
+  PATTERN "json_formats.hpp" EXCLUDE
   PATTERN "json_util.hpp" EXCLUDE
   PATTERN "json_io.hpp" EXCLUDE)
 

@@ -16,11 +16,13 @@ test -f "$PREFIX/lib/cmake/ltlplan/ltlplanConfig.cmake"
 test -f "$PREFIX/lib/cmake/ltlplan/ltlplanConfigVersion.cmake"
 test -x "$PREFIX/bin/ltlplan-run"
 ls "$PREFIX"/lib/libltlplan.so.* "$PREFIX/lib/libltlplan.a" >/dev/null
-for internal in json_util.hpp json_io.hpp; do
+for internal in json_formats.hpp json_util.hpp json_io.hpp; do
   if [ -e "$INC/$internal" ]; then echo "test_cpp_package: internal header $internal installed" >&2; exit 1; fi
 done
-if grep -rnE "#include *[<\"](nanoflann|fcl/)|nanoflann::" "$INC"; then echo "test_cpp_package: an installed header uses nanoflann or FCL" >&2; exit 1; fi
-# Every installed header compiles on its own with only Eigen and nlohmann-json besides.
+if grep -rnE "#include *[<\"](nanoflann|fcl/|nlohmann/)|nanoflann::|nlohmann::" "$INC"; then
+  echo "test_cpp_package: an installed header uses nanoflann, FCL or nlohmann-json" >&2; exit 1
+fi
+# Every installed header compiles on its own with only Eigen besides.
 for h in $(cd "$PREFIX/include" && find ltlplan -name '*.hpp' | sort); do
   echo "#include <$h>" | c++ -std=c++17 -fsyntax-only -Wall -Wextra -Werror -I"$PREFIX/include" \
     -I/usr/include/eigen3 -x c++ - || { echo "test_cpp_package: $h does not compile alone" >&2; exit 1; }

@@ -5,6 +5,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "ltlplan/json_formats.hpp"
 #include "ltlplan/json_util.hpp"
 #include "ltlplan/map.hpp"
 
@@ -94,7 +95,7 @@ Dfa::Dfa(std::vector<std::string> propositions, std::vector<std::vector<std::str
   }
 }
 
-Dfa Dfa::fromJson(const nlohmann::json& j) {
+Dfa dfaFromJson(const nlohmann::json& j) {
   if (!j.is_object()) fail("dfa", "must be a JSON object in the \"ltlplan.dfa\" format");
   json_util::rejectUnknownKeys(j,
                                {"format", "version", "propositions", "letters", "num_states", "initial",
@@ -145,26 +146,28 @@ Dfa Dfa::fromJson(const nlohmann::json& j) {
              std::move(formulas));
 }
 
-Dfa Dfa::fromJsonText(const std::string& text) { return fromJson(parseJson(text, "dfa")); }
+Dfa Dfa::fromJsonText(const std::string& text) { return dfaFromJson(parseJson(text, "dfa")); }
 
-nlohmann::json Dfa::toJson() const {
+std::string Dfa::toJsonText() const { return dfaToJson(*this).dump(); }
+
+nlohmann::json dfaToJson(const Dfa& dfa) {
   nlohmann::json j;
   j["format"] = "ltlplan.dfa";
   j["version"] = 1;
-  j["propositions"] = propositions_;
-  j["letters"] = letters();
-  j["num_states"] = num_states_;
-  j["initial"] = initial_;
-  j["accepting"] = accepting();
-  j["trap"] = trap_ >= 0 ? nlohmann::json(trap_) : nlohmann::json(nullptr);
+  j["propositions"] = dfa.propositions();
+  j["letters"] = dfa.letters();
+  j["num_states"] = dfa.numStates();
+  j["initial"] = dfa.initial();
+  j["accepting"] = dfa.accepting();
+  j["trap"] = dfa.trap() >= 0 ? nlohmann::json(dfa.trap()) : nlohmann::json(nullptr);
   nlohmann::json rows = nlohmann::json::array();
-  for (int q = 0; q < num_states_; ++q) {
+  for (int q = 0; q < dfa.numStates(); ++q) {
     nlohmann::json row = nlohmann::json::array();
-    for (int l = 0; l < numLetters(); ++l) row.push_back(step(q, l));
+    for (int l = 0; l < dfa.numLetters(); ++l) row.push_back(dfa.step(q, l));
     rows.push_back(row);
   }
   j["transitions"] = rows;
-  if (!state_formulas_.empty()) j["state_formulas"] = state_formulas_;
+  if (!dfa.stateFormulas().empty()) j["state_formulas"] = dfa.stateFormulas();
   return j;
 }
 

@@ -44,9 +44,9 @@ RunConfig RunConfig::fromJson(const nlohmann::json& j, const std::string& base_d
       if (p.is_relative()) p = fs::path(base_dir) / p;
       map_dir = p.parent_path().string();
     }
-    c.map = std::make_shared<Map>(Map::fromJson(inlineOrFile(j.at("map"), "map", base_dir), map_dir));
+    c.map = std::make_shared<Map>(mapFromJson(inlineOrFile(j.at("map"), "map", base_dir), map_dir));
   }
-  c.dfa = std::make_shared<Dfa>(Dfa::fromJson(inlineOrFile(j.at("dfa"), "dfa", base_dir)));
+  c.dfa = std::make_shared<Dfa>(dfaFromJson(inlineOrFile(j.at("dfa"), "dfa", base_dir)));
   nlohmann::json rest = j;
   rest.erase("map");
   rest.erase("dfa");
@@ -59,7 +59,7 @@ RunConfig RunConfig::fromJson(const nlohmann::json& j, const std::string& base_d
     rest.erase("max_cells");
   }
   try {
-    c.options = PlanOptions::fromJson(rest);
+    c.options = planOptionsFromJson(rest);
   } catch (const std::invalid_argument& e) {
     std::string msg = e.what();
     const std::string prefix = "options: unknown key";
@@ -91,14 +91,14 @@ nlohmann::json runConfig(const RunConfig& config) {
     r.options = config.options;
     r.timings.decomposition_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     r.timings.total_s = r.timings.decomposition_s;
-    nlohmann::json out = r.toJson();
+    nlohmann::json out = planResultToJson(r);
     out["warnings"] = config.map->warnings;
     return out;
   }
   const double t_dec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   PlanResult r = plan(*d, *config.dfa, config.options, t0);
   r.timings.decomposition_s = t_dec;
-  nlohmann::json out = r.toJson();
+  nlohmann::json out = planResultToJson(r);
   out["decomposition"] = {{"merge", config.decomposition.merge},
                           {"num_cells", d->numCells()},
                           {"num_edges", d->edges().size()},

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "ltlplan/errors.hpp"
+#include "ltlplan/json_formats.hpp"
 #include "ltlplan/json_util.hpp"
 
 namespace ltlplan {
@@ -165,9 +166,9 @@ Map readMap(const nlohmann::json& j, const std::string& base_dir, const Occupanc
 
 }  // namespace
 
-Map Map::fromJson(const nlohmann::json& j, const std::string& base_dir) { return readMap(j, base_dir, nullptr); }
+Map mapFromJson(const nlohmann::json& j, const std::string& base_dir) { return readMap(j, base_dir, nullptr); }
 
-Map Map::fromJsonWithGrid(const nlohmann::json& j, const OccupancyGrid& grid) {
+Map mapFromJsonWithGrid(const nlohmann::json& j, const OccupancyGrid& grid) {
   if (j.is_object() && j.contains("grid")) {
     json_util::fail("grid", "is given twice (as an array and in the map); remove the \"grid\" key");
   }
@@ -333,7 +334,7 @@ Map readMap(const nlohmann::json& j, const std::string& base_dir, const Occupanc
   }
   if (j.contains("tasks")) {
     if (!j.at("tasks").is_object()) fail("tasks", "must be an object of named example tasks");
-    m.tasks = j.at("tasks");
+    m.tasks_json = j.at("tasks").dump();
   }
   m.validate();
   return m;
@@ -342,26 +343,28 @@ Map readMap(const nlohmann::json& j, const std::string& base_dir, const Occupanc
 }  // namespace
 
 Map Map::fromJsonText(const std::string& text, const std::string& base_dir) {
-  return fromJson(parseJson(text, "map"), base_dir);
+  return mapFromJson(parseJson(text, "map"), base_dir);
 }
 
 Map Map::fromFile(const std::string& path) {
   const std::string dir = std::filesystem::path(path).parent_path().string();
-  return fromJson(parseJson(readTextFile(path), path), dir.empty() ? "." : dir);
+  return mapFromJson(parseJson(readTextFile(path), path), dir.empty() ? "." : dir);
 }
 
-nlohmann::json Map::toJson() const {
+std::string Map::toJsonText(int indent) const { return mapToJson(*this).dump(indent); }
+
+nlohmann::json mapToJson(const Map& map) {
   using nlohmann::json;
   auto rect = [](const Rect& r) { return json::array({r.xmin, r.ymin, r.xmax, r.ymax}); };
   json j;
-  j["schema_version"] = kSchemaVersion;
-  if (!name.empty()) j["name"] = name;
-  j["workspace"] = {{"rect", rect(workspace)}};
-  j["start"] = json::array({start.x(), start.y()});
-  if (robot_radius != 0.0) j["robot_radius"] = robot_radius;
-  if (frame_id != "map") j["frame_id"] = frame_id;
+  j["schema_version"] = Map::kSchemaVersion;
+  if (!map.name.empty()) j["name"] = map.name;
+  j["workspace"] = {{"rect", rect(map.workspace)}};
+  j["start"] = json::array({map.start.x(), map.start.y()});
+  if (map.robot_radius != 0.0) j["robot_radius"] = map.robot_radius;
+  if (map.frame_id != "map") j["frame_id"] = map.frame_id;
   j["regions"] = json::array();
-  for (const auto& r : regions) {
+  for (const auto& r : map.regions) {
     json jr = {{"name", r.name}, {"rect", rect(r.rect)}};
     if (!r.description.empty()) jr["description"] = r.description;
     if (!r.aliases.empty()) jr["aliases"] = r.aliases;
@@ -377,14 +380,15 @@ nlohmann::json Map::toJson() const {
     j["regions"].push_back(jr);
   }
   j["obstacles"] = json::array();
-  for (const auto& o : obstacles) j["obstacles"].push_back({{"name", o.name}, {"rect", rect(o.rect)}});
-  if (!one_way.empty()) {
+  for (const auto& o : map.obstacles) j["obstacles"].push_back({{"name", o.name}, {"rect", rect(o.rect)}});
+  if (!map.one_way.empty()) {
     j["one_way"] = json::array();
-    for (const auto& z : one_way) {
+    for (const auto& z : map.one_way) {
       j["one_way"].push_back(
           {{"name", z.name}, {"rect", rect(z.rect)}, {"direction", toString(z.direction)}});
     }
   }
+  const nlohmann::json tasks = parseJson(map.tasks_json, "tasks");
   if (!tasks.empty()) j["tasks"] = tasks;
   return j;
 }

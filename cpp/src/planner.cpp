@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "ltlplan/json_formats.hpp"
 #include "ltlplan/json_util.hpp"
 #include "ltlplan/path_shortening.hpp"
 #include "ltlplan/stage_problem.hpp"
@@ -76,7 +77,7 @@ void PlanOptions::validate() const {
   }
 }
 
-PlanOptions PlanOptions::fromJson(const nlohmann::json& j) {
+PlanOptions planOptionsFromJson(const nlohmann::json& j) {
   using json_util::getDouble;
   using json_util::getUInt64;
   if (!j.is_object()) json_util::fail("options", "must be a JSON object");
@@ -135,30 +136,34 @@ PlanOptions PlanOptions::fromJson(const nlohmann::json& j) {
   return o;
 }
 
-nlohmann::json PlanOptions::toJson() const {
-  return {{"planner", planner},
-          {"high_level", toString(high_level)},
-          {"seed", seed},
-          {"step_size", sampling.step_size},
-          {"goal_bias", sampling.goal_bias},
-          {"max_iterations", sampling.max_iterations},
-          {"num_samples", sampling.num_samples},
-          {"k_neighbors", sampling.k_neighbors},
-          {"nearest_neighbors", sampling.nearest_neighbors == NearestNeighborsType::KdTree ? "kdtree" : "linear"},
-          {"record_graph", sampling.record_graph},
-          {"anytime_iterations", sampling.anytime_iterations},
-          {"clearance", clearance},
-          {"low_level", toString(low_level)},
-          {"corridor", toString(corridor)},
-          {"timeout_s", timeout_s},
-          {"portal_step", portal_step},
-          {"max_expansions", max_expansions},
-          {"shorten", shorten},
-          {"shorten_iterations", shorten_iterations},
-          {"shorten_task", shorten_task},
-          {"max_replans", max_replans},
-          {"visit_depth", visit_depth ? nlohmann::json(*visit_depth) : nlohmann::json(nullptr)}};
+nlohmann::json planOptionsToJson(const PlanOptions& o) {
+  return {{"planner", o.planner},
+          {"high_level", toString(o.high_level)},
+          {"seed", o.seed},
+          {"step_size", o.sampling.step_size},
+          {"goal_bias", o.sampling.goal_bias},
+          {"max_iterations", o.sampling.max_iterations},
+          {"num_samples", o.sampling.num_samples},
+          {"k_neighbors", o.sampling.k_neighbors},
+          {"nearest_neighbors", o.sampling.nearest_neighbors == NearestNeighborsType::KdTree ? "kdtree" : "linear"},
+          {"record_graph", o.sampling.record_graph},
+          {"anytime_iterations", o.sampling.anytime_iterations},
+          {"clearance", o.clearance},
+          {"low_level", toString(o.low_level)},
+          {"corridor", toString(o.corridor)},
+          {"timeout_s", o.timeout_s},
+          {"portal_step", o.portal_step},
+          {"max_expansions", o.max_expansions},
+          {"shorten", o.shorten},
+          {"shorten_iterations", o.shorten_iterations},
+          {"shorten_task", o.shorten_task},
+          {"max_replans", o.max_replans},
+          {"visit_depth", o.visit_depth ? nlohmann::json(*o.visit_depth) : nlohmann::json(nullptr)}};
 }
+
+PlanOptions PlanOptions::fromJsonText(const std::string& text) { return planOptionsFromJson(parseJson(text, "options")); }
+
+std::string PlanOptions::toJsonText() const { return planOptionsToJson(*this).dump(); }
 
 namespace {
 
@@ -170,20 +175,20 @@ nlohmann::json pointsJson(const std::vector<Vec2>& pts) {
 
 }  // namespace
 
-nlohmann::json PlanResult::toJson() const {
+nlohmann::json planResultToJson(const PlanResult& result) {
   nlohmann::json j;
-  j["status"] = toString(status);
-  j["message"] = message;
-  j["path"] = pointsJson(path);
-  j["path_length"] = path_length;
-  j["raw_path"] = pointsJson(raw_path);
-  j["replans"] = replans;
+  j["status"] = toString(result.status);
+  j["message"] = result.message;
+  j["path"] = pointsJson(result.path);
+  j["path_length"] = result.path_length;
+  j["raw_path"] = pointsJson(result.raw_path);
+  j["replans"] = result.replans;
   nlohmann::json r = nlohmann::json::array();
-  for (const RouteStep& s : route.steps) r.push_back({s.cell, s.dfa_state});
+  for (const RouteStep& s : result.route.steps) r.push_back({s.cell, s.dfa_state});
   j["route"] = r;
-  j["route_cost"] = route.cost;
+  j["route_cost"] = result.route.cost;
   nlohmann::json st = nlohmann::json::array();
-  for (const StageResult& s : stages) {
+  for (const StageResult& s : result.stages) {
     nlohmann::json js = {{"index", s.index},
                          {"dfa_state", s.dfa_state},
                          {"status", toString(s.plan.status)},
@@ -210,21 +215,23 @@ nlohmann::json PlanResult::toJson() const {
     st.push_back(js);
   }
   j["stages"] = st;
-  j["timings"] = {{"decomposition_s", timings.decomposition_s},
-                  {"product_search_s", timings.product_search_s},
-                  {"low_level_s", timings.low_level_s},
-                  {"shorten_s", timings.shorten_s},
-                  {"total_s", timings.total_s}};
-  j["counts"] = {{"iterations", iterations},
-                 {"samples", samples},
-                 {"motion_checks", motion_checks},
-                 {"graph_nodes", graph_nodes},
-                 {"product_expanded", route.expanded},
-                 {"product_generated", route.generated},
-                 {"string_pulled", string_pulled}};
-  j["options"] = options.toJson();
+  j["timings"] = {{"decomposition_s", result.timings.decomposition_s},
+                  {"product_search_s", result.timings.product_search_s},
+                  {"low_level_s", result.timings.low_level_s},
+                  {"shorten_s", result.timings.shorten_s},
+                  {"total_s", result.timings.total_s}};
+  j["counts"] = {{"iterations", result.iterations},
+                 {"samples", result.samples},
+                 {"motion_checks", result.motion_checks},
+                 {"graph_nodes", result.graph_nodes},
+                 {"product_expanded", result.route.expanded},
+                 {"product_generated", result.route.generated},
+                 {"string_pulled", result.string_pulled}};
+  j["options"] = planOptionsToJson(result.options);
   return j;
 }
+
+std::string PlanResult::toJsonText() const { return planResultToJson(*this).dump(); }
 
 GoalSchedule goalSchedule(const TransitionSystem& ts) {
   // The legs are read off the task's DFA over the cells' labels; a leg's goal is then reached in

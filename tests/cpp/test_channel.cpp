@@ -8,6 +8,7 @@
 #include <random>
 
 #include "ltlplan/path_shortening.hpp"
+#include "ltlplan/json_formats.hpp"
 #include "ltlplan/planner.hpp"
 #include "ltlplan/stage_problem.hpp"
 #include "test_util.hpp"
@@ -303,12 +304,12 @@ TEST(Channel, OptimisingPlannersImproveOnTheChannelPath) {
 }
 
 TEST(Channel, OptionSpelling) {
-  const PlanOptions o = PlanOptions::fromJson(nlohmann::json::parse(R"({"low_level": "sampling"})"));
+  const PlanOptions o = planOptionsFromJson(nlohmann::json::parse(R"({"low_level": "sampling"})"));
   EXPECT_EQ(o.low_level, LowLevel::Sampling);
   EXPECT_EQ(PlanOptions().low_level, LowLevel::Channel);
-  EXPECT_EQ(PlanOptions::fromJson(o.toJson()).toJson(), o.toJson());
+  EXPECT_EQ(planOptionsToJson(planOptionsFromJson(planOptionsToJson(o))), planOptionsToJson(o));
   try {
-    PlanOptions::fromJson(nlohmann::json::parse(R"({"low_level": "grid"})"));
+    planOptionsFromJson(nlohmann::json::parse(R"({"low_level": "grid"})"));
     ADD_FAILURE() << "no error";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("low_level: 'grid' is not one of"), std::string::npos) << e.what();

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "ltlplan/dfa.hpp"
+#include "ltlplan/json_formats.hpp"
 #include "test_util.hpp"
 
 namespace ltlplan {
@@ -22,7 +23,7 @@ TEST(Dfa, SequentialTaskByHand) {
 
 TEST(Dfa, JsonRoundTrip) {
   const Dfa d = testing::choiceDfa();
-  const Dfa e = Dfa::fromJson(d.toJson());
+  const Dfa e = dfaFromJson(dfaToJson(d));
   EXPECT_EQ(e.numStates(), d.numStates());
   EXPECT_EQ(e.trap(), -1);
   for (int q = 0; q < d.numStates(); ++q) {

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "ltlplan/decomposition.hpp"
+#include "ltlplan/json_formats.hpp"
 #include "ltlplan/errors.hpp"
 #include "ltlplan/grid.hpp"
 #include "ltlplan/map.hpp"
@@ -338,14 +339,14 @@ TEST_F(GridFiles, GridMapPlansWithEveryPlanner) {
   // The same map from the grid in memory.
   json j = json::parse(readTextFile(path("map.json")));
   j.erase("grid");
-  const Map again = Map::fromJsonWithGrid(j, readGrid(path("rooms.yaml")));
+  const Map again = mapFromJsonWithGrid(j, readGrid(path("rooms.yaml")));
   ASSERT_EQ(again.obstacles.size(), m->obstacles.size());
   for (std::size_t i = 0; i < again.obstacles.size(); ++i) EXPECT_EQ(again.obstacles[i].rect, m->obstacles[i].rect);
   // Unknown space opened up gives fewer obstacles.
   j["unknown_is_free"] = true;
-  EXPECT_LT(Map::fromJsonWithGrid(j, readGrid(path("rooms.yaml"))).obstacles.size(), m->obstacles.size());
+  EXPECT_LT(mapFromJsonWithGrid(j, readGrid(path("rooms.yaml"))).obstacles.size(), m->obstacles.size());
   // The expanded map round-trips through JSON without the grid.
-  const Map round = Map::fromJson(m->toJson());
+  const Map round = mapFromJson(mapToJson(*m));
   EXPECT_EQ(round.obstacles.size(), m->obstacles.size());
   EXPECT_EQ(round.frame_id, "odom");
   EXPECT_EQ(round.regions[0].kind, "goal");

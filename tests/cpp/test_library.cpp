@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "ltlplan/errors.hpp"
+#include "ltlplan/json_formats.hpp"
 #include "ltlplan/json_io.hpp"
 #include "ltlplan/map.hpp"
 #include "ltlplan/planner.hpp"
@@ -29,6 +30,69 @@ fs::path freshDir(const std::string& name) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
+}
+
+// The public headers offer the formats as text (nlohmann-json is internal): each text writer is
+// read back by its reader, and it prints the document the internal JSON writer builds.
+TEST(TextFormats, MapDfaOptionsAndResultRoundTripAsText) {
+  const Map m = Map::fromFile(testing::sourcePath("examples/paper.json"));
+  const std::string text = m.toJsonText();
+  EXPECT_EQ(text, mapToJson(m).dump());
+  EXPECT_EQ(Map::fromJsonText(text).toJsonText(), text);
+  EXPECT_EQ(Map::fromJsonText(m.toJsonText(2)).toJsonText(), text);
+  EXPECT_NE(m.toJsonText(2), text);  // indented over several lines
+  EXPECT_NE(m.toJsonText(2).find('\n'), std::string::npos);
+  // The example tasks travel as JSON text.
+  EXPECT_TRUE(nlohmann::json::parse(m.tasks_json).contains("sequential_with_safety"));
+  EXPECT_NE(text.find("\"sequential_with_safety\""), std::string::npos);
+  Map no_tasks = m;
+  no_tasks.tasks_json = "{}";
+  EXPECT_EQ(no_tasks.toJsonText().find("\"tasks\""), std::string::npos);
+  no_tasks.tasks_json = "{not json";
+  try {
+    (void)no_tasks.toJsonText();
+    ADD_FAILURE() << "bad tasks_json accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("tasks: invalid JSON", 0), 0u) << e.what();
+  }
+
+  const Dfa d = testing::sequentialDfa();
+  EXPECT_EQ(d.toJsonText(), dfaToJson(d).dump());
+  const Dfa back = Dfa::fromJsonText(d.toJsonText());
+  EXPECT_EQ(back.toJsonText(), d.toJsonText());
+  EXPECT_EQ(back.trap(), 5);
+  EXPECT_THROW(Dfa::fromJsonText(R"({"format": "ltlplan.dfa"})"), std::invalid_argument);
+
+  const PlanOptions o = PlanOptions::fromJsonText(R"({"planner": "prm", "seed": 9, "visit_depth": 0.25})");
+  EXPECT_EQ(o.planner, "prm");
+  EXPECT_EQ(o.seed, 9u);
+  ASSERT_TRUE(o.visit_depth.has_value());
+  EXPECT_DOUBLE_EQ(*o.visit_depth, 0.25);
+  EXPECT_EQ(o.toJsonText(), planOptionsToJson(o).dump());
+  EXPECT_EQ(PlanOptions::fromJsonText(o.toJsonText()).toJsonText(), o.toJsonText());
+  EXPECT_EQ(PlanOptions::fromJsonText("{}").toJsonText(), PlanOptions().toJsonText());
+  try {
+    (void)PlanOptions::fromJsonText(R"({"planer": "rrt"})");
+    ADD_FAILURE() << "unknown key accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'planner'"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(PlanOptions::fromJsonText("{"), std::invalid_argument);
+
+  const auto map = std::make_shared<Map>(m);
+  DecompositionOptions dopts;
+  dopts.visit_depth = o.visit_depth;
+  const PlanResult r = plan(*Decomposition::build(map, dopts), d, o);
+  ASSERT_EQ(r.status, PlanStatus::Solved) << r.message;
+  const auto doc = nlohmann::json::parse(r.toJsonText());
+  EXPECT_EQ(doc, planResultToJson(r));
+  EXPECT_EQ(doc.at("status"), "solved");
+  EXPECT_EQ(doc.at("path").size(), r.path.size());
+  // The result records the options it ran with: step_size 0 (automatic) resolved.
+  EXPECT_GT(r.options.sampling.step_size, 0.0);
+  auto ran_with = planOptionsToJson(o);
+  ran_with["step_size"] = r.options.sampling.step_size;
+  EXPECT_EQ(doc.at("options"), ran_with);
 }
 
 TEST(Errors, IoErrorIsNotBadInput) {

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "ltlplan/map.hpp"
+#include "ltlplan/json_formats.hpp"
 #include "test_util.hpp"
 
 namespace ltlplan {
@@ -15,7 +16,7 @@ json baseMap() {
 
 std::string errorOf(const json& j) {
   try {
-    Map::fromJson(j);
+    mapFromJson(j);
   } catch (const std::invalid_argument& e) {
     return e.what();
   }
@@ -28,10 +29,10 @@ TEST(Map, LoadsPaperMap) {
   EXPECT_EQ(m->obstacles.size(), 5U);
   EXPECT_EQ(m->regionIndex("us"), 5);
   EXPECT_EQ(m->regions[5].description, "unsafe zone");
-  EXPECT_TRUE(m->tasks.contains("sequential_with_safety"));
+  EXPECT_TRUE(nlohmann::json::parse(m->tasks_json).contains("sequential_with_safety"));
   EXPECT_TRUE(m->warnings.empty());
   // Round trip.
-  const Map again = Map::fromJson(m->toJson());
+  const Map again = mapFromJson(mapToJson(*m));
   EXPECT_EQ(again.regionNames(), m->regionNames());
   EXPECT_EQ(again.obstacles[2].rect, m->obstacles[2].rect);
 }
@@ -104,19 +105,19 @@ TEST(Map, WarnsWhenARegionIsCovered) {
   json j = baseMap();
   j["obstacles"].push_back({{"name", "cover1"}, {"rect", {1.5, 1.5, 2.6, 3.5}}});
   j["obstacles"].push_back({{"name", "cover2"}, {"rect", {2.5, 1.8, 3.2, 3.1}}});
-  const Map m = Map::fromJson(j);
+  const Map m = mapFromJson(j);
   ASSERT_EQ(m.warnings.size(), 1U);
   EXPECT_NE(m.warnings[0].find("region 'a' is entirely covered"), std::string::npos);
 
   json k = baseMap();
   k["obstacles"].push_back({{"name", "half"}, {"rect", {1.5, 1.5, 2.6, 3.5}}});
-  EXPECT_TRUE(Map::fromJson(k).warnings.empty());
+  EXPECT_TRUE(mapFromJson(k).warnings.empty());
 }
 
 TEST(Map, OneWayZonesParse) {
   json j = baseMap();
   j["one_way"] = json::array({{{"rect", {0, 4, 10, 5}}, {"direction", "+x"}}});
-  const Map m = Map::fromJson(j);
+  const Map m = mapFromJson(j);
   ASSERT_EQ(m.one_way.size(), 1U);
   EXPECT_EQ(m.one_way[0].direction, Direction::PosX);
   j["one_way"][0]["direction"] = "east";

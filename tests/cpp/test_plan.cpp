@@ -147,14 +147,14 @@ TEST(Plan, LowLevelBudgetFailureIsAStatus) {
 }
 
 TEST(Plan, OptionsJson) {
-  const PlanOptions o = PlanOptions::fromJson(nlohmann::json::parse(R"({"planner": "prm", "seed": 9, "k_neighbors": 4})"));
+  const PlanOptions o = planOptionsFromJson(nlohmann::json::parse(R"({"planner": "prm", "seed": 9, "k_neighbors": 4})"));
   EXPECT_EQ(o.planner, "prm");
   EXPECT_EQ(o.seed, 9U);
   EXPECT_EQ(o.sampling.k_neighbors, 4);
-  EXPECT_EQ(PlanOptions::fromJson(o.toJson()).toJson(), o.toJson());
+  EXPECT_EQ(planOptionsToJson(planOptionsFromJson(planOptionsToJson(o))), planOptionsToJson(o));
   auto err = [](const char* text) {
     try {
-      PlanOptions::fromJson(nlohmann::json::parse(text));
+      planOptionsFromJson(nlohmann::json::parse(text));
     } catch (const std::invalid_argument& e) {
       return std::string(e.what());
     }
@@ -169,7 +169,7 @@ TEST(Plan, OptionsJson) {
 
 TEST(Plan, RunConfig) {
   nlohmann::json cfg = {{"map", "examples/paper.json"},
-                        {"dfa", testing::sequentialDfa().toJson()},
+                        {"dfa", dfaToJson(testing::sequentialDfa())},
                         {"planner", "rrt"},
                         {"seed", 2}};
   const RunConfig rc = RunConfig::fromJson(cfg, LTLPLAN_SOURCE_DIR);

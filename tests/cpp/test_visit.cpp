@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "ltlplan/planner.hpp"
+#include "ltlplan/json_formats.hpp"
 #include "ltlplan/product.hpp"
 #include "test_util.hpp"
 
@@ -115,8 +116,8 @@ TEST(Visit, PlanningReachesTheDepthAndOptionsMustAgree) {
   EXPECT_THROW(plan(*d, task, o), std::invalid_argument);
   o.visit_depth = -1.0;
   EXPECT_THROW(o.validate(), std::invalid_argument);
-  EXPECT_TRUE(PlanOptions::fromJson({{"visit_depth", nullptr}}).toJson().at("visit_depth").is_null());
-  EXPECT_DOUBLE_EQ(*PlanOptions::fromJson({{"visit_depth", 0.25}}).visit_depth, 0.25);
+  EXPECT_TRUE(planOptionsToJson(planOptionsFromJson({{"visit_depth", nullptr}})).at("visit_depth").is_null());
+  EXPECT_DOUBLE_EQ(*planOptionsFromJson({{"visit_depth", 0.25}}).visit_depth, 0.25);
 }
 
 TEST(Visit, TargetsAreValidatedAndGiveTheVisitArea) {
@@ -138,7 +139,7 @@ TEST(Visit, TargetsAreValidatedAndGiveTheVisitArea) {
   bad.regions[0].target_heading = 1.0;
   bad.regions[0].target.reset();
   EXPECT_THROW(bad.validate(), std::invalid_argument);
-  const Map back = Map::fromJson(m->toJson());
+  const Map back = mapFromJson(mapToJson(*m));
   ASSERT_TRUE(back.regions[0].target.has_value());
   EXPECT_EQ(*back.regions[0].target, Vec2(6.0, 2.0));
   EXPECT_DOUBLE_EQ(back.regions[0].target_tolerance, 0.2);

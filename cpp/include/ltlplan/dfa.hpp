@@ -1,8 +1,6 @@
 #pragma once
 // A deterministic finite automaton over finite traces, given as a table.
 
-#include <nlohmann/json.hpp>
-
 #include <map>
 #include <string>
 #include <vector>
@@ -20,10 +18,11 @@ class Dfa {
       int num_states, int initial, std::vector<int> accepting, std::vector<std::vector<int>> transitions,
       int trap = -2, std::vector<std::string> state_formulas = {});
 
-  /// The "ltlplan.dfa" JSON format written by ltlplan.ltl.Dfa.to_json().
-  static Dfa fromJson(const nlohmann::json& j);
+  /// Read the "ltlplan.dfa" JSON format written by ltlplan.ltl.Dfa.to_json(); throws
+  /// std::invalid_argument naming the field.
   static Dfa fromJsonText(const std::string& text);
-  nlohmann::json toJson() const;
+  /// The DFA in the "ltlplan.dfa" JSON format, on one line.
+  std::string toJsonText() const;
 
   int numStates() const { return num_states_; }
   int numLetters() const { return static_cast<int>(letters_.size()); }

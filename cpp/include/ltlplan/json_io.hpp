@@ -7,6 +7,7 @@
 
 #include "ltlplan/decomposition.hpp"
 #include "ltlplan/dfa.hpp"
+#include "ltlplan/json_formats.hpp"
 #include "ltlplan/map.hpp"
 #include "ltlplan/planner.hpp"
 

@@ -1,8 +1,6 @@
 #pragma once
 // The map model: workspace, start, named regions, obstacles, robot radius, one-way zones.
 
-#include <nlohmann/json.hpp>
-
 #include <optional>
 #include <string>
 #include <vector>
@@ -59,7 +57,7 @@ struct OneWayZone {
   Direction direction = Direction::PosX;
 };
 
-/// A validated map. Construct with fromJson (or fill the fields and call validate()).
+/// A validated map. Construct with fromJsonText or fromFile (or fill the fields and call validate()).
 struct Map {
   static constexpr int kSchemaVersion = 1;
 
@@ -70,26 +68,26 @@ struct Map {
   std::vector<Region> regions;
   std::vector<Obstacle> obstacles;
   std::vector<OneWayZone> one_way;
-  /// Example tasks shipped with the map ({"name": {"text": ..., "ltl": ...}}); not interpreted.
-  nlohmann::json tasks = nlohmann::json::object();
+  /// Example tasks shipped with the map, as the JSON text of their object
+  /// ({"name": {"text": ..., "ltl": ...}}); not interpreted.
+  std::string tasks_json = "{}";
   /// The coordinate frame of the map's coordinates, written into exported paths (ROS
   /// header.frame_id).
   std::string frame_id = "map";
   /// Non-fatal findings of validate(), e.g. a region entirely covered by obstacles.
   std::vector<std::string> warnings;
 
-  /// Parse and validate. Throws std::invalid_argument naming the field and the fix (fromFile:
-  /// IoError when the file cannot be read).
-  /// `base_dir`: the directory relative "grid" paths are read from (a map file's directory).
-  /// A map with "grid" (a map_server YAML file) takes its workspace from the grid's extent and
-  /// gets the grid's blocked pixels as obstacles (gridObstacleRects; unknown pixels are blocked
-  /// unless "unknown_is_free" is true), after the obstacles it lists itself.
-  static Map fromJson(const nlohmann::json& j, const std::string& base_dir = "");
-  /// The same for a map given with its grid in memory: `j` holds everything but "grid".
-  static Map fromJsonWithGrid(const nlohmann::json& j, const OccupancyGrid& grid);
+  /// Parse and validate map JSON text (docs/map_format.md). Throws std::invalid_argument
+  /// naming the field and the fix (fromFile: IoError when the file cannot be read).
+  /// `base_dir`: the directory relative "grid" paths are read from (fromFile: the map file's
+  /// directory). A map with "grid" (a map_server YAML file) takes its workspace from the grid's
+  /// extent and gets the grid's blocked pixels as obstacles (gridObstacleRects; unknown pixels
+  /// are blocked unless "unknown_is_free" is true), after the obstacles it lists itself.
   static Map fromJsonText(const std::string& text, const std::string& base_dir = "");
+  /// Read and validate a map file (see fromJsonText).
   static Map fromFile(const std::string& path);
-  nlohmann::json toJson() const;
+  /// The map as JSON text (`indent` < 0: on one line), read back by fromJsonText.
+  std::string toJsonText(int indent = -1) const;
 
   /// Check all fields; throws std::invalid_argument. Recomputes `warnings`.
   void validate();
@@ -108,7 +106,5 @@ bool regionFullyBlocked(const Rect& area, const std::vector<Rect>& blocks);
 
 /// Read a whole file; throws IoError (ltlplan/errors.hpp) if it cannot be opened or read.
 std::string readTextFile(const std::string& path);
-/// Parse JSON text; throws std::invalid_argument with line/column context on syntax errors.
-nlohmann::json parseJson(const std::string& text, const std::string& what);
 
 }  // namespace ltlplan

@@ -2,8 +2,6 @@
 // The hierarchical planner: product search for a route, then region-constrained sampling
 // stage by stage; and the goal-scheduling baseline without the high-level planner.
 
-#include <nlohmann/json.hpp>
-
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -91,9 +89,11 @@ struct PlanOptions {
   /// k_neighbors, nearest_neighbors, record_graph, anytime_iterations, clearance, low_level,
   /// corridor, timeout_s, portal_step, max_expansions, shorten, shorten_iterations, shorten_task,
   /// max_replans, visit_depth.
-  /// Unknown keys are errors.
-  static PlanOptions fromJson(const nlohmann::json& j);
-  nlohmann::json toJson() const;
+  /// Unknown keys are errors. Reads the JSON text of an object; throws std::invalid_argument
+  /// naming the field.
+  static PlanOptions fromJsonText(const std::string& text);
+  /// The options as JSON text, every key present.
+  std::string toJsonText() const;
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
@@ -168,7 +168,8 @@ struct PlanResult {
   std::size_t graph_nodes = 0;
   PlanOptions options;
 
-  nlohmann::json toJson() const;
+  /// The result as JSON text (status, message, path, stages, route, timings, counts, options).
+  std::string toJsonText() const;
 };
 
 /// One leg of goal scheduling, read off the DFA.

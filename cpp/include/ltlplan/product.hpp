@@ -43,7 +43,7 @@ Dfa visitDfa(const Dfa& task, const std::vector<VisitLetter>& letters, std::vect
 /// std::shared_ptr, see Decomposition) and a DFA (copied, or shared). So this is safe, nothing
 /// dangles:
 /// \code
-/// TransitionSystem ts(*Decomposition::build(map), Dfa::fromJson(j));
+/// TransitionSystem ts(*Decomposition::build(map), Dfa::fromJsonText(text));
 /// \endcode
 /// Immutable: const methods may be called from several threads at once.
 class TransitionSystem {
