@@ -376,7 +376,11 @@ void bindPlanning(py::module_& m) {
      "found, lower, upper (lower <= optimum <= upper), path (of length upper), spacing, events, vertices, "
      "expanded, time_s, timed_out, lower_certified, message.");
 
-  m.def("planner_names", &samplingPlannerNames, "Low-level planners this build offers.");
+  m.def("planner_names", &samplingPlannerNames, "Low-level planners this build offers (built-in, then ompl:NAME).");
+  m.def("builtin_planner_names", &builtinPlannerNames, "The built-in low-level planners (the one list of their names).");
+  m.def("high_level_names", &highLevelNames, "The values of the high_level option (the one list; the default first).");
+  m.def("plan_option_keys", &planOptionKeys,
+        "The plan options' keys (the one list: JSON config, Python keywords, command line), in reading order.");
   m.def("has_ompl", &hasOmpl, "Whether the OMPL backend (planner=\"ompl:<Name>\") was built in.");
 
   m.def("default_plan_options_json", []() { return PlanOptions().toJsonText(); });

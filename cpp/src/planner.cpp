@@ -25,11 +25,18 @@ std::string toString(HighLevel h) {
   return "?";
 }
 
+const std::vector<std::string>& highLevelNames() {
+  static const std::vector<std::string> kNames = {"dijkstra", "bfs", "none"};
+  return kNames;
+}
+
 HighLevel highLevelFromString(const std::string& s) {
   if (s == "bfs") return HighLevel::Bfs;
   if (s == "dijkstra") return HighLevel::Dijkstra;
   if (s == "none") return HighLevel::None;
-  throw std::invalid_argument("high_level: '" + s + "' is not one of \"bfs\", \"dijkstra\", \"none\"");
+  std::string names;
+  for (const auto& n : highLevelNames()) names += (names.empty() ? "\"" : ", \"") + n + "\"";
+  throw std::invalid_argument("high_level: '" + s + "' is not one of " + names);
 }
 
 std::string toString(Corridor c) { return c == Corridor::Route ? "route" : "safe"; }
@@ -77,21 +84,34 @@ void PlanOptions::validate() const {
   }
 }
 
-PlanOptions planOptionsFromJson(const nlohmann::json& j) {
-  using json_util::getDouble;
-  using json_util::getUInt64;
-  if (!j.is_object()) json_util::fail("options", "must be a JSON object");
-  // The keys in the order they are read (and checked).
-  enum Key {
-    kPlanner, kHighLevel, kSeed, kStepSize, kGoalBias, kMaxIterations, kNumSamples, kKNeighbors,
-    kNearestNeighbors, kRecordGraph, kAnytimeIterations, kClearance, kLowLevel, kCorridor, kTimeout, kPortalStep,
-    kMaxExpansions, kShorten, kShortenIterations, kShortenTask, kMaxReplans, kVisitDepth, kNumKeys
-  };
-  static constexpr std::array<std::string_view, kNumKeys> kNames = {
+namespace {
+
+// The option keys in the order they are read (and checked); planOptionKeys() lists them.
+enum Key {
+  kPlanner, kHighLevel, kSeed, kStepSize, kGoalBias, kMaxIterations, kNumSamples, kKNeighbors,
+  kNearestNeighbors, kRecordGraph, kAnytimeIterations, kClearance, kLowLevel, kCorridor, kTimeout, kPortalStep,
+  kMaxExpansions, kShorten, kShortenIterations, kShortenTask, kMaxReplans, kVisitDepth, kNumKeys
+};
+
+}  // namespace
+
+const std::vector<std::string>& planOptionKeys() {
+  // One name per Key, in its order (the array's size is checked against kNumKeys).
+  static constexpr std::array<const char*, kNumKeys> kNames = {
       "planner", "high_level", "seed", "step_size", "goal_bias", "max_iterations",
       "num_samples", "k_neighbors", "nearest_neighbors", "record_graph", "anytime_iterations", "clearance",
       "low_level", "corridor", "timeout_s", "portal_step", "max_expansions", "shorten", "shorten_iterations",
       "shorten_task", "max_replans", "visit_depth"};
+  static_assert(kNames[kNumKeys - 1] != nullptr, "a name for every key");
+  static const std::vector<std::string> kKeys(kNames.begin(), kNames.end());
+  return kKeys;
+}
+
+PlanOptions planOptionsFromJson(const nlohmann::json& j) {
+  using json_util::getDouble;
+  using json_util::getUInt64;
+  if (!j.is_object()) json_util::fail("options", "must be a JSON object");
+  const auto& kNames = planOptionKeys();
   // One pass over the given keys (an options object has a handful of them).
   std::array<const nlohmann::json*, kNumKeys> given{};
   for (auto it = j.begin(); it != j.end(); ++it) {

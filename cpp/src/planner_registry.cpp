@@ -1,5 +1,6 @@
 // Planner names -> implementations.
 
+#include <array>
 #include <stdexcept>
 
 #include "ltlplan/sampling/planner.hpp"
@@ -26,12 +27,35 @@ double pathLength(const std::vector<Vec2>& path) {
   return len;
 }
 
+namespace {
+
+/// The built-in planners: the one list of their names (JSON, C++, Python and the command line
+/// read it through builtinPlannerNames) and how each is made.
+struct BuiltInPlanner {
+  const char* name;
+  std::unique_ptr<SamplingPlanner> (*make)();
+};
+
+const std::array<BuiltInPlanner, 5> kBuiltInPlanners = {{
+    {"rrt", []() -> std::unique_ptr<SamplingPlanner> { return std::make_unique<Rrt>(); }},
+    {"prm", []() -> std::unique_ptr<SamplingPlanner> { return std::make_unique<Prm>(false); }},
+    {"rrtstar", []() -> std::unique_ptr<SamplingPlanner> { return std::make_unique<RrtStar>(); }},
+    {"prmstar", []() -> std::unique_ptr<SamplingPlanner> { return std::make_unique<Prm>(true); }},
+    {"rrtconnect", []() -> std::unique_ptr<SamplingPlanner> { return std::make_unique<RrtConnect>(); }},
+}};
+
+}  // namespace
+
+std::vector<std::string> builtinPlannerNames() {
+  std::vector<std::string> names;
+  for (const auto& p : kBuiltInPlanners) names.emplace_back(p.name);
+  return names;
+}
+
 std::unique_ptr<SamplingPlanner> makeSamplingPlanner(const std::string& name) {
-  if (name == "rrt") return std::make_unique<Rrt>();
-  if (name == "prm") return std::make_unique<Prm>(false);
-  if (name == "prmstar") return std::make_unique<Prm>(true);
-  if (name == "rrtstar") return std::make_unique<RrtStar>();
-  if (name == "rrtconnect") return std::make_unique<RrtConnect>();
+  for (const auto& p : kBuiltInPlanners) {
+    if (name == p.name) return p.make();
+  }
   if (name.rfind("ompl:", 0) == 0) {
 #ifdef LTLPLAN_WITH_OMPL
     return makeOmplPlanner(name.substr(5));
@@ -46,7 +70,7 @@ std::unique_ptr<SamplingPlanner> makeSamplingPlanner(const std::string& name) {
 }
 
 std::vector<std::string> samplingPlannerNames() {
-  std::vector<std::string> names = {"rrt", "prm", "rrtstar", "prmstar", "rrtconnect"};
+  std::vector<std::string> names = builtinPlannerNames();
 #ifdef LTLPLAN_WITH_OMPL
   for (const auto& n : omplPlannerNames()) names.push_back("ompl:" + n);
 #endif

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Cell', 'CellEdge', 'DEFAULT_MAX_CELLS', 'DeadlineExceeded', 'Decomposition', 'Dfa', 'GoalSchedule', 'IoError', 'Map', 'Obstacle', 'OneWayZone', 'PlanResult', 'Region', 'Route', 'ScheduledLeg', 'Stage', 'StageResult', 'cell_letters', 'decompose', 'default_plan_options_json', 'goal_schedule', 'has_ompl', 'plan', 'planner_names', 'run_config_file', 'search_product', 'segment_rect_distance', 'shortest_path', 'task_optimum', 'timeout_result', 'visit_dfa']
+__all__: list[str] = ['Cell', 'CellEdge', 'DEFAULT_MAX_CELLS', 'DeadlineExceeded', 'Decomposition', 'Dfa', 'GoalSchedule', 'IoError', 'Map', 'Obstacle', 'OneWayZone', 'PlanResult', 'Region', 'Route', 'ScheduledLeg', 'Stage', 'StageResult', 'builtin_planner_names', 'cell_letters', 'decompose', 'default_plan_options_json', 'goal_schedule', 'has_ompl', 'high_level_names', 'plan', 'plan_option_keys', 'planner_names', 'run_config_file', 'search_product', 'segment_rect_distance', 'shortest_path', 'task_optimum', 'timeout_result', 'visit_dfa']
 class Region:
     @property
     def aliases(self) -> list[str]:
@@ -482,6 +482,10 @@ class PlanResult:
     @property
     def timings(self) -> dict:
         ...
+def builtin_planner_names() -> list[str]:
+    """
+    The built-in low-level planners (the one list of their names).
+    """
 def cell_letters(decomposition: Decomposition, dfa: Dfa) -> list[int]:
     """
     Index of each cell's letter in the DFA's alphabet.
@@ -500,13 +504,21 @@ def has_ompl() -> bool:
     """
     Whether the OMPL backend (planner="ompl:<Name>") was built in.
     """
+def high_level_names() -> list[str]:
+    """
+    The values of the high_level option (the one list; the default first).
+    """
 def plan(decomposition: Decomposition, dfa: Dfa, options: typing.Any = {}, handle_sigint: bool = False, elapsed_s: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> PlanResult:
     """
     Plan with options given as a dict or JSON text (keys as in the JSON config). With handle_sigint (main thread only), Ctrl-C stops planning and the result has status "cancelled". elapsed_s: time the caller already spent (decomposition, DFA); timeout_s counts it.
     """
+def plan_option_keys() -> list[str]:
+    """
+    The plan options' keys (the one list: JSON config, Python keywords, command line), in reading order.
+    """
 def planner_names() -> list[str]:
     """
-    Low-level planners this build offers.
+    Low-level planners this build offers (built-in, then ompl:NAME).
     """
 def run_config_file(path: str) -> str:
     """

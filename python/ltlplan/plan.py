@@ -25,8 +25,10 @@ if TYPE_CHECKING:
     from .control.tracking import TrackingReport
     from .explain import Explanation
 
-PLANNERS = ("rrt", "prm", "rrtstar", "prmstar", "rrtconnect")
-HIGH_LEVEL = ("dijkstra", "bfs", "none")
+#: The built-in low-level planners and the high-level route searches, read from the core's
+#: registry (the one list of each, shared by C++, the JSON config and the command line).
+PLANNERS: tuple[str, ...] = tuple(_core.builtin_planner_names())
+HIGH_LEVEL: tuple[str, ...] = tuple(_core.high_level_names())
 
 
 class PlanStatus(str, Enum):
@@ -340,9 +342,9 @@ def plan(
     tracking
         Options of the tracker (see :class:`ltlplan.control.TrackingOptions`).
     **options
-        Planner options (``step_size``, ``goal_bias``, ``max_iterations``, ``num_samples``,
-        ``k_neighbors``, ``clearance``, ``low_level``, ``corridor``, ``timeout_s``, ``record_graph``,
-        ``nearest_neighbors``, ``max_expansions``); see :func:`default_options`.
+        Planner options: the keys of :func:`default_options` (the core's one list of them,
+        ``_core.plan_option_keys()``), e.g. ``step_size``, ``timeout_s``, ``clearance``,
+        ``low_level``, ``visit_depth``; an unknown key is a ``ValueError`` naming it.
 
     Returns
     -------

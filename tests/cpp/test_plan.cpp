@@ -1,5 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <set>
+#include <string>
+#include <vector>
+
 #include "ltlplan/json_io.hpp"
 #include "ltlplan/planner.hpp"
 #include "test_util.hpp"
@@ -286,6 +291,55 @@ TEST(Plan, CancelFlagStopsPlanning) {
   o.cancel->store(false);
   o.sampling.anytime_iterations = 10;
   EXPECT_EQ(plan(*d, testing::sequentialDfa(), o).status, PlanStatus::Solved);
+}
+
+}  // namespace
+}  // namespace ltlplan
+
+namespace ltlplan {
+namespace {
+
+// The registry: one list of option keys, high-level searches and built-in planners, which the
+// reader, the writer and the planner factory all follow.
+TEST(Registry, OptionKeysAreWhatTheReaderAndTheWriterUse) {
+  const auto& keys = planOptionKeys();
+  const nlohmann::json written = planOptionsToJson(PlanOptions());
+  ASSERT_EQ(written.size(), keys.size());
+  std::set<std::string> seen;
+  for (const auto& k : keys) {
+    EXPECT_TRUE(seen.insert(k).second) << "repeated key " << k;
+    ASSERT_TRUE(written.contains(k)) << k;
+    // Each key is read back alone (an unknown one would be refused).
+    EXPECT_NO_THROW(planOptionsFromJson({{k, written.at(k)}})) << k;
+  }
+  EXPECT_EQ(keys.front(), "planner");
+  try {
+    (void)planOptionsFromJson({{"stepsize", 0.5}});
+    ADD_FAILURE() << "unknown key accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'step_size'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Registry, HighLevelNamesAndPlannerNames) {
+  const auto& names = highLevelNames();
+  ASSERT_EQ(names.size(), 3u);
+  EXPECT_EQ(names.front(), toString(PlanOptions().high_level));  // the default first
+  for (const auto& n : names) EXPECT_EQ(toString(highLevelFromString(n)), n);
+  try {
+    (void)highLevelFromString("astar");
+    ADD_FAILURE() << "unknown high_level accepted";
+  } catch (const std::invalid_argument& e) {
+    for (const auto& n : names) EXPECT_NE(std::string(e.what()).find("\"" + n + "\""), std::string::npos) << e.what();
+  }
+  const auto builtin = builtinPlannerNames();
+  EXPECT_EQ(builtin, (std::vector<std::string>{"rrt", "prm", "rrtstar", "prmstar", "rrtconnect"}));
+  const auto all = samplingPlannerNames();
+  ASSERT_GE(all.size(), builtin.size());
+  EXPECT_TRUE(std::equal(builtin.begin(), builtin.end(), all.begin()));
+  for (std::size_t i = builtin.size(); i < all.size(); ++i) EXPECT_EQ(all[i].rfind("ompl:", 0), 0u) << all[i];
+  for (const auto& n : builtin) EXPECT_NE(makeSamplingPlanner(n), nullptr) << n;
+  EXPECT_THROW(makeSamplingPlanner("rrtstr"), std::invalid_argument);
 }
 
 }  // namespace

@@ -17,9 +17,14 @@
 
 namespace ltlplan {
 
+/// The route search of hierarchical planning, or none (the goal-scheduling baseline).
 enum class HighLevel { Bfs, Dijkstra, None };
+/// The option value's spelling: "bfs", "dijkstra", "none".
 std::string toString(HighLevel h);
-HighLevel highLevelFromString(const std::string& s);  // "bfs" | "dijkstra" | "none"
+/// One of highLevelNames(); throws std::invalid_argument naming high_level for others.
+HighLevel highLevelFromString(const std::string& s);
+/// The spellings of high_level, the one list of them: "dijkstra" (the default), "bfs", "none".
+const std::vector<std::string>& highLevelNames();
 
 /// Which cells a stage's motions may pass through (sampling always stays in the route's cells).
 enum class Corridor {
@@ -85,11 +90,10 @@ struct PlanOptions {
   /// Raise to stop planning from another thread or a signal handler (not part of the JSON).
   std::shared_ptr<std::atomic<bool>> cancel;
 
-  /// Keys: planner, high_level, seed, step_size, goal_bias, max_iterations, num_samples,
-  /// k_neighbors, nearest_neighbors, record_graph, anytime_iterations, clearance, low_level,
-  /// corridor, timeout_s, portal_step, max_expansions, shorten, shorten_iterations, shorten_task,
-  /// max_replans, visit_depth.
-  /// Unknown keys are errors. Reads the JSON text of an object; throws std::invalid_argument
+  /// Keys: planOptionKeys() (planner, high_level, seed, step_size, goal_bias, max_iterations,
+  /// num_samples, k_neighbors, nearest_neighbors, record_graph, anytime_iterations, clearance,
+  /// low_level, corridor, timeout_s, portal_step, max_expansions, shorten, shorten_iterations,
+  /// shorten_task, max_replans, visit_depth). Unknown keys are errors. Reads the JSON text of an object; throws std::invalid_argument
   /// naming the field.
   static PlanOptions fromJsonText(const std::string& text);
   /// The options as JSON text, every key present.
@@ -97,6 +101,10 @@ struct PlanOptions {
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
+
+/// The option keys of PlanOptions, the one list of them, in the order they are read and written:
+/// the JSON config's keys, the Python keyword arguments and the command line's options.
+const std::vector<std::string>& planOptionKeys();
 
 enum class PlanStatus {
   Solved,

@@ -82,9 +82,13 @@ class SamplingPlanner {
                           Clock::time_point deadline) const = 0;
 };
 
-/// "rrt", "prm", "rrtstar", "prmstar", "rrtconnect" (and "ompl:<Name>" when built with OMPL);
-/// throws std::invalid_argument for other names.
+/// A planner of builtinPlannerNames() (or "ompl:<Name>" when built with OMPL); throws
+/// std::invalid_argument for other names.
 std::unique_ptr<SamplingPlanner> makeSamplingPlanner(const std::string& name);
+/// The built-in planners' names, the one list of them: "rrt", "prm", "rrtstar", "prmstar",
+/// "rrtconnect".
+std::vector<std::string> builtinPlannerNames();
+/// builtinPlannerNames() and, when built with OMPL, "ompl:<Name>" for each OMPL planner offered.
 std::vector<std::string> samplingPlannerNames();
 /// Whether the OMPL backend was built in.
 bool hasOmpl();
