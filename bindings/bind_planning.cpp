@@ -319,10 +319,11 @@ void bindPlanning(py::module_& m) {
     PlanOptions o = planOptionsFromJson(py::isinstance<py::str>(options)
                                               ? parseJson(options.cast<std::string>(), "options")
                                               : toJson(options, "options"));
-    o.cancel = std::make_shared<std::atomic<bool>>(false);
+    std::atomic<bool> cancel{false};  // outlives the plan call below
+    o.cancel = &cancel;
     // Ctrl-C while the GIL is released: a C-level SIGINT handler raises the cancel flag, the
     // planners stop at their next check, and the caller sees status "cancelled".
-    SigintToFlag guard(handle_sigint ? o.cancel.get() : nullptr);
+    SigintToFlag guard(handle_sigint ? &cancel : nullptr);
     if (!(elapsed_s >= 0.0) || !std::isfinite(elapsed_s)) throw std::invalid_argument("elapsed_s: must be a finite number >= 0 (seconds)");
     const auto start = Clock::now() - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(elapsed_s));
     py::gil_scoped_release release;

@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
   }
   try {
     auto config = ltlplan::RunConfig::fromFile(config_path);
-    config.options.cancel = std::shared_ptr<std::atomic<bool>>(&g_cancel, [](std::atomic<bool>*) {});
+    config.options.cancel = &g_cancel;
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     const auto result = ltlplan::runConfig(config);

@@ -534,7 +534,7 @@ void planHierarchical(const TransitionSystem& ts, const SamplingPlanner& planner
   SearchOptions so;
   so.algorithm = o.high_level == HighLevel::Bfs ? SearchAlgorithm::Bfs : SearchAlgorithm::Dijkstra;
   so.max_expansions = o.max_expansions;
-  so.cancel = o.cancel.get();
+  so.cancel = o.cancel;
   const Rect& ws = d.map().workspace;
   if (o.portal_step > 0.0) {
     so.portal_step = o.portal_step;
@@ -790,9 +790,7 @@ PlanResult plan(const Decomposition& decomposition, const Dfa& dfa, const PlanOp
 PlanResult plan(const Decomposition& decomposition, const Dfa& dfa, const PlanOptions& options_in, Clock::time_point t0) {
   options_in.validate();
   PlanOptions options = options_in;
-  if (options.cancel) {
-    options.sampling.cancel = options.cancel.get();
-  }
+  if (options.cancel != nullptr) options.sampling.cancel = options.cancel;
   if (options.sampling.step_size == 0.0) {
     const Rect& ws = decomposition.map().workspace;
     options.sampling.step_size = std::max(ws.width(), ws.height()) / 20.0;
@@ -807,6 +805,10 @@ PlanResult plan(const Decomposition& decomposition, const Dfa& dfa, const PlanOp
   }
   PlanResult r;
   r.options = options;
+  // The result may outlive the caller's flag and path: it keeps neither pointer.
+  r.options.cancel = nullptr;
+  r.options.sampling.cancel = nullptr;
+  r.options.sampling.initial_path = nullptr;
   const TransitionSystem ts(decomposition, dfa);
   const auto planner = makeSamplingPlanner(options.planner);
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.timeout_s));

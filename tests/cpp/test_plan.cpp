@@ -283,12 +283,16 @@ TEST(Plan, CancelFlagStopsPlanning) {
   o.planner = "prmstar";
   o.sampling.anytime_iterations = 1000000;
   o.sampling.max_iterations = 1000000;
-  o.cancel = std::make_shared<std::atomic<bool>>(true);  // already raised
+  std::atomic<bool> cancel{true};  // already raised
+  o.cancel = &cancel;
   const PlanResult r = plan(*d, testing::sequentialDfa(), o);
   EXPECT_EQ(r.status, PlanStatus::Cancelled);
   EXPECT_TRUE(r.path.empty());
+  // The result does not keep the caller's flag (it may outlive it).
+  EXPECT_EQ(r.options.cancel, nullptr);
+  EXPECT_EQ(r.options.sampling.cancel, nullptr);
   for (const StageResult& s : r.stages) EXPECT_LE(s.plan.iterations, 32U);  // stopped at the first check
-  o.cancel->store(false);
+  cancel.store(false);
   o.sampling.anytime_iterations = 10;
   EXPECT_EQ(plan(*d, testing::sequentialDfa(), o).status, PlanStatus::Solved);
 }

@@ -87,8 +87,11 @@ struct PlanOptions {
   /// region without visiting it counts as in the region where the task forbids it and as outside
   /// where the task asks for it (see visitDfa). Must equal the decomposition's visit_depth.
   std::optional<double> visit_depth;
-  /// Raise to stop planning from another thread or a signal handler (not part of the JSON).
-  std::shared_ptr<std::atomic<bool>> cancel;
+  /// Raise to stop planning from another thread or a signal handler; plan() then returns status
+  /// Cancelled. Not owned (the caller keeps the flag alive for the call); may be null; not part
+  /// of the JSON. The same convention as SamplingOptions::cancel and SearchOptions::cancel,
+  /// which plan() sets to this flag; the result's options do not keep it.
+  const std::atomic<bool>* cancel = nullptr;
 
   /// Keys: planOptionKeys() (planner, high_level, seed, step_size, goal_bias, max_iterations,
   /// num_samples, k_neighbors, nearest_neighbors, record_graph, anytime_iterations, clearance,

@@ -111,7 +111,8 @@ struct SearchOptions {
   int max_portal_pieces = 0;
   /// Dijkstra only: cost multiplier (>= 1) for travelling inside each cell (empty = all 1).
   std::vector<double> cell_penalty;
-  /// Set to true to stop the search (status BudgetExhausted). Not owned; may be null.
+  /// Set to true (from any thread or a signal handler) to stop the search (status
+  /// BudgetExhausted). Not owned; may be null (the convention of PlanOptions::cancel).
   const std::atomic<bool>* cancel = nullptr;
   /// Search from (start_cell, start_dfa_state) at start_point instead of the map's start
   /// (start_cell < 0: the map's start cell, after reading its letter).

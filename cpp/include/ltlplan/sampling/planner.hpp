@@ -43,7 +43,8 @@ struct SamplingOptions {
   /// Keep the tree / roadmap in the result (for plots).
   bool record_graph = false;
   /// Set to true (from any thread or a signal handler) to stop planning; the planner then
-  /// returns with status Timeout. Not owned; may be null.
+  /// returns with status Timeout. Not owned; may be null (the one cancellation convention:
+  /// PlanOptions::cancel, SearchOptions::cancel).
   const std::atomic<bool>* cancel = nullptr;
   /// A valid path from the start into the goal to begin with (not owned; may be null; not part
   /// of the JSON). PRM, RRT* and PRM* take it as their first solution: its points become tree /
