@@ -205,7 +205,7 @@ void bindPlanning(py::module_& m) {
   m.def("search_product", [](const Decomposition& d, const Dfa& dfa, const std::string& algorithm, std::size_t max_expansions,
                              double timeout_s, std::vector<bool> blocked_cells, std::vector<double> cell_penalty) {
     SearchOptions o;
-    o.algorithm = searchAlgorithmFromString(algorithm);
+    o.algorithm = highLevelFromString(algorithm);  // "none" is refused by the search
     o.max_expansions = max_expansions;
     o.timeout_s = timeout_s;
     o.blocked_cells = std::move(blocked_cells);

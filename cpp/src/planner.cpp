@@ -16,29 +16,6 @@
 
 namespace ltlplan {
 
-std::string toString(HighLevel h) {
-  switch (h) {
-    case HighLevel::Bfs: return "bfs";
-    case HighLevel::Dijkstra: return "dijkstra";
-    case HighLevel::None: return "none";
-  }
-  return "?";
-}
-
-const std::vector<std::string>& highLevelNames() {
-  static const std::vector<std::string> kNames = {"dijkstra", "bfs", "none"};
-  return kNames;
-}
-
-HighLevel highLevelFromString(const std::string& s) {
-  if (s == "bfs") return HighLevel::Bfs;
-  if (s == "dijkstra") return HighLevel::Dijkstra;
-  if (s == "none") return HighLevel::None;
-  std::string names;
-  for (const auto& n : highLevelNames()) names += (names.empty() ? "\"" : ", \"") + n + "\"";
-  throw std::invalid_argument("high_level: '" + s + "' is not one of " + names);
-}
-
 std::string toString(Corridor c) { return c == Corridor::Route ? "route" : "safe"; }
 
 Corridor corridorFromString(const std::string& s) {
@@ -465,7 +442,7 @@ void finishPath(const Decomposition& d, const std::vector<ProblemFactory>& facto
 /// Why a task that has no route for the robot's radius might have one for a point: the route a
 /// point robot would take and the first gap on it too narrow for the robot, with the numbers.
 /// Empty when the radius is not the reason (or the check runs past the deadline).
-std::string radiusReason(const TransitionSystem& ts, SearchAlgorithm algorithm, Clock::time_point deadline) {
+std::string radiusReason(const TransitionSystem& ts, HighLevel algorithm, Clock::time_point deadline) {
   const Decomposition& d = ts.decomposition();
   const Map& m = d.map();
   if (!(m.robot_radius > 0.0)) return "";
@@ -532,7 +509,7 @@ void planHierarchical(const TransitionSystem& ts, const SamplingPlanner& planner
                       Clock::time_point deadline, PlanResult* r) {
   const Decomposition& d = ts.decomposition();
   SearchOptions so;
-  so.algorithm = o.high_level == HighLevel::Bfs ? SearchAlgorithm::Bfs : SearchAlgorithm::Dijkstra;
+  so.algorithm = o.high_level;  // Bfs or Dijkstra: goal scheduling (None) does not search
   so.max_expansions = o.max_expansions;
   so.cancel = o.cancel;
   const Rect& ws = d.map().workspace;
@@ -700,7 +677,7 @@ void planHierarchical(const TransitionSystem& ts, const SamplingPlanner& planner
     // search again from where the robot is.
     ++replans;
     const int here = st.cells.front();
-    if (so.algorithm == SearchAlgorithm::Dijkstra) {
+    if (so.algorithm == HighLevel::Dijkstra) {
       if (so.cell_penalty.empty()) so.cell_penalty.assign(static_cast<std::size_t>(d.numCells()), 1.0);
       for (int c : st.cells) {
         if (c != here) so.cell_penalty[static_cast<std::size_t>(c)] *= 5.0;

@@ -14,12 +14,27 @@
 
 namespace ltlplan {
 
-std::string toString(SearchAlgorithm a) { return a == SearchAlgorithm::Bfs ? "bfs" : "dijkstra"; }
+std::string toString(HighLevel h) {
+  switch (h) {
+    case HighLevel::Bfs: return "bfs";
+    case HighLevel::Dijkstra: return "dijkstra";
+    case HighLevel::None: return "none";
+  }
+  return "?";
+}
 
-SearchAlgorithm searchAlgorithmFromString(const std::string& s) {
-  if (s == "bfs") return SearchAlgorithm::Bfs;
-  if (s == "dijkstra") return SearchAlgorithm::Dijkstra;
-  throw std::invalid_argument("high_level: '" + s + "' is not one of \"bfs\", \"dijkstra\", \"none\"");
+const std::vector<std::string>& highLevelNames() {
+  static const std::vector<std::string> kNames = {"dijkstra", "bfs", "none"};
+  return kNames;
+}
+
+HighLevel highLevelFromString(const std::string& s) {
+  if (s == "bfs") return HighLevel::Bfs;
+  if (s == "dijkstra") return HighLevel::Dijkstra;
+  if (s == "none") return HighLevel::None;
+  std::string names;
+  for (const auto& n : highLevelNames()) names += (names.empty() ? "\"" : ", \"") + n + "\"";
+  throw std::invalid_argument("high_level: '" + s + "' is not one of " + names);
 }
 
 std::string toString(SearchStatus s) {
@@ -539,6 +554,9 @@ Route searchProduct(const TransitionSystem& ts, const SearchOptions& options) {
   const Dfa& dfa = ts.dfa();
   const int nq = dfa.numStates();
   const int trap = dfa.trap();
+  if (options.algorithm == HighLevel::None) {
+    throw std::invalid_argument("algorithm: \"none\" is no route search; use \"bfs\" or \"dijkstra\"");
+  }
   const bool custom_start = options.start_cell >= 0;
   if (custom_start && (options.start_cell >= d.numCells() || options.start_dfa_state < 0 ||
                        options.start_dfa_state >= nq)) {
@@ -585,7 +603,7 @@ Route searchProduct(const TransitionSystem& ts, const SearchOptions& options) {
   }
   const auto& edges = d.edges();
 
-  if (options.algorithm == SearchAlgorithm::Bfs) {
+  if (options.algorithm == HighLevel::Bfs) {
     // Product state id = cell * nq + q.
     const std::uint64_t n = static_cast<std::uint64_t>(d.numCells()) * static_cast<std::uint64_t>(nq);
     StateTable table(n);

@@ -113,7 +113,7 @@ TEST_P(ProductOracle, SearchesMatchBruteForce) {
     const TransitionSystem ts(*d, dfa);
     const Oracle o = bruteForce(*d, ts, max_moves);
     SearchOptions bfs;
-    bfs.algorithm = SearchAlgorithm::Bfs;
+    bfs.algorithm = HighLevel::Bfs;
     const Route rb = searchProduct(ts, bfs);
     const Route rd = searchProduct(ts, {});
     if (rb.status == SearchStatus::Solved) {
@@ -207,12 +207,28 @@ TEST_P(ProductOracle, PortalPiecesMatchTheDynamicProgram) {
 
 INSTANTIATE_TEST_SUITE_P(Seeds, ProductOracle, ::testing::Range(0, 30));
 
+// One enum for the high_level option and the search: the search refuses "none" (goal
+// scheduling) instead of picking an algorithm for it.
+TEST(Product, RefusesNoneAsASearch) {
+  const auto d = Decomposition::build(testing::paperMap(), {true});
+  const TransitionSystem ts(*d, testing::sequentialDfa());
+  SearchOptions o;
+  o.algorithm = HighLevel::None;
+  try {
+    (void)searchProduct(ts, o);
+    ADD_FAILURE() << "none accepted as a search";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("algorithm: \"none\" is no route search", 0), 0u) << e.what();
+  }
+  EXPECT_EQ(highLevelFromString(toString(HighLevel::None)), HighLevel::None);
+}
+
 TEST(Product, PaperTasks) {
   const auto m = testing::paperMap();
   const auto d = Decomposition::build(m, {true});
   const Dfa seq = testing::sequentialDfa();
   const TransitionSystem ts(*d, seq);
-  for (auto alg : {SearchAlgorithm::Bfs, SearchAlgorithm::Dijkstra}) {
+  for (auto alg : {HighLevel::Bfs, HighLevel::Dijkstra}) {
     SearchOptions o;
     o.algorithm = alg;
     const Route r = searchProduct(ts, o);

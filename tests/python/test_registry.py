@@ -42,3 +42,15 @@ def test_an_unknown_option_or_search_is_refused_with_the_lists_names(tmp_path):
         ltlplan.plan(m, "F g1", high_level="astar")
     for name in ltlplan.HIGH_LEVEL:
         assert f'"{name}"' in str(e.value)
+
+
+def test_the_search_takes_the_high_level_spellings_but_not_none():
+    m = ltlplan.Map.from_json("examples/paper.json")
+    d = m.decompose()
+    dfa = _core.Dfa(["g1"], [[], ["g1"]], 2, 0, [1], [[0, 1], [1, 1]])
+    for name in ("bfs", "dijkstra"):
+        assert _core.search_product(d, dfa, name).status == "solved"
+    with pytest.raises(ValueError, match='algorithm: "none" is no route search'):
+        _core.search_product(d, dfa, "none")
+    with pytest.raises(ValueError, match="high_level: 'astar' is not one of"):
+        _core.search_product(d, dfa, "astar")

@@ -17,15 +17,6 @@
 
 namespace ltlplan {
 
-/// The route search of hierarchical planning, or none (the goal-scheduling baseline).
-enum class HighLevel { Bfs, Dijkstra, None };
-/// The option value's spelling: "bfs", "dijkstra", "none".
-std::string toString(HighLevel h);
-/// One of highLevelNames(); throws std::invalid_argument naming high_level for others.
-HighLevel highLevelFromString(const std::string& s);
-/// The spellings of high_level, the one list of them: "dijkstra" (the default), "bfs", "none".
-const std::vector<std::string>& highLevelNames();
-
 /// Which cells a stage's motions may pass through (sampling always stays in the route's cells).
 enum class Corridor {
   Route,  // only the stage's route cells (the paper's rule)

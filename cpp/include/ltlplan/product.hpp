@@ -89,15 +89,23 @@ std::vector<std::vector<std::string>> mapLetters(const Decomposition& decomposit
 /// decompositions with the same key have the same mapLetters().
 std::string alphabetKey(const Decomposition& decomposition);
 
-enum class SearchAlgorithm { Bfs, Dijkstra };
-std::string toString(SearchAlgorithm a);
-SearchAlgorithm searchAlgorithmFromString(const std::string& s);  // "bfs" | "dijkstra"
+/// The route search (the one enum of the high_level option and of SearchOptions): breadth-first
+/// (fewest cells) or Dijkstra (shortest), or None, the goal-scheduling baseline without a route
+/// search (PlanOptions only; searchProduct refuses it).
+enum class HighLevel { Bfs, Dijkstra, None };
+/// The option value's spelling: "bfs", "dijkstra", "none".
+std::string toString(HighLevel h);
+/// One of highLevelNames(); throws std::invalid_argument naming high_level for others.
+HighLevel highLevelFromString(const std::string& s);
+/// The spellings of high_level, the one list of them: "dijkstra" (the default), "bfs", "none".
+const std::vector<std::string>& highLevelNames();
 
 enum class SearchStatus { Solved, Unsatisfiable, BudgetExhausted };
 std::string toString(SearchStatus s);
 
 struct SearchOptions {
-  SearchAlgorithm algorithm = SearchAlgorithm::Dijkstra;
+  /// HighLevel::Bfs or HighLevel::Dijkstra (None is refused: it is no search).
+  HighLevel algorithm = HighLevel::Dijkstra;
   /// Stop after this many product-state expansions (0 = no limit).
   std::size_t max_expansions = 0;
   /// Wall-clock budget in seconds (0 = no limit).
