@@ -7,6 +7,7 @@
 #include "common.hpp"
 #include "ltlplan/decomposition.hpp"
 #include "ltlplan/errors.hpp"
+#include "ltlplan/json_formats.hpp"
 #include "ltlplan/map.hpp"
 #include "ltlplan/product.hpp"
 #include "ltlplan/visibility.hpp"
@@ -111,195 +112,6 @@ nlohmann::json toJsonAt(const py::handle& obj, const JsonPath& at) {
                         " is not a JSON value");
 }
 
-// A map dict read straight into a Map when it has exactly the expected shape (built-in types,
-// known keys, valid rectangles): the common case, without building a JSON document. Anything
-// else returns false and the caller takes the general path (JSON document -> Map::fromJson),
-// which names the offending field. Both paths end in Map::validate(); a test checks that they
-// agree on every map of the test corpus and on mutations of it.
-class FastMapReader {
- public:
-  static bool read(PyObject* d, Map* out) {
-    Map m;
-    bool version = false;
-    bool workspace = false;
-    bool start = false;
-    const bool ok = fields(d, [&](std::string_view key, PyObject* v) {
-      if (key == "schema_version") {
-        long long x = 0;
-        version = integer(v, &x) && x == Map::kSchemaVersion;
-        return version;
-      }
-      if (key == "name") return string(v, &m.name);
-      if (key == "frame_id") return string(v, &m.frame_id) && !m.frame_id.empty();
-      if (key == "note" || key == "description") return static_cast<bool>(PyUnicode_CheckExact(v));
-      if (key == "workspace") {
-        if (!PyDict_CheckExact(v) || PyDict_Size(v) != 1) return false;
-        PyObject* r = PyDict_GetItemString(v, "rect");
-        workspace = r != nullptr && rect(r, &m.workspace);
-        return workspace;
-      }
-      if (key == "start") {
-        start = point(v, &m.start);
-        return start;
-      }
-      if (key == "robot_radius") return number(v, &m.robot_radius);
-      if (key == "regions") {
-        if (!PyList_CheckExact(v)) return false;
-        m.regions.resize(static_cast<std::size_t>(PyList_GET_SIZE(v)));
-        for (Py_ssize_t i = 0; i < PyList_GET_SIZE(v); ++i) {
-          if (!region(PyList_GET_ITEM(v, i), &m.regions[static_cast<std::size_t>(i)])) return false;
-        }
-        return true;
-      }
-      if (key == "obstacles") {
-        if (!PyList_CheckExact(v)) return false;
-        m.obstacles.resize(static_cast<std::size_t>(PyList_GET_SIZE(v)));
-        for (Py_ssize_t i = 0; i < PyList_GET_SIZE(v); ++i) {
-          const auto k = static_cast<std::size_t>(i);
-          if (!obstacle(PyList_GET_ITEM(v, i), k, &m.obstacles[k])) return false;
-        }
-        return true;
-      }
-      if (key == "tasks" && PyDict_CheckExact(v)) {
-        try {
-          m.tasks = toJson(py::handle(v), "tasks");
-          return true;
-        } catch (const py::value_error&) {
-          return false;
-        }
-      }
-      return false;  // one_way zones and unknown keys take the general path
-    });
-    if (!ok) return false;
-    if (!version || !workspace || !start) return false;
-    m.validate();  // the general path's checks and messages
-    *out = std::move(m);
-    return true;
-  }
-
- private:
-  static bool view(PyObject* o, std::string_view* out) {
-    if (!PyUnicode_CheckExact(o)) return false;
-    Py_ssize_t n = 0;
-    const char* c = PyUnicode_AsUTF8AndSize(o, &n);
-    if (c == nullptr) {
-      PyErr_Clear();
-      return false;
-    }
-    *out = std::string_view(c, static_cast<std::size_t>(n));
-    return true;
-  }
-  static bool string(PyObject* o, std::string* out) {
-    std::string_view s;
-    if (!view(o, &s)) return false;
-    out->assign(s.data(), s.size());
-    return true;
-  }
-  static bool integer(PyObject* o, long long* out) {
-    if (!PyLong_CheckExact(o)) return false;
-    int overflow = 0;
-    *out = PyLong_AsLongLongAndOverflow(o, &overflow);
-    if (overflow != 0 || (*out == -1 && PyErr_Occurred())) {
-      PyErr_Clear();
-      return false;
-    }
-    return true;
-  }
-  static bool number(PyObject* o, double* out) {
-    if (PyFloat_CheckExact(o)) {
-      *out = PyFloat_AS_DOUBLE(o);
-    } else {
-      long long x = 0;
-      if (!integer(o, &x)) return false;
-      *out = static_cast<double>(x);
-    }
-    return std::isfinite(*out);
-  }
-  static bool numbers(PyObject* o, Py_ssize_t n, double* out) {
-    const bool list = PyList_CheckExact(o);
-    if (!list && !PyTuple_CheckExact(o)) return false;
-    if ((list ? PyList_GET_SIZE(o) : PyTuple_GET_SIZE(o)) != n) return false;
-    for (Py_ssize_t i = 0; i < n; ++i) {
-      if (!number(list ? PyList_GET_ITEM(o, i) : PyTuple_GET_ITEM(o, i), &out[i])) return false;
-    }
-    return true;
-  }
-  static bool rect(PyObject* o, Rect* out) {
-    double c[4];
-    if (!numbers(o, 4, c) || !(c[0] < c[2]) || !(c[1] < c[3])) return false;
-    *out = Rect(c[0], c[1], c[2], c[3]);
-    return true;
-  }
-  static bool point(PyObject* o, Vec2* out) {
-    double c[2];
-    if (!numbers(o, 2, c)) return false;
-    *out = Vec2(c[0], c[1]);
-    return true;
-  }
-  /// Calls field(key, value) for every item of an exact dict with exact-str keys; false when
-  /// it is not one or field returns false.
-  template <class Field>
-  static bool fields(PyObject* o, const Field& field) {
-    if (!PyDict_CheckExact(o)) return false;
-    PyObject* k = nullptr;
-    PyObject* v = nullptr;
-    Py_ssize_t pos = 0;
-    while (PyDict_Next(o, &pos, &k, &v)) {
-      std::string_view key;
-      if (!view(k, &key) || !field(key, v)) return false;
-    }
-    return true;
-  }
-  /// The "name" or "rect" item of a region or obstacle; records that it was seen.
-  template <class Item>
-  static bool nameOrRect(std::string_view key, PyObject* v, Item* out, bool* name, bool* r) {
-    if (key == "name") return *name = string(v, &out->name);
-    return *r = rect(v, &out->rect);
-  }
-  static bool region(PyObject* o, Region* out) {
-    bool name = false;
-    bool r = false;
-    const bool ok = fields(o, [&](std::string_view key, PyObject* v) {
-      if (key == "name" || key == "rect") return nameOrRect(key, v, out, &name, &r);
-      if (key == "description") return string(v, &out->description);
-      if (key == "target") {
-        Vec2 t;
-        if (!point(v, &t)) return false;
-        out->target = t;
-        return true;
-      }
-      if (key == "target_tolerance") return number(v, &out->target_tolerance);
-      if (key == "heading_tolerance") return number(v, &out->heading_tolerance);
-      if (key == "target_heading") {
-        double h = 0.0;
-        if (!number(v, &h)) return false;
-        out->target_heading = h;
-        return true;
-      }
-      if (key == "kind") return string(v, &out->kind) && !out->kind.empty();
-      if (key != "aliases" || !PyList_CheckExact(v)) return false;
-      out->aliases.resize(static_cast<std::size_t>(PyList_GET_SIZE(v)));
-      for (Py_ssize_t i = 0; i < PyList_GET_SIZE(v); ++i) {
-        if (!string(PyList_GET_ITEM(v, i), &out->aliases[static_cast<std::size_t>(i)])) return false;
-      }
-      return true;
-    });
-    return ok && name && r;
-  }
-  static bool obstacle(PyObject* o, std::size_t index, Obstacle* out) {
-    bool name = false;
-    bool r = false;
-    const bool ok = fields(o, [&](std::string_view key, PyObject* v) {
-      if (key == "name" || key == "rect") return nameOrRect(key, v, out, &name, &r);
-      std::string_view type;
-      return key == "type" && view(v, &type) && type == "rect";  // not "polygon", no unknown keys
-    });
-    if (!ok) return false;
-    if (!name) out->name = "obstacle_" + std::to_string(index);
-    return r;
-  }
-};
-
 }  // namespace
 
 nlohmann::json toJson(const py::handle& obj, const std::string& where) {
@@ -348,14 +160,12 @@ void bindMap(py::module_& m) {
   py::class_<Map, std::shared_ptr<Map>>(m, "Map")
       .def_static("from_json_text", [](const std::string& text) { return std::make_shared<Map>(Map::fromJsonText(text)); },
                   py::arg("text"), "Parse and validate a map from JSON text (raises ValueError).")
-      .def_static("from_dict", [](const py::dict& d, bool fast, const std::string& base_dir) {
-        auto m = std::make_shared<Map>();
-        if (!fast || !FastMapReader::read(d.ptr(), m.get())) *m = Map::fromJson(toJson(d, "map"), base_dir);
-        return m;
-      }, py::arg("data"), py::arg("fast") = true, py::arg("base_dir") = "",
-      "Parse and validate a map from a dict (raises ValueError). fast: read a well-formed dict "
-      "directly (False: always through a JSON document; the result is the same). base_dir: where "
-      "a relative \"grid\" path is read from.")
+      .def_static("from_dict", [](const py::dict& d, const std::string& base_dir) {
+        // One reader: the dict becomes a JSON document, read by the core's map reader.
+        return std::make_shared<Map>(mapFromJson(toJson(d, "map"), base_dir));
+      }, py::arg("data"), py::arg("base_dir") = "",
+      "Parse and validate a map from a dict with the JSON format's keys (raises ValueError naming the field). "
+      "base_dir: where a relative \"grid\" path is read from.")
       .def_static("from_grid", [](const py::array_t<int, py::array::c_style | py::array::forcecast>& values,
                                   double resolution, const std::vector<double>& origin, const py::dict& d,
                                   double occupied_thresh, double free_thresh) {
@@ -365,12 +175,12 @@ void bindMap(py::module_& m) {
         std::vector<int> v(values.data(), values.data() + values.size());
         const OccupancyGrid g = OccupancyGrid::fromOccupancy(v, w, h, resolution, gridOrigin(origin, "origin"),
                                                              occupied_thresh, free_thresh);
-        return std::make_shared<Map>(Map::fromJsonWithGrid(toJson(d, "map"), g));
+        return std::make_shared<Map>(mapFromJsonWithGrid(toJson(d, "map"), g));
       }, py::arg("values"), py::arg("resolution"), py::arg("origin"), py::arg("data"),
       py::arg("occupied_thresh") = 0.65, py::arg("free_thresh") = 0.196,
       "A grid map from nav_msgs/OccupancyGrid values (integers, rows from the bottom; -1 unknown, 0..100) and "
       "a dict of the other map keys (raises ValueError).")
-      .def("to_json_text", [](const Map& self) { return self.toJson().dump(1); })
+      .def("to_json_text", [](const Map& self) { return self.toJsonText(1); })
       .def_readonly("name", &Map::name)
       .def_property_readonly("workspace", [](const Map& self) { return rectTuple(self.workspace); })
       .def_property_readonly("start", [](const Map& self) { return std::make_pair(self.start.x(), self.start.y()); })
@@ -381,7 +191,7 @@ void bindMap(py::module_& m) {
       .def_readonly("one_way", &Map::one_way)
       .def_readonly("warnings", &Map::warnings)
       .def_readonly("frame_id", &Map::frame_id)
-      .def_property_readonly("tasks_json", [](const Map& self) { return self.tasks.dump(); })
+      .def_property_readonly("tasks_json", [](const Map& self) { return self.tasks_json; })
       .def("region_names", &Map::regionNames);
 
   py::class_<Cell>(m, "Cell")

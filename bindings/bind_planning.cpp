@@ -1,6 +1,8 @@
 // DFA tables, product search, goal scheduling and the planner.
 
 #include <csignal>
+#include <cstdint>
+#include <limits>
 
 #include "common.hpp"
 #include "ltlplan/json_io.hpp"
@@ -20,6 +22,77 @@ py::array_t<int> edgesToArray(const std::vector<std::pair<int, int>>& edges) {
     w(static_cast<py::ssize_t>(i), 1) = edges[i].second;
   }
   return a;
+}
+
+/// Integers read from a Python array-like (a numpy array of an integer dtype, a list or tuple
+/// of ints) through numpy, without a silent cast: floats, booleans and objects are refused
+/// with the field's name. `ndim`: the array's rank (an empty input is always accepted).
+py::array_t<std::int64_t> integerArray(const py::object& obj, int ndim, const std::string& field, const char* shape) {
+  py::array a;
+  try {
+    a = py::module_::import("numpy").attr("asarray")(obj);
+  } catch (const py::error_already_set&) {
+    throw py::value_error(field + ": must be " + shape + " (rows of equal length)");
+  }
+  const char kind = a.dtype().kind();
+  if (a.size() == 0) return py::array_t<std::int64_t>(std::vector<py::ssize_t>(static_cast<std::size_t>(ndim), 0));
+  if (kind != 'i' && kind != 'u') {
+    throw py::value_error(field + ": must hold integers (state indices), got " +
+                          std::string(py::str(a.dtype())) + " values");
+  }
+  if (a.ndim() != ndim) {
+    throw py::value_error(field + ": must be " + shape + ", got a " + std::to_string(a.ndim()) + "-D array");
+  }
+  return py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>(a);
+}
+
+/// One int, or the error the Dfa constructor gives for a state that does not exist.
+int stateIndex(std::int64_t v, const std::string& field) {
+  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) {
+    throw py::value_error(field + ": state " + std::to_string(v) + " does not exist");
+  }
+  return static_cast<int>(v);
+}
+
+/// A DFA's transition table: a (num_states, num_letters) integer array (or rows of ints) as rows.
+std::vector<std::vector<int>> stateTable(const py::object& obj, const std::string& field) {
+  const auto a = integerArray(obj, 2, field, "a (num_states, num_letters) table of state indices");
+  const auto r = a.unchecked<2>();
+  std::vector<std::vector<int>> rows(static_cast<std::size_t>(a.shape(0)),
+                                     std::vector<int>(static_cast<std::size_t>(a.shape(1))));
+  for (py::ssize_t q = 0; q < a.shape(0); ++q) {
+    for (py::ssize_t l = 0; l < a.shape(1); ++l) {
+      rows[static_cast<std::size_t>(q)][static_cast<std::size_t>(l)] =
+          stateIndex(r(q, l), field + "[" + std::to_string(q) + "][" + std::to_string(l) + "]");
+    }
+  }
+  return rows;
+}
+
+/// A list of states: a 1-D integer array, or a list, tuple, set or frozenset of ints.
+std::vector<int> stateList(const py::object& obj, const std::string& field) {
+  const bool is_set = PyAnySet_Check(obj.ptr()) != 0;
+  const auto a = integerArray(is_set ? py::object(py::module_::import("builtins").attr("sorted")(obj)) : obj, 1, field,
+                              "a list of state indices");
+  const auto r = a.unchecked<1>();
+  std::vector<int> out(static_cast<std::size_t>(a.shape(0)));
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) out[static_cast<std::size_t>(i)] = stateIndex(r(i), field);
+  return out;
+}
+
+/// The trap argument: None (no trap) or a state index.
+int trapState(const py::object& trap) {
+  if (trap.is_none()) return -1;
+  if (PyBool_Check(trap.ptr()) || PyIndex_Check(trap.ptr()) == 0) {
+    throw py::value_error("dfa.trap: must be a state index or None, got " +
+                          std::string(py::str(py::type::handle_of(trap).attr("__name__"))));
+  }
+  const py::int_ i(trap);
+  int overflow = 0;
+  const long long v = PyLong_AsLongLongAndOverflow(i.ptr(), &overflow);
+  // Negative values mean "none" / "find it" to the constructor: not for Python callers.
+  if (overflow != 0 || v < 0) throw py::value_error("dfa.trap: is not a state index");
+  return stateIndex(v, "dfa.trap");
 }
 
 std::atomic<bool>* g_sigint_flag = nullptr;
@@ -57,17 +130,26 @@ class SigintToFlag {
 void bindPlanning(py::module_& m) {
   py::class_<Dfa, std::shared_ptr<Dfa>>(m, "Dfa")
       .def(py::init([](std::vector<std::string> propositions, std::vector<std::vector<std::string>> letters, int num_states,
-                       int initial, std::vector<int> accepting, std::vector<std::vector<int>> transitions, py::object trap) {
-             const int t = trap.is_none() ? -1 : trap.cast<int>();
+                       int initial, const py::object& accepting, const py::object& transitions, const py::object& trap,
+                       std::vector<std::string> state_formulas) {
              return std::make_shared<Dfa>(std::move(propositions), std::move(letters), num_states, initial,
-                                          std::move(accepting), std::move(transitions), t);
+                                          stateList(accepting, "dfa.accepting"),
+                                          stateTable(transitions, "dfa.transitions"), trapState(trap),
+                                          std::move(state_formulas));
            }),
            py::arg("propositions"), py::arg("letters"), py::arg("num_states"), py::arg("initial"), py::arg("accepting"),
-           py::arg("transitions"), py::arg("trap") = py::none(),
-           "A DFA table: transitions[state][letter]; letters are lists of proposition names.")
+           py::arg("transitions"), py::arg("trap") = py::none(), py::arg("state_formulas") = std::vector<std::string>{},
+           "A DFA table, built directly (no JSON): transitions[state][letter] as a (num_states, num_letters) integer "
+           "array or rows of ints; accepting as integers; letters are lists of proposition names; trap: the "
+           "non-accepting sink or None (none); state_formulas: one text per state or none. Raises ValueError naming "
+           "the field.")
       .def_static("from_json_text", [](const std::string& text) { return std::make_shared<Dfa>(Dfa::fromJsonText(text)); },
-                  py::arg("text"))
-      .def("to_json_text", [](const Dfa& d) { return d.toJson().dump(); })
+                  py::arg("text"), "Read the \"ltlplan.dfa\" JSON format (raises ValueError naming the field).")
+      .def_static("from_dict", [](const py::dict& d) { return std::make_shared<Dfa>(dfaFromJson(toJson(d, "dfa"))); },
+                  py::arg("data"),
+                  "Read an \"ltlplan.dfa\" document given as a dict: converted once into a JSON document and read "
+                  "by the same reader as from_json_text (raises ValueError naming the field).")
+      .def("to_json_text", [](const Dfa& d) { return d.toJsonText(); })
       .def_property_readonly("num_states", &Dfa::numStates)
       .def_property_readonly("num_letters", &Dfa::numLetters)
       .def_property_readonly("initial", &Dfa::initial)
@@ -123,7 +205,7 @@ void bindPlanning(py::module_& m) {
   m.def("search_product", [](const Decomposition& d, const Dfa& dfa, const std::string& algorithm, std::size_t max_expansions,
                              double timeout_s, std::vector<bool> blocked_cells, std::vector<double> cell_penalty) {
     SearchOptions o;
-    o.algorithm = searchAlgorithmFromString(algorithm);
+    o.algorithm = highLevelFromString(algorithm);  // "none" is refused by the search
     o.max_expansions = max_expansions;
     o.timeout_s = timeout_s;
     o.blocked_cells = std::move(blocked_cells);
@@ -209,8 +291,8 @@ void bindPlanning(py::module_& m) {
       .def_readonly("replans", &PlanResult::replans)
       .def_readonly("stages", &PlanResult::stages)
       .def_readonly("route", &PlanResult::route)
-      .def("to_json_text", [](const PlanResult& r) { return r.toJson().dump(); })
-      .def_property_readonly("options_json", [](const PlanResult& r) { return r.options.toJson().dump(); })
+      .def("to_json_text", [](const PlanResult& r) { return r.toJsonText(); })
+      .def_property_readonly("options_json", [](const PlanResult& r) { return r.options.toJsonText(); })
       .def_property_readonly("timings", [](const PlanResult& r) {
         py::dict d;
         d["decomposition_s"] = r.timings.decomposition_s;
@@ -234,13 +316,14 @@ void bindPlanning(py::module_& m) {
 
   m.def("plan", [](const Decomposition& d, const Dfa& dfa, const py::object& options, bool handle_sigint, double elapsed_s) {
     // Options as a dict (converted without going through text) or as JSON text.
-    PlanOptions o = PlanOptions::fromJson(py::isinstance<py::str>(options)
+    PlanOptions o = planOptionsFromJson(py::isinstance<py::str>(options)
                                               ? parseJson(options.cast<std::string>(), "options")
                                               : toJson(options, "options"));
-    o.cancel = std::make_shared<std::atomic<bool>>(false);
+    std::atomic<bool> cancel{false};  // outlives the plan call below
+    o.cancel = &cancel;
     // Ctrl-C while the GIL is released: a C-level SIGINT handler raises the cancel flag, the
     // planners stop at their next check, and the caller sees status "cancelled".
-    SigintToFlag guard(handle_sigint ? o.cancel.get() : nullptr);
+    SigintToFlag guard(handle_sigint ? &cancel : nullptr);
     if (!(elapsed_s >= 0.0) || !std::isfinite(elapsed_s)) throw std::invalid_argument("elapsed_s: must be a finite number >= 0 (seconds)");
     const auto start = Clock::now() - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(elapsed_s));
     py::gil_scoped_release release;
@@ -257,7 +340,7 @@ void bindPlanning(py::module_& m) {
     PlanResult r;
     r.status = PlanStatus::Timeout;
     r.message = message;
-    r.options = PlanOptions::fromJson(py::isinstance<py::str>(options) ? parseJson(options.cast<std::string>(), "options")
+    r.options = planOptionsFromJson(py::isinstance<py::str>(options) ? parseJson(options.cast<std::string>(), "options")
                                                                        : toJson(options, "options"));
     r.timings.decomposition_s = decomposition_s;
     r.timings.total_s = total_s;
@@ -294,10 +377,14 @@ void bindPlanning(py::module_& m) {
      "found, lower, upper (lower <= optimum <= upper), path (of length upper), spacing, events, vertices, "
      "expanded, time_s, timed_out, lower_certified, message.");
 
-  m.def("planner_names", &samplingPlannerNames, "Low-level planners this build offers.");
+  m.def("planner_names", &samplingPlannerNames, "Low-level planners this build offers (built-in, then ompl:NAME).");
+  m.def("builtin_planner_names", &builtinPlannerNames, "The built-in low-level planners (the one list of their names).");
+  m.def("high_level_names", &highLevelNames, "The values of the high_level option (the one list; the default first).");
+  m.def("plan_option_keys", &planOptionKeys,
+        "The plan options' keys (the one list: JSON config, Python keywords, command line), in reading order.");
   m.def("has_ompl", &hasOmpl, "Whether the OMPL backend (planner=\"ompl:<Name>\") was built in.");
 
-  m.def("default_plan_options_json", []() { return PlanOptions().toJson().dump(); });
+  m.def("default_plan_options_json", []() { return PlanOptions().toJsonText(); });
 
   m.def("run_config_file", [](const std::string& path) {
     py::gil_scoped_release release;

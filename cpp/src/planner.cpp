@@ -8,28 +8,13 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "ltlplan/json_formats.hpp"
 #include "ltlplan/json_util.hpp"
 #include "ltlplan/path_shortening.hpp"
 #include "ltlplan/stage_problem.hpp"
 #include "planner_common.hpp"
 
 namespace ltlplan {
-
-std::string toString(HighLevel h) {
-  switch (h) {
-    case HighLevel::Bfs: return "bfs";
-    case HighLevel::Dijkstra: return "dijkstra";
-    case HighLevel::None: return "none";
-  }
-  return "?";
-}
-
-HighLevel highLevelFromString(const std::string& s) {
-  if (s == "bfs") return HighLevel::Bfs;
-  if (s == "dijkstra") return HighLevel::Dijkstra;
-  if (s == "none") return HighLevel::None;
-  throw std::invalid_argument("high_level: '" + s + "' is not one of \"bfs\", \"dijkstra\", \"none\"");
-}
 
 std::string toString(Corridor c) { return c == Corridor::Route ? "route" : "safe"; }
 
@@ -76,21 +61,34 @@ void PlanOptions::validate() const {
   }
 }
 
-PlanOptions PlanOptions::fromJson(const nlohmann::json& j) {
-  using json_util::getDouble;
-  using json_util::getUInt64;
-  if (!j.is_object()) json_util::fail("options", "must be a JSON object");
-  // The keys in the order they are read (and checked).
-  enum Key {
-    kPlanner, kHighLevel, kSeed, kStepSize, kGoalBias, kMaxIterations, kNumSamples, kKNeighbors,
-    kNearestNeighbors, kRecordGraph, kAnytimeIterations, kClearance, kLowLevel, kCorridor, kTimeout, kPortalStep,
-    kMaxExpansions, kShorten, kShortenIterations, kShortenTask, kMaxReplans, kVisitDepth, kNumKeys
-  };
-  static constexpr std::array<std::string_view, kNumKeys> kNames = {
+namespace {
+
+// The option keys in the order they are read (and checked); planOptionKeys() lists them.
+enum Key {
+  kPlanner, kHighLevel, kSeed, kStepSize, kGoalBias, kMaxIterations, kNumSamples, kKNeighbors,
+  kNearestNeighbors, kRecordGraph, kAnytimeIterations, kClearance, kLowLevel, kCorridor, kTimeout, kPortalStep,
+  kMaxExpansions, kShorten, kShortenIterations, kShortenTask, kMaxReplans, kVisitDepth, kNumKeys
+};
+
+}  // namespace
+
+const std::vector<std::string>& planOptionKeys() {
+  // One name per Key, in its order (the array's size is checked against kNumKeys).
+  static constexpr std::array<const char*, kNumKeys> kNames = {
       "planner", "high_level", "seed", "step_size", "goal_bias", "max_iterations",
       "num_samples", "k_neighbors", "nearest_neighbors", "record_graph", "anytime_iterations", "clearance",
       "low_level", "corridor", "timeout_s", "portal_step", "max_expansions", "shorten", "shorten_iterations",
       "shorten_task", "max_replans", "visit_depth"};
+  static_assert(kNames[kNumKeys - 1] != nullptr, "a name for every key");
+  static const std::vector<std::string> kKeys(kNames.begin(), kNames.end());
+  return kKeys;
+}
+
+PlanOptions planOptionsFromJson(const nlohmann::json& j) {
+  using json_util::getDouble;
+  using json_util::getUInt64;
+  if (!j.is_object()) json_util::fail("options", "must be a JSON object");
+  const auto& kNames = planOptionKeys();
   // One pass over the given keys (an options object has a handful of them).
   std::array<const nlohmann::json*, kNumKeys> given{};
   for (auto it = j.begin(); it != j.end(); ++it) {
@@ -135,30 +133,34 @@ PlanOptions PlanOptions::fromJson(const nlohmann::json& j) {
   return o;
 }
 
-nlohmann::json PlanOptions::toJson() const {
-  return {{"planner", planner},
-          {"high_level", toString(high_level)},
-          {"seed", seed},
-          {"step_size", sampling.step_size},
-          {"goal_bias", sampling.goal_bias},
-          {"max_iterations", sampling.max_iterations},
-          {"num_samples", sampling.num_samples},
-          {"k_neighbors", sampling.k_neighbors},
-          {"nearest_neighbors", sampling.nearest_neighbors == NearestNeighborsType::KdTree ? "kdtree" : "linear"},
-          {"record_graph", sampling.record_graph},
-          {"anytime_iterations", sampling.anytime_iterations},
-          {"clearance", clearance},
-          {"low_level", toString(low_level)},
-          {"corridor", toString(corridor)},
-          {"timeout_s", timeout_s},
-          {"portal_step", portal_step},
-          {"max_expansions", max_expansions},
-          {"shorten", shorten},
-          {"shorten_iterations", shorten_iterations},
-          {"shorten_task", shorten_task},
-          {"max_replans", max_replans},
-          {"visit_depth", visit_depth ? nlohmann::json(*visit_depth) : nlohmann::json(nullptr)}};
+nlohmann::json planOptionsToJson(const PlanOptions& o) {
+  return {{"planner", o.planner},
+          {"high_level", toString(o.high_level)},
+          {"seed", o.seed},
+          {"step_size", o.sampling.step_size},
+          {"goal_bias", o.sampling.goal_bias},
+          {"max_iterations", o.sampling.max_iterations},
+          {"num_samples", o.sampling.num_samples},
+          {"k_neighbors", o.sampling.k_neighbors},
+          {"nearest_neighbors", o.sampling.nearest_neighbors == NearestNeighborsType::KdTree ? "kdtree" : "linear"},
+          {"record_graph", o.sampling.record_graph},
+          {"anytime_iterations", o.sampling.anytime_iterations},
+          {"clearance", o.clearance},
+          {"low_level", toString(o.low_level)},
+          {"corridor", toString(o.corridor)},
+          {"timeout_s", o.timeout_s},
+          {"portal_step", o.portal_step},
+          {"max_expansions", o.max_expansions},
+          {"shorten", o.shorten},
+          {"shorten_iterations", o.shorten_iterations},
+          {"shorten_task", o.shorten_task},
+          {"max_replans", o.max_replans},
+          {"visit_depth", o.visit_depth ? nlohmann::json(*o.visit_depth) : nlohmann::json(nullptr)}};
 }
+
+PlanOptions PlanOptions::fromJsonText(const std::string& text) { return planOptionsFromJson(parseJson(text, "options")); }
+
+std::string PlanOptions::toJsonText() const { return planOptionsToJson(*this).dump(); }
 
 namespace {
 
@@ -170,20 +172,20 @@ nlohmann::json pointsJson(const std::vector<Vec2>& pts) {
 
 }  // namespace
 
-nlohmann::json PlanResult::toJson() const {
+nlohmann::json planResultToJson(const PlanResult& result) {
   nlohmann::json j;
-  j["status"] = toString(status);
-  j["message"] = message;
-  j["path"] = pointsJson(path);
-  j["path_length"] = path_length;
-  j["raw_path"] = pointsJson(raw_path);
-  j["replans"] = replans;
+  j["status"] = toString(result.status);
+  j["message"] = result.message;
+  j["path"] = pointsJson(result.path);
+  j["path_length"] = result.path_length;
+  j["raw_path"] = pointsJson(result.raw_path);
+  j["replans"] = result.replans;
   nlohmann::json r = nlohmann::json::array();
-  for (const RouteStep& s : route.steps) r.push_back({s.cell, s.dfa_state});
+  for (const RouteStep& s : result.route.steps) r.push_back({s.cell, s.dfa_state});
   j["route"] = r;
-  j["route_cost"] = route.cost;
+  j["route_cost"] = result.route.cost;
   nlohmann::json st = nlohmann::json::array();
-  for (const StageResult& s : stages) {
+  for (const StageResult& s : result.stages) {
     nlohmann::json js = {{"index", s.index},
                          {"dfa_state", s.dfa_state},
                          {"status", toString(s.plan.status)},
@@ -210,21 +212,23 @@ nlohmann::json PlanResult::toJson() const {
     st.push_back(js);
   }
   j["stages"] = st;
-  j["timings"] = {{"decomposition_s", timings.decomposition_s},
-                  {"product_search_s", timings.product_search_s},
-                  {"low_level_s", timings.low_level_s},
-                  {"shorten_s", timings.shorten_s},
-                  {"total_s", timings.total_s}};
-  j["counts"] = {{"iterations", iterations},
-                 {"samples", samples},
-                 {"motion_checks", motion_checks},
-                 {"graph_nodes", graph_nodes},
-                 {"product_expanded", route.expanded},
-                 {"product_generated", route.generated},
-                 {"string_pulled", string_pulled}};
-  j["options"] = options.toJson();
+  j["timings"] = {{"decomposition_s", result.timings.decomposition_s},
+                  {"product_search_s", result.timings.product_search_s},
+                  {"low_level_s", result.timings.low_level_s},
+                  {"shorten_s", result.timings.shorten_s},
+                  {"total_s", result.timings.total_s}};
+  j["counts"] = {{"iterations", result.iterations},
+                 {"samples", result.samples},
+                 {"motion_checks", result.motion_checks},
+                 {"graph_nodes", result.graph_nodes},
+                 {"product_expanded", result.route.expanded},
+                 {"product_generated", result.route.generated},
+                 {"string_pulled", result.string_pulled}};
+  j["options"] = planOptionsToJson(result.options);
   return j;
 }
+
+std::string PlanResult::toJsonText() const { return planResultToJson(*this).dump(); }
 
 GoalSchedule goalSchedule(const TransitionSystem& ts) {
   // The legs are read off the task's DFA over the cells' labels; a leg's goal is then reached in
@@ -438,7 +442,7 @@ void finishPath(const Decomposition& d, const std::vector<ProblemFactory>& facto
 /// Why a task that has no route for the robot's radius might have one for a point: the route a
 /// point robot would take and the first gap on it too narrow for the robot, with the numbers.
 /// Empty when the radius is not the reason (or the check runs past the deadline).
-std::string radiusReason(const TransitionSystem& ts, SearchAlgorithm algorithm, Clock::time_point deadline) {
+std::string radiusReason(const TransitionSystem& ts, HighLevel algorithm, Clock::time_point deadline) {
   const Decomposition& d = ts.decomposition();
   const Map& m = d.map();
   if (!(m.robot_radius > 0.0)) return "";
@@ -505,9 +509,9 @@ void planHierarchical(const TransitionSystem& ts, const SamplingPlanner& planner
                       Clock::time_point deadline, PlanResult* r) {
   const Decomposition& d = ts.decomposition();
   SearchOptions so;
-  so.algorithm = o.high_level == HighLevel::Bfs ? SearchAlgorithm::Bfs : SearchAlgorithm::Dijkstra;
+  so.algorithm = o.high_level;  // Bfs or Dijkstra: goal scheduling (None) does not search
   so.max_expansions = o.max_expansions;
-  so.cancel = o.cancel.get();
+  so.cancel = o.cancel;
   const Rect& ws = d.map().workspace;
   if (o.portal_step > 0.0) {
     so.portal_step = o.portal_step;
@@ -673,7 +677,7 @@ void planHierarchical(const TransitionSystem& ts, const SamplingPlanner& planner
     // search again from where the robot is.
     ++replans;
     const int here = st.cells.front();
-    if (so.algorithm == SearchAlgorithm::Dijkstra) {
+    if (so.algorithm == HighLevel::Dijkstra) {
       if (so.cell_penalty.empty()) so.cell_penalty.assign(static_cast<std::size_t>(d.numCells()), 1.0);
       for (int c : st.cells) {
         if (c != here) so.cell_penalty[static_cast<std::size_t>(c)] *= 5.0;
@@ -775,9 +779,7 @@ PlanResult plan(const Decomposition& decomposition, const Dfa& dfa, const PlanOp
 PlanResult plan(const Decomposition& decomposition, const Dfa& dfa, const PlanOptions& options_in, Clock::time_point t0) {
   options_in.validate();
   PlanOptions options = options_in;
-  if (options.cancel) {
-    options.sampling.cancel = options.cancel.get();
-  }
+  if (options.cancel != nullptr) options.sampling.cancel = options.cancel;
   if (options.sampling.step_size == 0.0) {
     const Rect& ws = decomposition.map().workspace;
     options.sampling.step_size = std::max(ws.width(), ws.height()) / 20.0;
@@ -792,6 +794,10 @@ PlanResult plan(const Decomposition& decomposition, const Dfa& dfa, const PlanOp
   }
   PlanResult r;
   r.options = options;
+  // The result may outlive the caller's flag and path: it keeps neither pointer.
+  r.options.cancel = nullptr;
+  r.options.sampling.cancel = nullptr;
+  r.options.sampling.initial_path = nullptr;
   const TransitionSystem ts(decomposition, dfa);
   const auto planner = makeSamplingPlanner(options.planner);
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.timeout_s));

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Cell', 'CellEdge', 'DEFAULT_MAX_CELLS', 'DeadlineExceeded', 'Decomposition', 'Dfa', 'GoalSchedule', 'IoError', 'Map', 'Obstacle', 'ObstacleOutline', 'OneWayZone', 'PlanResult', 'Region', 'Route', 'ScheduledLeg', 'Stage', 'StageResult', 'cell_letters', 'decompose', 'default_plan_options_json', 'goal_schedule', 'has_ompl', 'plan', 'planner_names', 'run_config_file', 'search_product', 'segment_rect_distance', 'shortest_path', 'task_optimum', 'timeout_result', 'visit_dfa']
+__all__: list[str] = ['Cell', 'CellEdge', 'DEFAULT_MAX_CELLS', 'DeadlineExceeded', 'Decomposition', 'Dfa', 'GoalSchedule', 'IoError', 'Map', 'Obstacle', 'ObstacleOutline', 'OneWayZone', 'PlanResult', 'Region', 'Route', 'ScheduledLeg', 'Stage', 'StageResult', 'builtin_planner_names', 'cell_letters', 'decompose', 'default_plan_options_json', 'goal_schedule', 'has_ompl', 'high_level_names', 'plan', 'plan_option_keys', 'planner_names', 'run_config_file', 'search_product', 'segment_rect_distance', 'shortest_path', 'task_optimum', 'timeout_result', 'visit_dfa']
 class Region:
     @property
     def aliases(self) -> list[str]:
@@ -82,9 +82,9 @@ class OneWayZone:
         ...
 class Map:
     @staticmethod
-    def from_dict(data: dict, fast: bool = True, base_dir: str = '') -> Map:
+    def from_dict(data: dict, base_dir: str = '') -> Map:
         """
-        Parse and validate a map from a dict (raises ValueError). fast: read a well-formed dict directly (False: always through a JSON document; the result is the same). base_dir: where a relative "grid" path is read from.
+        Parse and validate a map from a dict with the JSON format's keys (raises ValueError naming the field). base_dir: where a relative "grid" path is read from.
         """
     @staticmethod
     def from_grid(values: typing.Annotated[numpy.typing.ArrayLike, numpy.int32], resolution: typing.SupportsFloat | typing.SupportsIndex, origin: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], data: dict, occupied_thresh: typing.SupportsFloat | typing.SupportsIndex = 0.65, free_thresh: typing.SupportsFloat | typing.SupportsIndex = 0.196) -> Map:
@@ -279,11 +279,18 @@ class IoError(OSError):
     pass
 class Dfa:
     @staticmethod
-    def from_json_text(text: str) -> Dfa:
-        ...
-    def __init__(self, propositions: collections.abc.Sequence[str], letters: collections.abc.Sequence[collections.abc.Sequence[str]], num_states: typing.SupportsInt | typing.SupportsIndex, initial: typing.SupportsInt | typing.SupportsIndex, accepting: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], transitions: collections.abc.Sequence[collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex]], trap: typing.Any = None) -> None:
+    def from_dict(data: dict) -> Dfa:
         """
-        A DFA table: transitions[state][letter]; letters are lists of proposition names.
+        Read an "ltlplan.dfa" document given as a dict: converted once into a JSON document and read by the same reader as from_json_text (raises ValueError naming the field).
+        """
+    @staticmethod
+    def from_json_text(text: str) -> Dfa:
+        """
+        Read the "ltlplan.dfa" JSON format (raises ValueError naming the field).
+        """
+    def __init__(self, propositions: collections.abc.Sequence[str], letters: collections.abc.Sequence[collections.abc.Sequence[str]], num_states: typing.SupportsInt | typing.SupportsIndex, initial: typing.SupportsInt | typing.SupportsIndex, accepting: typing.Any, transitions: typing.Any, trap: typing.Any = None, state_formulas: collections.abc.Sequence[str] = []) -> None:
+        """
+        A DFA table, built directly (no JSON): transitions[state][letter] as a (num_states, num_letters) integer array or rows of ints; accepting as integers; letters are lists of proposition names; trap: the non-accepting sink or None (none); state_formulas: one text per state or none. Raises ValueError naming the field.
         """
     def accepts(self, trace: collections.abc.Sequence[collections.abc.Sequence[str]]) -> bool:
         ...
@@ -511,6 +518,10 @@ class PlanResult:
     @property
     def timings(self) -> dict:
         ...
+def builtin_planner_names() -> list[str]:
+    """
+    The built-in low-level planners (the one list of their names).
+    """
 def cell_letters(decomposition: Decomposition, dfa: Dfa) -> list[int]:
     """
     Index of each cell's letter in the DFA's alphabet.
@@ -529,13 +540,21 @@ def has_ompl() -> bool:
     """
     Whether the OMPL backend (planner="ompl:<Name>") was built in.
     """
+def high_level_names() -> list[str]:
+    """
+    The values of the high_level option (the one list; the default first).
+    """
 def plan(decomposition: Decomposition, dfa: Dfa, options: typing.Any = {}, handle_sigint: bool = False, elapsed_s: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> PlanResult:
     """
     Plan with options given as a dict or JSON text (keys as in the JSON config). With handle_sigint (main thread only), Ctrl-C stops planning and the result has status "cancelled". elapsed_s: time the caller already spent (decomposition, DFA); timeout_s counts it.
     """
+def plan_option_keys() -> list[str]:
+    """
+    The plan options' keys (the one list: JSON config, Python keywords, command line), in reading order.
+    """
 def planner_names() -> list[str]:
     """
-    Low-level planners this build offers.
+    Low-level planners this build offers (built-in, then ompl:NAME).
     """
 def run_config_file(path: str) -> str:
     """

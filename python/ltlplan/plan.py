@@ -17,6 +17,7 @@ import numpy as np
 
 from . import _core
 from . import export as _export
+from .automaton import core_dfa
 from .labels import label_trace
 from .map import Map
 
@@ -24,8 +25,10 @@ if TYPE_CHECKING:
     from .control.tracking import TrackingReport
     from .explain import Explanation
 
-PLANNERS = ("rrt", "prm", "rrtstar", "prmstar", "rrtconnect")
-HIGH_LEVEL = ("dijkstra", "bfs", "none")
+#: The built-in low-level planners and the high-level route searches, read from the core's
+#: registry (the one list of each, shared by C++, the JSON config and the command line).
+PLANNERS: tuple[str, ...] = tuple(_core.builtin_planner_names())
+HIGH_LEVEL: tuple[str, ...] = tuple(_core.high_level_names())
 
 
 class PlanStatus(str, Enum):
@@ -201,7 +204,7 @@ def resolve_task(task: Any, m: Map, decomposition: _core.Decomposition) -> tuple
     if isinstance(task, _core.Dfa):
         return task, None
     if isinstance(task, dict):
-        return _core.Dfa.from_json_text(json.dumps(task)), None
+        return _core.Dfa.from_dict(task), None
     if isinstance(task, str):
         if not task.strip():
             raise ValueError("task: the formula is empty")
@@ -211,7 +214,7 @@ def resolve_task(task: Any, m: Map, decomposition: _core.Decomposition) -> tuple
     from . import ltl  # the LTL package; imported here so the core loads without it
 
     if isinstance(task, ltl.Dfa):
-        return _core.Dfa.from_json_text(task.to_json()), None
+        return core_dfa(task), None
     if isinstance(task, ltl.Formula):
         formula = task
     else:
@@ -255,8 +258,7 @@ def _formula_dfa(formula: str, letters: tuple[tuple[str, ...], ...]) -> _core.Df
     map with the same letters reuses it)."""
     from . import ltl
 
-    dfa = ltl.to_dfa(ltl.parse(formula), letters=[set(x) for x in letters])
-    return _core.Dfa.from_json_text(dfa.to_json())
+    return core_dfa(ltl.to_dfa(ltl.parse(formula), letters=[set(x) for x in letters]))
 
 
 def _timeout_result(
@@ -340,9 +342,9 @@ def plan(
     tracking
         Options of the tracker (see :class:`ltlplan.control.TrackingOptions`).
     **options
-        Planner options (``step_size``, ``goal_bias``, ``max_iterations``, ``num_samples``,
-        ``k_neighbors``, ``clearance``, ``low_level``, ``corridor``, ``timeout_s``, ``record_graph``,
-        ``nearest_neighbors``, ``max_expansions``); see :func:`default_options`.
+        Planner options: the keys of :func:`default_options` (the core's one list of them,
+        ``_core.plan_option_keys()``), e.g. ``step_size``, ``timeout_s``, ``clearance``,
+        ``low_level``, ``visit_depth``; an unknown key is a ``ValueError`` naming it.
 
     Returns
     -------

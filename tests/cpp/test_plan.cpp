@@ -1,5 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <set>
+#include <string>
+#include <vector>
+
 #include "ltlplan/json_io.hpp"
 #include "ltlplan/planner.hpp"
 #include "test_util.hpp"
@@ -147,14 +152,14 @@ TEST(Plan, LowLevelBudgetFailureIsAStatus) {
 }
 
 TEST(Plan, OptionsJson) {
-  const PlanOptions o = PlanOptions::fromJson(nlohmann::json::parse(R"({"planner": "prm", "seed": 9, "k_neighbors": 4})"));
+  const PlanOptions o = planOptionsFromJson(nlohmann::json::parse(R"({"planner": "prm", "seed": 9, "k_neighbors": 4})"));
   EXPECT_EQ(o.planner, "prm");
   EXPECT_EQ(o.seed, 9U);
   EXPECT_EQ(o.sampling.k_neighbors, 4);
-  EXPECT_EQ(PlanOptions::fromJson(o.toJson()).toJson(), o.toJson());
+  EXPECT_EQ(planOptionsToJson(planOptionsFromJson(planOptionsToJson(o))), planOptionsToJson(o));
   auto err = [](const char* text) {
     try {
-      PlanOptions::fromJson(nlohmann::json::parse(text));
+      planOptionsFromJson(nlohmann::json::parse(text));
     } catch (const std::invalid_argument& e) {
       return std::string(e.what());
     }
@@ -169,7 +174,7 @@ TEST(Plan, OptionsJson) {
 
 TEST(Plan, RunConfig) {
   nlohmann::json cfg = {{"map", "examples/paper.json"},
-                        {"dfa", testing::sequentialDfa().toJson()},
+                        {"dfa", dfaToJson(testing::sequentialDfa())},
                         {"planner", "rrt"},
                         {"seed", 2}};
   const RunConfig rc = RunConfig::fromJson(cfg, LTLPLAN_SOURCE_DIR);
@@ -278,14 +283,67 @@ TEST(Plan, CancelFlagStopsPlanning) {
   o.planner = "prmstar";
   o.sampling.anytime_iterations = 1000000;
   o.sampling.max_iterations = 1000000;
-  o.cancel = std::make_shared<std::atomic<bool>>(true);  // already raised
+  std::atomic<bool> cancel{true};  // already raised
+  o.cancel = &cancel;
   const PlanResult r = plan(*d, testing::sequentialDfa(), o);
   EXPECT_EQ(r.status, PlanStatus::Cancelled);
   EXPECT_TRUE(r.path.empty());
+  // The result does not keep the caller's flag (it may outlive it).
+  EXPECT_EQ(r.options.cancel, nullptr);
+  EXPECT_EQ(r.options.sampling.cancel, nullptr);
   for (const StageResult& s : r.stages) EXPECT_LE(s.plan.iterations, 32U);  // stopped at the first check
-  o.cancel->store(false);
+  cancel.store(false);
   o.sampling.anytime_iterations = 10;
   EXPECT_EQ(plan(*d, testing::sequentialDfa(), o).status, PlanStatus::Solved);
+}
+
+}  // namespace
+}  // namespace ltlplan
+
+namespace ltlplan {
+namespace {
+
+// The registry: one list of option keys, high-level searches and built-in planners, which the
+// reader, the writer and the planner factory all follow.
+TEST(Registry, OptionKeysAreWhatTheReaderAndTheWriterUse) {
+  const auto& keys = planOptionKeys();
+  const nlohmann::json written = planOptionsToJson(PlanOptions());
+  ASSERT_EQ(written.size(), keys.size());
+  std::set<std::string> seen;
+  for (const auto& k : keys) {
+    EXPECT_TRUE(seen.insert(k).second) << "repeated key " << k;
+    ASSERT_TRUE(written.contains(k)) << k;
+    // Each key is read back alone (an unknown one would be refused).
+    EXPECT_NO_THROW(planOptionsFromJson({{k, written.at(k)}})) << k;
+  }
+  EXPECT_EQ(keys.front(), "planner");
+  try {
+    (void)planOptionsFromJson({{"stepsize", 0.5}});
+    ADD_FAILURE() << "unknown key accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'step_size'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Registry, HighLevelNamesAndPlannerNames) {
+  const auto& names = highLevelNames();
+  ASSERT_EQ(names.size(), 3u);
+  EXPECT_EQ(names.front(), toString(PlanOptions().high_level));  // the default first
+  for (const auto& n : names) EXPECT_EQ(toString(highLevelFromString(n)), n);
+  try {
+    (void)highLevelFromString("astar");
+    ADD_FAILURE() << "unknown high_level accepted";
+  } catch (const std::invalid_argument& e) {
+    for (const auto& n : names) EXPECT_NE(std::string(e.what()).find("\"" + n + "\""), std::string::npos) << e.what();
+  }
+  const auto builtin = builtinPlannerNames();
+  EXPECT_EQ(builtin, (std::vector<std::string>{"rrt", "prm", "rrtstar", "prmstar", "rrtconnect"}));
+  const auto all = samplingPlannerNames();
+  ASSERT_GE(all.size(), builtin.size());
+  EXPECT_TRUE(std::equal(builtin.begin(), builtin.end(), all.begin()));
+  for (std::size_t i = builtin.size(); i < all.size(); ++i) EXPECT_EQ(all[i].rfind("ompl:", 0), 0u) << all[i];
+  for (const auto& n : builtin) EXPECT_NE(makeSamplingPlanner(n), nullptr) << n;
+  EXPECT_THROW(makeSamplingPlanner("rrtstr"), std::invalid_argument);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <random>
 
 #include "ltlplan/decomposition.hpp"
+#include "ltlplan/json_formats.hpp"
 #include "ltlplan/planner.hpp"
 #include "ltlplan/polygon.hpp"
 #include "test_util.hpp"
@@ -26,7 +27,7 @@ json baseMap() {
 
 std::string errorOf(const json& j) {
   try {
-    Map::fromJson(j);
+    mapFromJson(j);
   } catch (const std::invalid_argument& e) {
     return e.what();
   }
@@ -170,7 +171,7 @@ TEST(Polygon, ClockwiseIsReversedWithAWarningAndClosingVertexDropped) {
   cw.push_back(cw.front());  // an explicit closing vertex
   j["regions"][0] = {{"name", "a"}, {"polygon", pts(cw)}};
   j["obstacles"][0] = {{"name", "o"}, {"polygon", pts({{0, 9}, {0, 10}, {1, 10}, {1, 9}})}};
-  const Map m = Map::fromJson(j);
+  const Map m = mapFromJson(j);
   ASSERT_EQ(m.regions[0].polygon.size(), 6U);
   EXPECT_GT(shoelaceArea(m.regions[0].polygon), 0.0);
   EXPECT_TRUE(m.regions[0].polygon_reversed);
@@ -180,12 +181,12 @@ TEST(Polygon, ClockwiseIsReversedWithAWarningAndClosingVertexDropped) {
   EXPECT_EQ(m.warnings[1],
             "obstacles[0].polygon: the vertices of obstacle 'o' run clockwise; they were reversed to counter-clockwise");
   // Written back counter-clockwise, read without a warning, same pieces.
-  const Map again = Map::fromJson(m.toJson());
+  const Map again = mapFromJson(mapToJson(m));
   EXPECT_TRUE(again.warnings.empty());
   EXPECT_EQ(again.regions[0].pieces, m.regions[0].pieces);
   ASSERT_EQ(again.obstacles.size(), 1U);
   EXPECT_EQ(again.obstacles[0].rect, Rect(0, 9, 1, 10));
-  EXPECT_EQ(again.toJson(), m.toJson());
+  EXPECT_EQ(mapToJson(again), mapToJson(m));
 }
 
 TEST(Polygon, OrientationOfHugeCoordinatesNeedsNoArithmetic) {
@@ -231,7 +232,7 @@ TEST(Polygon, PointInPolygonOracleAgainstCellLabels) {
     json poly = json::array();
     for (const Vec2& p : region) poly.push_back({p.x(), p.y()});
     j["regions"] = {{{"name", "r"}, {"polygon", poly}}};
-    const auto m = std::make_shared<Map>(Map::fromJson(j));
+    const auto m = std::make_shared<Map>(mapFromJson(j));
     const auto d = Decomposition::build(m);
     for (int k = 0; k < 1000; ++k) {
       const Vec2 p(ux(rng), uy(rng));
@@ -302,7 +303,7 @@ std::vector<std::vector<std::string>> trace(const Decomposition& d, const std::v
 }
 
 TEST(Polygon, LShapedRoomAndUObstacleWithEveryPlanner) {
-  const auto m = std::make_shared<Map>(Map::fromJson(floorPlan(true)));
+  const auto m = std::make_shared<Map>(mapFromJson(floorPlan(true)));
   ASSERT_EQ(m->obstacles.size(), 3U);  // the U: two arms and the bottom
   ASSERT_TRUE(m->regions[0].isPolygon());
   const auto d = Decomposition::build(m);
@@ -336,7 +337,7 @@ TEST(Polygon, LShapedRoomAndUObstacleWithEveryPlanner) {
 }
 
 TEST(Polygon, RectanglesAsPolygonsGiveTheSameCellsAndPaths) {
-  json rects = testing::paperMap()->toJson();
+  json rects = mapToJson(*testing::paperMap());
   rects["robot_radius"] = 0.15;
   json polys = rects;
   auto asPolygon = [](json& item) {
@@ -347,8 +348,8 @@ TEST(Polygon, RectanglesAsPolygonsGiveTheSameCellsAndPaths) {
   };
   for (auto& o : polys["obstacles"]) asPolygon(o);
   for (auto& r : polys["regions"]) asPolygon(r);
-  const auto a = Decomposition::build(std::make_shared<Map>(Map::fromJson(rects)));
-  const auto b = Decomposition::build(std::make_shared<Map>(Map::fromJson(polys)));
+  const auto a = Decomposition::build(std::make_shared<Map>(mapFromJson(rects)));
+  const auto b = Decomposition::build(std::make_shared<Map>(mapFromJson(polys)));
   ASSERT_EQ(a->numCells(), b->numCells());
   for (int c = 0; c < a->numCells(); ++c) {
     EXPECT_EQ(a->cell(c).rect, b->cell(c).rect);
@@ -374,7 +375,7 @@ TEST(Polygon, RegionWithAnObstacleHoleInside) {
   j["regions"] = {{{"name", "hall"}, {"polygon", pts({{2, 2}, {10, 2}, {10, 8}, {8, 8}, {8, 4}, {4, 4}, {4, 8}, {2, 8}})}}};
   j["obstacles"] = {{{"name", "pillar"}, {"rect", {5, 2.5, 7, 3.5}}}};
   j["robot_radius"] = 0.1;
-  const auto m = std::make_shared<Map>(Map::fromJson(j));
+  const auto m = std::make_shared<Map>(mapFromJson(j));
   const auto d = Decomposition::build(m);
   EXPECT_LT(d->locate(Vec2(6, 3)), 0);                       // in the pillar
   EXPECT_EQ(d->labelNames(d->locate(Vec2(3, 6))), std::vector<std::string>{"hall"});

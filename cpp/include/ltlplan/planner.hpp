@@ -2,8 +2,6 @@
 // The hierarchical planner: product search for a route, then region-constrained sampling
 // stage by stage; and the goal-scheduling baseline without the high-level planner.
 
-#include <nlohmann/json.hpp>
-
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -18,10 +16,6 @@
 #include "ltlplan/stage_problem.hpp"
 
 namespace ltlplan {
-
-enum class HighLevel { Bfs, Dijkstra, None };
-std::string toString(HighLevel h);
-HighLevel highLevelFromString(const std::string& s);  // "bfs" | "dijkstra" | "none"
 
 /// Which cells a stage's motions may pass through (sampling always stays in the route's cells).
 enum class Corridor {
@@ -84,19 +78,27 @@ struct PlanOptions {
   /// region without visiting it counts as in the region where the task forbids it and as outside
   /// where the task asks for it (see visitDfa). Must equal the decomposition's visit_depth.
   std::optional<double> visit_depth;
-  /// Raise to stop planning from another thread or a signal handler (not part of the JSON).
-  std::shared_ptr<std::atomic<bool>> cancel;
+  /// Raise to stop planning from another thread or a signal handler; plan() then returns status
+  /// Cancelled. Not owned (the caller keeps the flag alive for the call); may be null; not part
+  /// of the JSON. The same convention as SamplingOptions::cancel and SearchOptions::cancel,
+  /// which plan() sets to this flag; the result's options do not keep it.
+  const std::atomic<bool>* cancel = nullptr;
 
-  /// Keys: planner, high_level, seed, step_size, goal_bias, max_iterations, num_samples,
-  /// k_neighbors, nearest_neighbors, record_graph, anytime_iterations, clearance, low_level,
-  /// corridor, timeout_s, portal_step, max_expansions, shorten, shorten_iterations, shorten_task,
-  /// max_replans, visit_depth.
-  /// Unknown keys are errors.
-  static PlanOptions fromJson(const nlohmann::json& j);
-  nlohmann::json toJson() const;
+  /// Keys: planOptionKeys() (planner, high_level, seed, step_size, goal_bias, max_iterations,
+  /// num_samples, k_neighbors, nearest_neighbors, record_graph, anytime_iterations, clearance,
+  /// low_level, corridor, timeout_s, portal_step, max_expansions, shorten, shorten_iterations,
+  /// shorten_task, max_replans, visit_depth). Unknown keys are errors. Reads the JSON text of an object; throws std::invalid_argument
+  /// naming the field.
+  static PlanOptions fromJsonText(const std::string& text);
+  /// The options as JSON text, every key present.
+  std::string toJsonText() const;
   /// Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
+
+/// The option keys of PlanOptions, the one list of them, in the order they are read and written:
+/// the JSON config's keys, the Python keyword arguments and the command line's options.
+const std::vector<std::string>& planOptionKeys();
 
 enum class PlanStatus {
   Solved,
@@ -168,7 +170,8 @@ struct PlanResult {
   std::size_t graph_nodes = 0;
   PlanOptions options;
 
-  nlohmann::json toJson() const;
+  /// The result as JSON text (status, message, path, stages, route, timings, counts, options).
+  std::string toJsonText() const;
 };
 
 /// One leg of goal scheduling, read off the DFA.

@@ -43,7 +43,7 @@ Dfa visitDfa(const Dfa& task, const std::vector<VisitLetter>& letters, std::vect
 /// std::shared_ptr, see Decomposition) and a DFA (copied, or shared). So this is safe, nothing
 /// dangles:
 /// \code
-/// TransitionSystem ts(*Decomposition::build(map), Dfa::fromJson(j));
+/// TransitionSystem ts(*Decomposition::build(map), Dfa::fromJsonText(text));
 /// \endcode
 /// Immutable: const methods may be called from several threads at once.
 class TransitionSystem {
@@ -89,15 +89,23 @@ std::vector<std::vector<std::string>> mapLetters(const Decomposition& decomposit
 /// decompositions with the same key have the same mapLetters().
 std::string alphabetKey(const Decomposition& decomposition);
 
-enum class SearchAlgorithm { Bfs, Dijkstra };
-std::string toString(SearchAlgorithm a);
-SearchAlgorithm searchAlgorithmFromString(const std::string& s);  // "bfs" | "dijkstra"
+/// The route search (the one enum of the high_level option and of SearchOptions): breadth-first
+/// (fewest cells) or Dijkstra (shortest), or None, the goal-scheduling baseline without a route
+/// search (PlanOptions only; searchProduct refuses it).
+enum class HighLevel { Bfs, Dijkstra, None };
+/// The option value's spelling: "bfs", "dijkstra", "none".
+std::string toString(HighLevel h);
+/// One of highLevelNames(); throws std::invalid_argument naming high_level for others.
+HighLevel highLevelFromString(const std::string& s);
+/// The spellings of high_level, the one list of them: "dijkstra" (the default), "bfs", "none".
+const std::vector<std::string>& highLevelNames();
 
 enum class SearchStatus { Solved, Unsatisfiable, BudgetExhausted };
 std::string toString(SearchStatus s);
 
 struct SearchOptions {
-  SearchAlgorithm algorithm = SearchAlgorithm::Dijkstra;
+  /// HighLevel::Bfs or HighLevel::Dijkstra (None is refused: it is no search).
+  HighLevel algorithm = HighLevel::Dijkstra;
   /// Stop after this many product-state expansions (0 = no limit).
   std::size_t max_expansions = 0;
   /// Wall-clock budget in seconds (0 = no limit).
@@ -111,7 +119,8 @@ struct SearchOptions {
   int max_portal_pieces = 0;
   /// Dijkstra only: cost multiplier (>= 1) for travelling inside each cell (empty = all 1).
   std::vector<double> cell_penalty;
-  /// Set to true to stop the search (status BudgetExhausted). Not owned; may be null.
+  /// Set to true (from any thread or a signal handler) to stop the search (status
+  /// BudgetExhausted). Not owned; may be null (the convention of PlanOptions::cancel).
   const std::atomic<bool>* cancel = nullptr;
   /// Search from (start_cell, start_dfa_state) at start_point instead of the map's start
   /// (start_cell < 0: the map's start cell, after reading its letter).

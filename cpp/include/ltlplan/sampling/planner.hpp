@@ -43,7 +43,8 @@ struct SamplingOptions {
   /// Keep the tree / roadmap in the result (for plots).
   bool record_graph = false;
   /// Set to true (from any thread or a signal handler) to stop planning; the planner then
-  /// returns with status Timeout. Not owned; may be null.
+  /// returns with status Timeout. Not owned; may be null (the one cancellation convention:
+  /// PlanOptions::cancel, SearchOptions::cancel).
   const std::atomic<bool>* cancel = nullptr;
   /// A valid path from the start into the goal to begin with (not owned; may be null; not part
   /// of the JSON). PRM, RRT* and PRM* take it as their first solution: its points become tree /
@@ -82,9 +83,13 @@ class SamplingPlanner {
                           Clock::time_point deadline) const = 0;
 };
 
-/// "rrt", "prm", "rrtstar", "prmstar", "rrtconnect" (and "ompl:<Name>" when built with OMPL);
-/// throws std::invalid_argument for other names.
+/// A planner of builtinPlannerNames() (or "ompl:<Name>" when built with OMPL); throws
+/// std::invalid_argument for other names.
 std::unique_ptr<SamplingPlanner> makeSamplingPlanner(const std::string& name);
+/// The built-in planners' names, the one list of them: "rrt", "prm", "rrtstar", "prmstar",
+/// "rrtconnect".
+std::vector<std::string> builtinPlannerNames();
+/// builtinPlannerNames() and, when built with OMPL, "ompl:<Name>" for each OMPL planner offered.
 std::vector<std::string> samplingPlannerNames();
 /// Whether the OMPL backend was built in.
 bool hasOmpl();
