@@ -57,15 +57,11 @@ def error_of(data: dict) -> str:
 # --- the reader -------------------------------------------------------------------------------
 
 
-def test_dict_path_reaches_the_core_reader_and_both_paths_agree():
-    for fast in (True, False):
-        m = _core.Map.from_dict(floor(), fast=fast)
-        assert [o.name for o in m.obstacles] == ["u", "u", "u"]  # the U's two arms and its base
-        assert m.regions[0].polygon == [tuple(map(float, p)) for p in L_ROOM]
-    assert (
-        _core.Map.from_dict(floor(), fast=True).to_json_text()
-        == _core.Map.from_dict(floor(), fast=False).to_json_text()
-    )
+def test_dict_path_reaches_the_core_reader_and_agrees_with_the_text_path():
+    m = _core.Map.from_dict(floor())
+    assert [o.name for o in m.obstacles] == ["u", "u", "u"]  # the U's two arms and its base
+    assert m.regions[0].polygon == [tuple(map(float, p)) for p in L_ROOM]
+    assert m.to_json_text() == _core.Map.from_json_text(json.dumps(floor())).to_json_text()
 
 
 @pytest.mark.parametrize(
