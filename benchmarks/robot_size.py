@@ -9,7 +9,10 @@ reach-avoid, avoid-until, future avoidance, avoidance after a visit, patrol, res
 counting).
 
 For every map x task x planner x seed, ``ltlplan.plan(map, task, planner=..., seed=...,
-verify=True)`` runs with the default options, and the table gives per map and planner:
+verify=True)`` runs with the default options (the planners take turns per seed; each task is
+planned once untimed before its runs, so that the DFA translation and the decomposition, cached
+per task, are paid by no planner's run; ``bench_common.run_all``), and the table gives per map
+and planner:
 
 * planned: plans that came back ``solved``;
 * verified: solved plans whose driven trajectory passed verification (``result.tracking``);
@@ -34,24 +37,30 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
-import json
-import math
 import re
 import statistics
 import sys
 import time
-from collections import Counter, defaultdict
+from collections import Counter
 from pathlib import Path
 
 import numpy as np
+from bench_common import (
+    PLANNERS,
+    REFERENCE,
+    ROOT,
+    add_run_arguments,
+    by_map_and_planner,
+    check_planners,
+    first_solution_s,
+    fmt_ms,
+    load_runs,
+    run_all,
+    save_runs,
+)
 
 import ltlplan
 from ltlplan import _core
-
-ROOT = Path(__file__).resolve().parents[1]
-MAPS_DIR = ROOT / "benchmarks" / "maps"
-MAPS = ("office", "warehouse", "slots", "maze_robot", "random2000", "random10000")
-PLANNERS = ("rrt", "rrtconnect", "prm", "rrtstar", "prmstar")
 
 
 def _clearance_module():
@@ -71,7 +80,7 @@ clearance = _clearance_module()
 def default_planners() -> list[str]:
     out = list(PLANNERS)
     if _core.has_ompl():
-        out.append("ompl:RRTConnect")
+        out.append(REFERENCE)
     return out
 
 
@@ -121,15 +130,6 @@ def short_reason(key: str) -> str:
     return key
 
 
-def first_solution_s(res) -> float:
-    t = res.timings
-    total = t.get("decomposition_s", 0.0) + t.get("dfa_s", 0.0) + t.get("product_search_s", 0.0)
-    stages = list(res.stages)
-    if stages and all(hasattr(s, "first_solution_s") for s in stages):
-        return total + sum(float(s.first_solution_s) for s in stages)
-    return total + t.get("low_level_s", 0.0)
-
-
 def run_one(m, index, task: str, planner: str, seed: int) -> dict:
     row: dict = {"planner": planner, "seed": seed}
     t0 = time.perf_counter()
@@ -160,17 +160,8 @@ def run_one(m, index, task: str, planner: str, seed: int) -> dict:
     return row
 
 
-def fmt_ms(v: list[float]) -> str:
-    if not v:
-        return "-"
-    x = 1e3 * statistics.median(v)
-    return f"{x:.3g}" if x < 1000 else f"{x:,.0f}"
-
-
 def table(rows: list[dict]) -> str:
-    by: dict[tuple[str, str], list[dict]] = defaultdict(list)
-    for r in rows:
-        by[(r["map"], r["planner"])].append(r)
+    by = by_map_and_planner(rows)
     out = [
         "| map | planner | runs | planned | verified | first solution, median ms | length, median m "
         "| driven clearance, median / worst m | failures (runs) |",
@@ -202,74 +193,34 @@ def table(rows: list[dict]) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--seeds", type=int, default=10, help="seeds 0..N-1 (default 10)")
-    ap.add_argument(
-        "--maps", nargs="+", default=list(MAPS), help=f"maps in benchmarks/maps (default {' '.join(MAPS)})"
-    )
-    ap.add_argument(
-        "--planners",
-        nargs="+",
-        default=None,
-        help="default: the five built-in ones and ompl:RRTConnect with OMPL",
-    )
-    ap.add_argument("--tasks", nargs="+", default=None, help="task names (default: every task of the map)")
-    ap.add_argument("--json", type=Path, default=None, help="write every run to this file")
-    ap.add_argument(
-        "--table", type=Path, nargs="+", default=None, help="print the table of runs saved with --json"
-    )
+    add_run_arguments(ap, "default: the five built-in ones and ompl:RRTConnect with OMPL")
     args = ap.parse_args(argv)
     if args.table:
-        saved = [r for f in args.table for r in json.loads(f.read_text())]
-        print(table(saved))
+        print(table(load_runs(args.table)))
         return 0
     if args.seeds < 1:
         ap.error("--seeds: must be >= 1")
     planners = args.planners or default_planners()
-    from ltlplan.plan import check_planner
-
-    for p in planners:
-        check_planner(p)
-    rows: list[dict] = []
+    check_planners(planners)
     t_start = time.perf_counter()
     print(
         f"ltlplan from {Path(ltlplan.__file__).parent}; planners {' '.join(planners)}; "
         f"seeds 0..{args.seeds - 1}",
         file=sys.stderr,
     )
-    for name in args.maps:
-        path = MAPS_DIR / f"{name}.json"
-        if not path.exists():
-            ap.error(f"--maps: no map {path}")
-        m = ltlplan.Map.from_json(path)
-        index = clearance.RectDistance(np.array([o.rect for o in m.obstacles], dtype=float).reshape(-1, 4))
-        tasks = m.tasks
-        names = args.tasks or list(tasks)
-        t_map = time.perf_counter()
-        for tn in names:
-            if tn not in tasks:
-                ap.error(f"--tasks: map {name} has no task {tn!r} (it has {', '.join(tasks)})")
-            for seed in range(args.seeds):
-                for pl in planners:  # planners take turns per seed
-                    row = run_one(m, index, tasks[tn]["ltl"], pl, seed)
-                    row.update(map=name, task=tn)
-                    rows.append(row)
-        print(
-            f"{name}: {len(names)} tasks x {args.seeds} seeds x {len(planners)} planners "
-            f"in {time.perf_counter() - t_map:.1f} s",
-            file=sys.stderr,
-        )
+    indices: dict[int, tuple] = {}  # id(map) -> (map, index): the map kept alive with its key
+
+    def prepare(m, _ltl, _warm):  # the obstacle index for the driven clearance, per map
+        if id(m) not in indices:
+            rects = np.array([o.rect for o in m.obstacles], dtype=float).reshape(-1, 4)
+            indices[id(m)] = (m, clearance.RectDistance(rects))
+        return indices[id(m)][1]
+
+    rows = run_all(ap, args, planners, run_one, prepare)
     print(table(rows))
     print(f"\n{len(rows)} runs in {time.perf_counter() - t_start:.1f} s", file=sys.stderr)
     if args.json is not None:
-
-        def clean(v):
-            if isinstance(v, float) and not math.isfinite(v):
-                return None
-            return v
-
-        args.json.write_text(
-            json.dumps([{k: clean(v) for k, v in r.items()} for r in rows], indent=1, default=float)
-        )
+        save_runs(rows, args.json)
     return 0
 
 

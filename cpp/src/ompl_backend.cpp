@@ -126,19 +126,31 @@ class Target final : public ob::GoalSampleableRegion {
   double distanceGoal(const ob::State* s) const override { return p_.isGoal(toVec(s)) ? 0.0 : 1.0; }
   void sampleGoal(ob::State* s) const override {
     Vec2 g = p_.start();
+    ++drawn_;
     for (int i = 0; i < 100; ++i) {
       if (!p_.sampleGoal(rng_, &g)) break;
-      if (p_.isValid(g)) break;
+      if (p_.isValid(g)) {
+        found_ = true;
+        break;
+      }
     }
     auto* r = s->as<ob::RealVectorStateSpace::StateType>();
     r->values[0] = g.x();
     r->values[1] = g.y();
   }
-  unsigned int maxSampleCount() const override { return 1000; }
+  unsigned int maxSampleCount() const override { return kMaxSamples; }
+  /// Every goal sample OMPL may draw was drawn and none was valid. OMPL's
+  /// PlannerInputStates::nextGoal(ptc) then waits for more (for goals sampled by another
+  /// thread) until the termination condition holds, which a motion-check budget never
+  /// reaches while nothing is checked; the termination condition asks this instead.
+  bool exhausted() const { return !found_ && drawn_ >= kMaxSamples; }
 
  private:
+  static constexpr unsigned int kMaxSamples = 1000;
   const PlanningProblem& p_;
   Rng& rng_;
+  mutable unsigned int drawn_ = 0;
+  mutable bool found_ = false;
 };
 
 using Factory = std::function<ob::PlannerPtr(const ob::SpaceInformationPtr&)>;
@@ -195,7 +207,8 @@ class OmplPlanner final : public SamplingPlanner {
     start[0] = problem.start().x();
     start[1] = problem.start().y();
     pdef->addStartState(start);
-    pdef->setGoal(std::make_shared<Target>(si, problem, rng));
+    auto target = std::make_shared<Target>(si, problem, rng);
+    pdef->setGoal(target);
     // Stop at the first exact solution (optimizing planners too: any path meets the cost
     // threshold), at the deadline, or after max_iterations motion checks. step_size and
     // goal_bias become OMPL's "range" and "goal_bias" where the planner has them.
@@ -209,7 +222,7 @@ class OmplPlanner final : public SamplingPlanner {
     planner->setup();
     const std::size_t check_budget = o.max_iterations;
     ob::PlannerTerminationCondition ptc([&]() {
-      return Clock::now() > deadline || problem.motionChecks() - checks0 >= check_budget ||
+      return Clock::now() > deadline || problem.motionChecks() - checks0 >= check_budget || target->exhausted() ||
              (o.cancel != nullptr && o.cancel->load(std::memory_order_relaxed));
     });
     const ob::PlannerStatus status = planner->solve(ptc);

@@ -539,7 +539,11 @@ void planHierarchical(const TransitionSystem& ts, const SamplingPlanner& planner
   std::size_t k = 0;
   const auto t_cl = Clock::now();
   const CellClearances clearances = std::make_shared<const std::vector<double>>(cellClearances(d, o.clearance));
-  r->timings.low_level_s += std::chrono::duration<double>(Clock::now() - t_cl).count();
+  // The soft clearances per cell and the joint placement of the channel paths serve the channel
+  // paths of the stages after them: their time is charged to the next stage's channel_s.
+  const double clearances_s = std::chrono::duration<double>(Clock::now() - t_cl).count();
+  r->timings.low_level_s += clearances_s;
+  double pending_s = o.low_level == LowLevel::Channel ? clearances_s : 0.0;
   // The route-channel paths of the whole route, their meeting points placed together; a stage
   // that starts where its joint piece starts takes it, any other builds its own from where it is.
   std::vector<std::vector<Vec2>> joint;
@@ -578,7 +582,9 @@ void planHierarchical(const TransitionSystem& ts, const SamplingPlanner& planner
     };
     if (!chain.empty() && (joint.empty() || total(chain) < total(joint))) joint = std::move(chain);
     r->motion_checks += checks;
-    r->timings.low_level_s += std::chrono::duration<double>(Clock::now() - t_joint).count();
+    const double joint_s = std::chrono::duration<double>(Clock::now() - t_joint).count();
+    r->timings.low_level_s += joint_s;
+    pending_s += joint_s;
   };
   jointChannels();
   while (k + 1 < route.stages.size()) {
@@ -624,7 +630,10 @@ void planHierarchical(const TransitionSystem& ts, const SamplingPlanner& planner
         }
       }
     }
-    const double channel_s = std::chrono::duration<double>(Clock::now() - t_channel).count();
+    const double channel_s = o.low_level == LowLevel::Channel
+                                 ? std::chrono::duration<double>(Clock::now() - t_channel).count() + pending_s
+                                 : 0.0;
+    pending_s = 0.0;
     sr.channel_s = channel_s;
     const auto problem = makeStageProblem(ts, st, p, o.corridor, stage_clearance, stage_clearances);
     Rng rng = stageRng(o.seed, stage_index + 1000 * static_cast<std::size_t>(replans));
@@ -644,6 +653,8 @@ void planHierarchical(const TransitionSystem& ts, const SamplingPlanner& planner
       sr.plan.path = sr.channel_path;
       sr.source = "channel";
       sr.plan.first_solution_s = sr.plan.time_s;  // the stage waited for the sampler to give up
+    } else if (!sr.channel_path.empty() && sr.plan.path == sr.channel_path) {
+      sr.source = "channel";  // a planner that started from the channel path kept it unchanged
     }
     // The stage's clock starts before the route-channel path is built.
     sr.plan.time_s += channel_s;

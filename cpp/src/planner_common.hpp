@@ -2,6 +2,7 @@
 // Internal helpers shared by the sampling planners.
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -72,6 +73,20 @@ inline bool usableInitialPath(const PlanningProblem& p, const SamplingOptions& o
     if (p.isGoal(path[i])) return false;
   }
   return true;
+}
+
+/// RRT and RRT-Connect given a usable initial path (the route-channel path): it is their first
+/// solution, there at once; their own search, limited to anytime_iterations (within
+/// max_iterations), can only replace it with a shorter path. Returns the iteration budget.
+inline std::size_t seededBudget(const SamplingOptions& o) { return std::min(o.max_iterations, o.anytime_iterations); }
+
+/// The end of a seeded RRT / RRT-Connect run: the planner's own path (empty when it found none)
+/// where it is shorter than the initial path, else the initial path; solved either way, with the
+/// first solution at the planner's start.
+inline void finishSeeded(const SamplingOptions& o, StagePlan* out) {
+  if (out->path.empty() || !(pathLength(out->path) < pathLength(*o.initial_path))) out->path = *o.initial_path;
+  out->status = PlannerStatus::Solved;
+  out->first_solution_s = 0.0;
 }
 
 /// Truncate a path after its first point in the goal set (a stage ends on entering it).

@@ -18,7 +18,11 @@ StagePlan Rrt::solve(const PlanningProblem& problem, Rng& rng, const SamplingOpt
   nn->add(problem.start());
   parent.push_back(-1);
   int goal_node = problem.isGoal(problem.start()) ? 0 : -1;
-  for (std::size_t it = 0; goal_node < 0 && it < o.max_iterations; ++it) {
+  // Given the route-channel path, it is the first solution and the tree's own path (within
+  // anytime_iterations) replaces it only where shorter.
+  const bool seeded = goal_node < 0 && detail::usableInitialPath(problem, o);
+  const std::size_t budget = seeded ? detail::seededBudget(o) : o.max_iterations;
+  for (std::size_t it = 0; goal_node < 0 && it < budget; ++it) {
     if (detail::pastDeadline(o, deadline, it)) {
       out.status = PlannerStatus::Timeout;
       break;
@@ -43,6 +47,7 @@ StagePlan Rrt::solve(const PlanningProblem& problem, Rng& rng, const SamplingOpt
     out.status = PlannerStatus::Solved;
     out.path = detail::tracePath(*nn, parent, goal_node);
   }
+  if (seeded) detail::finishSeeded(o, &out);
   detail::finish(&out, problem, checks0, t0);
   return out;
 }

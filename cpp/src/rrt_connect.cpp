@@ -93,9 +93,13 @@ StagePlan RrtConnect::solve(const PlanningProblem& problem, Rng& rng, const Samp
     }
     return false;
   };
+  // Given the route-channel path, it is the first solution and the trees' own path (within
+  // anytime_iterations) replaces it only where shorter.
+  const bool seeded = detail::usableInitialPath(problem, o);
+  const std::size_t budget = seeded ? detail::seededBudget(o) : o.max_iterations;
   Tree* a = &start;
   Tree* b = &goal;
-  for (std::size_t it = 0; it < o.max_iterations; ++it) {
+  for (std::size_t it = 0; it < budget; ++it) {
     if (detail::pastDeadline(o, deadline, it)) {
       out.status = PlannerStatus::Timeout;
       break;
@@ -155,6 +159,7 @@ StagePlan RrtConnect::solve(const PlanningProblem& problem, Rng& rng, const Samp
     }
     std::swap(a, b);
   }
+  if (seeded) detail::finishSeeded(o, &out);
   finishGraph();
   detail::finish(&out, problem, checks0, t0);
   return out;

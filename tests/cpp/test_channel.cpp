@@ -280,10 +280,11 @@ TEST(Channel, CellClearancesAgreeWithABruteForceFreeRadius) {
   EXPECT_DOUBLE_EQ(soft[static_cast<std::size_t>(d->locate(Vec2(1.0, 1.0)))], 0.1);
 }
 
-TEST(Channel, OptimisingPlannersImproveOnTheChannelPath) {
+TEST(Channel, PlannersStartFromTheChannelPath) {
   const auto d = Decomposition::build(testing::paperMap());
   const Dfa dfa = testing::sequentialDfa();
-  for (const std::string planner : {"prm", "rrtstar", "prmstar"}) {
+  int kept = 0;
+  for (const std::string planner : {"rrt", "rrtconnect", "prm", "rrtstar", "prmstar"}) {
     PlanOptions o;
     o.planner = planner;
     o.shorten = false;
@@ -291,13 +292,35 @@ TEST(Channel, OptimisingPlannersImproveOnTheChannelPath) {
     ASSERT_EQ(r.status, PlanStatus::Solved) << r.message;
     for (const StageResult& s : r.stages) {
       ASSERT_FALSE(s.channel_path.empty());
-      EXPECT_EQ(s.source, "sampling");
+      // "channel": the planner kept the channel path unchanged; "sampling": it found a shorter one.
+      EXPECT_EQ(s.source, s.plan.path == s.channel_path ? "channel" : "sampling") << planner;
+      kept += s.source == "channel" ? 1 : 0;
       // Seeded with the channel path, the raw result is never longer than it.
       EXPECT_LE(pathLength(s.plan.path), pathLength(s.channel_path) + 1e-9) << planner << " stage " << s.index;
       // Their first solution is the channel path, there as soon as it is built.
       EXPECT_GT(s.channel_s, 0.0);
       EXPECT_EQ(s.plan.first_solution_s, s.channel_s);
       EXPECT_GE(s.plan.time_s, s.channel_s);
+    }
+  }
+  EXPECT_GT(kept, 0);  // RRT's and RRT-Connect's own paths are seldom shorter than the pulled string
+}
+
+TEST(Channel, PureSamplingHasNoChannelPath) {
+  // low_level "sampling": no channel path, RRT and RRT-Connect plan to their own first solution.
+  const auto d = Decomposition::build(testing::paperMap());
+  for (const std::string planner : {"rrt", "rrtconnect"}) {
+    PlanOptions o;
+    o.planner = planner;
+    o.low_level = LowLevel::Sampling;
+    const PlanResult r = plan(*d, testing::sequentialDfa(), o);
+    ASSERT_EQ(r.status, PlanStatus::Solved) << r.message;
+    for (const StageResult& s : r.stages) {
+      EXPECT_TRUE(s.channel_path.empty());
+      EXPECT_EQ(s.source, "sampling");
+      EXPECT_EQ(s.channel_s, 0.0);
+      EXPECT_GT(s.plan.first_solution_s, 0.0);
+      EXPECT_GT(s.plan.iterations, 0U);
     }
   }
 }

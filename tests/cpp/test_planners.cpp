@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 
 #include "ltlplan/planner.hpp"
 #include "ltlplan/stage_problem.hpp"
@@ -195,17 +196,19 @@ TEST(Prm, AnswersTheQueryAsSoonAsTheRoadmapConnects) {
 }
 
 TEST(InitialPath, RoadmapAndTreePlannersStartFromIt) {
-  // A valid path (RRT-Connect's) given to PRM, RRT* and PRM*: with no improvement budget it is
-  // the answer before any sample; with one, the result is valid, never longer, and the same for
-  // the same seed. RRT and RRT-Connect plan on their own.
+  // A valid path (RRT-Connect's) given to every built-in planner: with no improvement budget it
+  // is the answer before any sample; with one, the result is valid, never longer, and the same
+  // for the same seed.
   const Problems ps = paperProblems(0.1);
   const auto seeder = makeSamplingPlanner("rrtconnect");
+  int replaced = 0;
+  int kept = 0;
   for (std::size_t i = 0; i < ps.problems.size(); ++i) {
     const PlanningProblem& pr = *ps.problems[i];
     Rng r0(11 + i);
     const StagePlan init = seeder->solve(pr, r0, SamplingOptions{}, Clock::time_point::max());
     ASSERT_EQ(init.status, PlannerStatus::Solved);
-    for (const std::string name : {"prm", "rrtstar", "prmstar"}) {
+    for (const std::string name : {"rrt", "rrtconnect", "prm", "rrtstar", "prmstar"}) {
       const auto planner = makeSamplingPlanner(name);
       SamplingOptions o;
       o.initial_path = &init.path;
@@ -223,6 +226,8 @@ TEST(InitialPath, RoadmapAndTreePlannersStartFromIt) {
       const StagePlan pb = planner->solve(pr, b, o, Clock::time_point::max());
       ASSERT_EQ(pa.status, PlannerStatus::Solved) << name;
       EXPECT_GT(pa.samples, 0U) << name;
+      EXPECT_LE(pa.iterations, 300U) << name;
+      EXPECT_EQ(pa.first_solution_s, 0.0) << name;
       EXPECT_EQ(pa.path, pb.path) << name << " problem " << i;
       EXPECT_LE(pathLength(pa.path), pathLength(init.path) + 1e-9) << name << " problem " << i;
       EXPECT_EQ(pa.path.front(), pr.start());
@@ -231,17 +236,74 @@ TEST(InitialPath, RoadmapAndTreePlannersStartFromIt) {
         EXPECT_TRUE(pr.motionValid(pa.path[k - 1], pa.path[k], k == 1)) << name << " segment " << k;
         EXPECT_TRUE(ps.d->collision().segmentValid(pa.path[k - 1], pa.path[k]));
       }
-    }
-    for (const std::string name : {"rrt", "rrtconnect"}) {
-      SamplingOptions o;
-      o.initial_path = &init.path;
-      Rng a(5);
-      Rng b(5);
-      const StagePlan with = makeSamplingPlanner(name)->solve(pr, a, o, Clock::time_point::max());
-      const StagePlan without = makeSamplingPlanner(name)->solve(pr, b, SamplingOptions{}, Clock::time_point::max());
-      EXPECT_EQ(with.path, without.path) << name << " ignores the initial path";
+      if (name != "rrt" && name != "rrtconnect") continue;
+      // RRT and RRT-Connect grow their own trees within anytime_iterations: the result is the
+      // shorter of the initial path and the path the same planner finds on its own with that
+      // budget and seed.
+      SamplingOptions alone;
+      alone.max_iterations = 300;
+      Rng c(5);
+      const StagePlan own = planner->solve(pr, c, alone, Clock::time_point::max());
+      const bool shorter = own.status == PlannerStatus::Solved && pathLength(own.path) < pathLength(init.path);
+      EXPECT_EQ(pa.path, shorter ? own.path : init.path) << name << " problem " << i;
+      (shorter ? replaced : kept) += 1;
     }
   }
+  // Both outcomes occur on these problems.
+  EXPECT_GT(replaced, 0);
+  EXPECT_GT(kept, 0);
+}
+
+TEST(InitialPath, RrtFamilyWithoutItPlansToItsFirstSolution) {
+  // Without an initial path (the pure sampling mode) RRT and RRT-Connect stop at their first own
+  // solution, found after it was started, within max_iterations.
+  const Problems ps = paperProblems(0.1);
+  for (const std::string name : {"rrt", "rrtconnect"}) {
+    for (std::size_t i = 0; i < ps.problems.size(); ++i) {
+      Rng rng(3 + i);
+      const StagePlan p = makeSamplingPlanner(name)->solve(*ps.problems[i], rng, SamplingOptions{}, Clock::time_point::max());
+      ASSERT_EQ(p.status, PlannerStatus::Solved) << name;
+      EXPECT_GT(p.first_solution_s, 0.0) << name;
+      EXPECT_GT(p.iterations, 0U) << name;
+    }
+  }
+}
+
+/// An open square whose goal set can be sampled but holds no valid state.
+class InvalidGoal final : public PlanningProblem {
+ public:
+  Vec2 start() const override { return {1.0, 1.0}; }
+  Vec2 sampleFree(Rng& rng) const override { return {rng.uniform(0.0, 10.0), rng.uniform(0.0, 10.0)}; }
+  bool sampleGoal(Rng& rng, Vec2* out) const override {
+    *out = Vec2(rng.uniform(8.0, 9.0), rng.uniform(8.0, 9.0));
+    return true;
+  }
+  bool isGoal(const Vec2& p) const override { return p.x() > 8.0 && p.x() < 9.0 && p.y() > 8.0 && p.y() < 9.0; }
+  bool isValid(const Vec2& p) const override { return !isGoal(p); }
+  bool motionValid(const Vec2& a, const Vec2& b, bool) const override {
+    countMotionCheck();
+    return isValid(a) && isValid(b);
+  }
+  Rect bounds() const override { return {0.0, 0.0, 10.0, 10.0}; }
+  double samplingMeasure() const override { return 100.0; }
+};
+
+TEST(PlannerRegistry, OmplGivesUpWhenNoGoalSampleIsValid) {
+  // OMPL's RRT-Connect waits for a valid goal sample until its termination condition holds;
+  // the backend ends that wait once every goal sample OMPL may draw was invalid, instead of at
+  // the deadline (the motion-check budget is never reached when nothing is checked).
+  if (!hasOmpl()) GTEST_SKIP() << "built without OMPL";
+  const InvalidGoal problem;
+  Rng rng(1);
+  const auto deadline = Clock::now() + std::chrono::seconds(30);
+  const StagePlan p = makeSamplingPlanner("ompl:RRTConnect")->solve(problem, rng, SamplingOptions{}, deadline);
+  EXPECT_EQ(p.status, PlannerStatus::Failed);  // not Timeout: it stopped long before the deadline
+  EXPECT_LT(Clock::now(), deadline);
+  // The built-in RRT-Connect gives up within its iteration budget too.
+  SamplingOptions o;
+  o.max_iterations = 200;
+  Rng r2(1);
+  EXPECT_EQ(makeSamplingPlanner("rrtconnect")->solve(problem, r2, o, deadline).status, PlannerStatus::Failed);
 }
 
 TEST(PlannerRegistry, OmplNamesNeedTheBackend) {

@@ -169,27 +169,32 @@ def _length(p) -> float:
 
 @pytest.mark.parametrize("name", ["office_small", "slots_small", "maze_small"])
 def test_planners_starting_from_the_channel_path_have_it_as_their_first_solution(name):
-    # PRM, RRT* and PRM* take each stage's route-channel path as their first solution: it is
+    # Every built-in planner takes each stage's route-channel path as its first solution: it is
     # there as soon as the channel path is built (first_solution_s == channel_s), the planner's
-    # own path is never longer, and the same seed gives the same plan. RRT-Connect plans on its
-    # own: its first solution comes after the channel path's construction.
+    # own path is never longer, and the same seed gives the same plan. A stage whose planner kept
+    # the channel path unchanged says so (source "channel"). In the pure sampling mode there is
+    # no channel path and RRT-Connect's first solution is its own.
     m = small_map(name)
     task = m.tasks["sequence"]["ltl"]
-    for planner in ("prm", "rrtstar", "prmstar"):
+    for planner in ("rrt", "rrtconnect", "prm", "rrtstar", "prmstar"):
         a = ltlplan.plan(m, task, planner=planner, seed=4, shorten=False)
         b = ltlplan.plan(m, task, planner=planner, seed=4, shorten=False)
         assert a.solved, a.message
         assert a.path.tolist() == b.path.tolist()
         for st in a.stages:
             assert len(st.channel_path) >= 2
-            assert st.source == "sampling"
+            raw, ch = st.raw_path, st.channel_path
+            same = np.array_equal(np.asarray(raw), np.asarray(ch))
+            assert st.source == ("channel" if same else "sampling")
             assert st.channel_s > 0.0
             assert st.first_solution_s == st.channel_s
             assert st.time_s >= st.channel_s
-            raw, ch = st.raw_path, st.channel_path
             assert _length(raw) <= _length(ch) + 1e-9
             assert a.decomposition.first_collision(raw) is None
-    r = ltlplan.plan(m, task, planner="rrtconnect", seed=4, shorten=False)
+    r = ltlplan.plan(m, task, planner="rrtconnect", seed=4, shorten=False, low_level="sampling")
+    assert r.solved, r.message
     for st in r.stages:
-        if st.source == "sampling":
-            assert st.first_solution_s > st.channel_s
+        assert len(st.channel_path) == 0
+        assert st.source == "sampling"
+        assert st.channel_s == 0.0
+        assert st.first_solution_s > 0.0

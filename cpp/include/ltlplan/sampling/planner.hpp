@@ -47,8 +47,10 @@ struct SamplingOptions {
   const std::atomic<bool>* cancel = nullptr;
   /// A valid path from the start into the goal to begin with (not owned; may be null; not part
   /// of the JSON). PRM, RRT* and PRM* take it as their first solution: its points become tree /
-  /// roadmap nodes joined in order, and they spend anytime_iterations improving on it. RRT,
-  /// RRT-Connect and the OMPL planners ignore it. The caller guarantees that every segment is a
+  /// roadmap nodes joined in order, and they spend anytime_iterations improving on it. RRT and
+  /// RRT-Connect take it as their first solution too and grow their own trees for
+  /// anytime_iterations, keeping their path only where it is shorter. The OMPL planners ignore
+  /// it. The caller guarantees that every segment is a
   /// valid motion.
   const std::vector<Vec2>* initial_path = nullptr;
 };
