@@ -87,6 +87,13 @@ def add_run_arguments(ap: argparse.ArgumentParser, planners_help: str) -> None:
     """The options every robot-size benchmark script has."""
     ap.add_argument("--seeds", type=int, default=10, help="seeds 0..N-1 (default 10)")
     ap.add_argument(
+        "--first_seed",
+        type=int,
+        default=0,
+        help="start at this seed: seeds S..S+N-1 (default 0; a long run split in pieces, "
+        "their --json files read together with --table)",
+    )
+    ap.add_argument(
         "--maps", nargs="+", default=list(MAPS), help=f"maps in benchmarks/maps (default {' '.join(MAPS)})"
     )
     ap.add_argument("--planners", nargs="+", default=None, help=planners_help)
@@ -163,7 +170,7 @@ def run_all(
             ltl = m.tasks[tn]["ltl"]
             warm = ltlplan.plan(m, ltl, planner="rrtconnect", seed=0)
             context = prepare_task(m, ltl, warm) if prepare_task is not None else None
-            for seed in range(args.seeds):
+            for seed in range(args.first_seed, args.first_seed + args.seeds):
                 for pl in planners:
                     row = run(m, context, ltl, pl, seed)
                     row.update(map=name, task=tn)

@@ -217,8 +217,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.table:
         print(table(load_runs(args.table)))
         return 0
-    if args.seeds < 1:
-        ap.error("--seeds: must be >= 1")
+    if args.seeds < 1 or args.first_seed < 0:
+        ap.error("--seeds: must be >= 1, --first_seed >= 0")
     if not _core.has_ompl():
         print("this build has no OMPL backend (build with -DLTLPLAN_WITH_OMPL=ON)", file=sys.stderr)
         return 2

@@ -198,14 +198,14 @@ def main(argv: list[str] | None = None) -> int:
     if args.table:
         print(table(load_runs(args.table)))
         return 0
-    if args.seeds < 1:
-        ap.error("--seeds: must be >= 1")
+    if args.seeds < 1 or args.first_seed < 0:
+        ap.error("--seeds: must be >= 1, --first_seed >= 0")
     planners = args.planners or default_planners()
     check_planners(planners)
     t_start = time.perf_counter()
     print(
         f"ltlplan from {Path(ltlplan.__file__).parent}; planners {' '.join(planners)}; "
-        f"seeds 0..{args.seeds - 1}",
+        f"seeds {args.first_seed}..{args.first_seed + args.seeds - 1}",
         file=sys.stderr,
     )
     indices: dict[int, tuple] = {}  # id(map) -> (map, index): the map kept alive with its key

@@ -99,6 +99,13 @@ def test_run_all_plans_each_task_once_before_its_timed_runs(monkeypatch):
         (t, s, p) for t in ("visit", TASK) for s in range(2) for p in ("rrt", "prm")
     ]
     assert {r["map"] for r in rows} == {"office_small"}
+    # A piece of a longer run: seeds S..S+N-1.
+    calls.clear()
+    args = ap.parse_args(["--seeds", "1", "--first_seed", "3", "--maps", "office_small", "--tasks", TASK])
+    with contextlib.redirect_stderr(io.StringIO()):
+        rows = bench_common.run_all(ap, args, ["rrt"], run, lambda m, ltl, warm: ("prepared", ltl))
+    assert calls == [("warm", "rrtconnect", 0), ("run", "rrt", 3)]
+    assert [r["seed"] for r in rows] == [3]
 
 
 def test_robot_size_table_end_to_end(capsys):
