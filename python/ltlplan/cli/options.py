@@ -29,7 +29,7 @@ PLANNER_FLAGS: dict[str, tuple[Any, str]] = {
     "shorten": (bool, "shorten the path inside the allowed cells (default on)"),
     "shorten_iterations": (int, "random shortcut attempts per stage"),
     "shorten_task": (bool, "shorten the whole task: stage points slide in their goals (default on)"),
-    "anytime_iterations": (int, "extra iterations RRT*, PRM* and PRM spend improving a solution"),
+    "anytime_iterations": (int, "iterations spent improving after the first solution (RRT*, PRM*; and RRT, RRT-Connect, PRM from the route-channel path)"),
     "max_replans": (int, "high-level re-routes after a low-level failure"),
     "portal_step": (float, "spacing of sampled points on portals (m; 0: automatic)"),
     "visit_depth": (
