@@ -131,34 +131,7 @@ bool regionFullyBlocked(const Rect& area, const std::vector<Rect>& blocks) {
   if (std::none_of(blocks.begin(), blocks.end(), [&](const Rect& b) { return b.overlapsInterior(area); })) {
     return false;
   }
-  std::vector<Rect> near;
-  std::vector<double> xs = {area.xmin, area.xmax};
-  for (const Rect& b : blocks) {
-    if (!b.overlapsInterior(area)) continue;
-    const Rect c = b.intersection(area);
-    near.push_back(c);
-    xs.push_back(c.xmin);
-    xs.push_back(c.xmax);
-  }
-  std::sort(xs.begin(), xs.end());
-  xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
-  // Sweep the x-slabs: each must be covered from ymin to ymax by the blocks spanning it.
-  std::vector<std::pair<double, double>> ys;
-  for (std::size_t i = 0; i + 1 < xs.size(); ++i) {
-    const double xm = 0.5 * (xs[i] + xs[i + 1]);
-    ys.clear();
-    for (const Rect& b : near) {
-      if (b.xmin < xm && xm < b.xmax) ys.emplace_back(b.ymin, b.ymax);
-    }
-    std::sort(ys.begin(), ys.end());
-    double reached = area.ymin;
-    for (const auto& [lo, hi] : ys) {
-      if (lo > reached) break;
-      reached = std::max(reached, hi);
-    }
-    if (reached < area.ymax) return false;
-  }
-  return true;
+  return subtractRects(area, blocks).empty();
 }
 
 namespace {

@@ -2,6 +2,7 @@
 
 #include "ltlplan/map.hpp"
 #include "ltlplan/json_formats.hpp"
+#include "map_json_util.hpp"
 #include "test_util.hpp"
 
 namespace ltlplan {
@@ -9,19 +10,8 @@ namespace {
 
 using nlohmann::json;
 
-json baseMap() {
-  return json::parse(R"({"schema_version": 1, "workspace": {"rect": [0, 0, 10, 10]}, "start": [1, 1],
-    "regions": [{"name": "a", "rect": [2, 2, 3, 3]}], "obstacles": [{"name": "o", "rect": [5, 5, 6, 6]}]})");
-}
-
-std::string errorOf(const json& j) {
-  try {
-    mapFromJson(j);
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::baseMap;
+using testing::errorOf;
 
 TEST(Map, LoadsPaperMap) {
   const auto m = testing::paperMap();

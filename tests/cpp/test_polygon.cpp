@@ -7,6 +7,7 @@
 #include "ltlplan/json_formats.hpp"
 #include "ltlplan/planner.hpp"
 #include "ltlplan/polygon.hpp"
+#include "map_json_util.hpp"
 #include "test_util.hpp"
 
 namespace ltlplan {
@@ -20,19 +21,8 @@ json pts(const std::vector<std::pair<double, double>>& v) {
   return a;
 }
 
-json baseMap() {
-  return json::parse(R"({"schema_version": 1, "workspace": {"rect": [0, 0, 10, 10]}, "start": [1, 1],
-    "regions": [{"name": "a", "rect": [2, 2, 3, 3]}], "obstacles": [{"name": "o", "rect": [5, 5, 6, 6]}]})");
-}
-
-std::string errorOf(const json& j) {
-  try {
-    mapFromJson(j);
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::baseMap;
+using testing::errorOf;
 
 /// An L: the square [4, 8]^2 less its upper-right quarter.
 const std::vector<std::pair<double, double>> kL = {{4, 4}, {8, 4}, {8, 6}, {6, 6}, {6, 8}, {4, 8}};
