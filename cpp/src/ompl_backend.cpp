@@ -181,9 +181,9 @@ class OmplPlanner final : public SamplingPlanner {
   }
   std::string name() const override { return "ompl:" + name_; }
 
-  StagePlan solve(const PlanningProblem& problem, Rng& rng, const SamplingOptions& o,
+  StagePlan solve(const PlanningProblem& problem, Rng& rng, const SamplingOptions& given,
                   Clock::time_point deadline) const override {
-    detail::validateOptions(o);
+    const SamplingOptions o = detail::resolvedOptions(given, problem);
     ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
     const auto t0 = Clock::now();
     const std::size_t checks0 = problem.motionChecks();

@@ -26,9 +26,20 @@ inline void validateCounts(const SamplingOptions& o) {
   if (o.k_neighbors < 1) throw std::invalid_argument("k_neighbors: must be >= 1");
 }
 
-inline void validateOptions(const SamplingOptions& o) {
-  if (!(o.step_size > 0.0) || !std::isfinite(o.step_size)) throw std::invalid_argument("step_size: must be > 0 (metres)");
-  validateCounts(o);
+/// The options a planner runs with: validated, and step_size 0 (automatic, the default)
+/// resolved to 1/20 of the larger side of the problem's bounds.
+inline SamplingOptions resolvedOptions(const SamplingOptions& given, const PlanningProblem& problem) {
+  if (!(given.step_size >= 0.0) || !std::isfinite(given.step_size)) {
+    throw std::invalid_argument("step_size: must be a finite number >= 0 (metres; 0 = 1/20 of the bounds)");
+  }
+  validateCounts(given);
+  SamplingOptions o = given;
+  if (o.step_size == 0.0) {
+    const Rect b = problem.bounds();
+    o.step_size = std::max(b.width(), b.height()) / 20.0;
+    if (!(o.step_size > 0.0)) throw std::invalid_argument("step_size: 0 (automatic) needs bounds of positive size");
+  }
+  return o;
 }
 
 /// The point at most `step` from `from` towards `to`.

@@ -53,9 +53,9 @@ std::vector<int> shortestToGoal(const Adjacency& adj, const std::vector<bool>& g
 
 }  // namespace
 
-StagePlan Prm::solve(const PlanningProblem& problem, Rng& rng, const SamplingOptions& o,
+StagePlan Prm::solve(const PlanningProblem& problem, Rng& rng, const SamplingOptions& given,
                      Clock::time_point deadline) const {
-  detail::validateOptions(o);
+  const SamplingOptions o = detail::resolvedOptions(given, problem);
   const auto t0 = Clock::now();
   const std::size_t checks0 = problem.motionChecks();
   StagePlan out;

@@ -7,9 +7,9 @@
 
 namespace ltlplan {
 
-StagePlan Rrt::solve(const PlanningProblem& problem, Rng& rng, const SamplingOptions& o,
+StagePlan Rrt::solve(const PlanningProblem& problem, Rng& rng, const SamplingOptions& given,
                      Clock::time_point deadline) const {
-  detail::validateOptions(o);
+  const SamplingOptions o = detail::resolvedOptions(given, problem);
   const auto t0 = Clock::now();
   const std::size_t checks0 = problem.motionChecks();
   StagePlan out;

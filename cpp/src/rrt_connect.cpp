@@ -51,9 +51,9 @@ Extend extend(Tree& t, const PlanningProblem& pr, const Vec2& target, double ste
 
 }  // namespace
 
-StagePlan RrtConnect::solve(const PlanningProblem& problem, Rng& rng, const SamplingOptions& o,
+StagePlan RrtConnect::solve(const PlanningProblem& problem, Rng& rng, const SamplingOptions& given,
                             Clock::time_point deadline) const {
-  detail::validateOptions(o);
+  const SamplingOptions o = detail::resolvedOptions(given, problem);
   const auto t0 = Clock::now();
   const std::size_t checks0 = problem.motionChecks();
   StagePlan out;

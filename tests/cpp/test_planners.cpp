@@ -165,6 +165,32 @@ bool roadmapReaches(const PlanningProblem& pr, const PlannerGraph& g, int skip) 
   return false;
 }
 
+TEST(StepSize, ZeroIsOneTwentiethOfTheBoundsForTreePlanners) {
+  const Problems ps = paperProblems(0.1);
+  const PlanningProblem& p = *ps.problems[1];
+  const Rect b = p.bounds();
+  const double automatic = std::max(b.width(), b.height()) / 20.0;
+  for (const std::string name : {"rrt", "rrtconnect"}) {
+    for (const double step : {0.0, automatic / 4.0}) {
+      const auto planner = makeSamplingPlanner(name);
+      SamplingOptions o;
+      EXPECT_EQ(o.step_size, 0.0);  // the default is automatic
+      o.step_size = step;
+      o.record_graph = true;
+      Rng rng(5);
+      const StagePlan sp = planner->solve(p, rng, o, Clock::time_point::max());
+      ASSERT_EQ(sp.status, PlannerStatus::Solved) << name;
+      const double limit = step == 0.0 ? automatic : step;
+      double longest = 0.0;
+      for (const auto& [i, j] : sp.graph.edges) {
+        longest = std::max(longest, (sp.graph.nodes[static_cast<std::size_t>(i)] - sp.graph.nodes[static_cast<std::size_t>(j)]).norm());
+      }
+      EXPECT_LE(longest, limit + 1e-9) << name << " step " << step;
+      EXPECT_GT(longest, 0.5 * limit) << name << " step " << step;  // the trees do take full steps
+    }
+  }
+}
+
 TEST(Prm, AnswersTheQueryAsSoonAsTheRoadmapConnects) {
   // PRM and PRM* stop at the first sample whose connections join the start to the goal: the
   // recorded roadmap has a path, and without its last node it has none (a slow search over the

@@ -41,12 +41,8 @@ struct PlanOptions {
   std::string planner = "rrt";
   HighLevel high_level = HighLevel::Dijkstra;
   std::uint64_t seed = 0;
-  /// Sampling options; here step_size defaults to 0 = 1/20 of the workspace's larger side.
-  SamplingOptions sampling = [] {
-    SamplingOptions s;
-    s.step_size = 0.0;
-    return s;
-  }();
+  /// Sampling options (step_size 0, the default, = 1/20 of the workspace's larger side).
+  SamplingOptions sampling;
   /// Preferred distance (m) from cells a stage may not enter and from obstacles (beyond the
   /// robot radius), so that a tracking controller has room. A preference, not a wall: where the
   /// free space is narrower, motions keep a share of the local half-width (cellClearances).

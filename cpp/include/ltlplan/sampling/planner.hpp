@@ -21,9 +21,10 @@ std::string toString(PlannerStatus s);
 
 /// Options shared by the sampling planners (the names are the JSON/Python/CLI keys).
 struct SamplingOptions {
-  /// RRT family: longest edge added to a tree (m). The planner front end turns 0 (its
-  /// default) into 1/20 of the workspace's larger side.
-  double step_size = 0.5;
+  /// RRT family: longest edge added to a tree (m). 0 (the default) = automatic: 1/20 of the
+  /// larger side of the workspace (plan(), which records the value in the result's options), or
+  /// of the problem's bounds when a planner is called on its own.
+  double step_size = 0.0;
   /// Probability of sampling the goal set instead of the free space (RRT), or share of
   /// roadmap samples placed in the goal set (PRM).
   double goal_bias = 0.05;
