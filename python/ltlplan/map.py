@@ -15,7 +15,7 @@ import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 from . import _core
 
@@ -208,7 +208,8 @@ class Map:
         raise TypeError(f"expected a Map, a dict or a path, got {type(obj).__name__}")
 
     def to_dict(self) -> dict[str, Any]:
-        return json.loads(self._core.to_json_text())
+        # json.loads is typed Any; the core writes a JSON object here.
+        return cast("dict[str, Any]", json.loads(self._core.to_json_text()))
 
     def save(self, path: str | os.PathLike[str]) -> None:
         from ._io import write_text_atomic
@@ -290,7 +291,8 @@ class Map:
     @property
     def tasks(self) -> dict[str, Any]:
         """Example tasks shipped with the map: ``{name: {"text": ..., "ltl": ...}}``."""
-        return json.loads(self._core.tasks_json)
+        # json.loads is typed Any; the core writes a JSON object here.
+        return cast("dict[str, Any]", json.loads(self._core.tasks_json))
 
     @property
     def frame_id(self) -> str:

@@ -11,7 +11,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
@@ -61,7 +61,8 @@ def check_planner(name: str) -> None:
 
 def default_options() -> dict[str, Any]:
     """The planner options and their defaults (the keys of the JSON config)."""
-    return json.loads(_core.default_plan_options_json())
+    # json.loads is typed Any; the core writes a JSON object here.
+    return cast("dict[str, Any]", json.loads(_core.default_plan_options_json()))
 
 
 @functools.lru_cache(maxsize=1)
@@ -145,7 +146,8 @@ class PlanResult:
     @functools.cached_property
     def options(self) -> dict[str, Any]:
         """The options the plan ran with, defaults filled in (parsed on first use)."""
-        return json.loads(self.options_json)
+        # json.loads is typed Any; the core writes a JSON object here.
+        return cast("dict[str, Any]", json.loads(self.options_json))
 
     @property
     def solved(self) -> bool:

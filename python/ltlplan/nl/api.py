@@ -29,9 +29,12 @@ import os
 import urllib.error
 import urllib.request
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from .prompts import run_model_pipeline
+
+if TYPE_CHECKING:
+    from .result import Translation
 
 __all__ = ["ChatEndpoint", "EndpointError", "translate_api"]
 
@@ -190,7 +193,7 @@ def translate_api(
     system: str | None = None,
     constrained: bool = False,
     grammar_field: str = "grammar",
-) -> Any:
+) -> Translation:
     """Translate with a hosted model (see :func:`ltlplan.nl.translate`).
 
     ``base_url`` and ``model`` default to ``$LTLPLAN_API_BASE_URL`` and

@@ -417,7 +417,7 @@ class LtlLogitsProcessor(_processor_base()):  # type: ignore[misc]
         key = tuple(generated)
         hit = self._states.get(key, ...)
         if hit is not ...:
-            return hit  # type: ignore[return-value]
+            return hit
         prev = self.state(key[:-1])
         tid = key[-1]
         text = self.texts[tid] if 0 <= tid < len(self.texts) else None

@@ -266,7 +266,7 @@ def finetune(
     args = TrainingArguments(**kw)
     losses: list[float] = []
 
-    class _Record(TrainerCallback):  # type: ignore[misc]
+    class _Record(TrainerCallback):
         def on_log(
             self, args: Any, state: Any, control: Any, logs: dict[str, float] | None = None, **kw: Any
         ) -> None:

@@ -504,7 +504,7 @@ class RegionIndex:
                 self._add(_Pattern(mod, region, head_class, bare, score * 0.97, "derived"))
         if head_class:
             self.heads.setdefault(head_class, set()).add(region)
-            mod = toks[:-1]
+            mod = tuple(toks[:-1])
             # "first floor" -> "floor 1", "floor one"; "landmark" prefix handled below
             if len(mod) == 1 and mod[0] in ORDINAL_WORDS:
                 n = ORDINAL_WORDS[mod[0]]
@@ -781,7 +781,7 @@ class RegionIndex:
 
     def _head_refs(self, toks: Sequence[str], mentions: list[Mention]) -> list[Mention]:
         """Definite head nouns ("the landmark") that stand for an earlier mention."""
-        covered = set()
+        covered: set[int] = set()
         for m in mentions:
             covered.update(range(m.start, m.end))
         extra = []
@@ -902,7 +902,8 @@ def _keyword_speller() -> SpellCorrector:
 #: Region indices kept (least recently used out), one per set of regions.
 INDEX_CACHE_SIZE = 64
 _INDICES: OrderedDict[tuple[Any, ...], RegionIndex] = OrderedDict()
-_LAST: list[Any] = [None, None]  # the last regions object given and its index (a tuple only)
+# The last regions object given (a tuple of RegionInfo only) and its index; empty before the first.
+_LAST: list[tuple[tuple[RegionInfo, ...], RegionIndex]] = []
 
 
 def _index_cached(regions: tuple[RegionInfo, ...]) -> RegionIndex:
@@ -952,8 +953,8 @@ def region_index(regions: Any) -> RegionIndex:
     :data:`INDEX_CACHE_SIZE`; a list of names or dicts already seen is looked up without
     being checked again.
     """
-    if _LAST[0] is regions and isinstance(regions, tuple):
-        return _LAST[1]
+    if _LAST and _LAST[0][0] is regions:
+        return _LAST[0][1]
     key = _cheap_key(regions)
     if key is not None:
         idx = _INDICES.get(key)
@@ -967,7 +968,7 @@ def region_index(regions: Any) -> RegionIndex:
     )
     idx = _index_cached(infos)
     if infos is regions:  # a tuple of RegionInfo: immutable, so its identity is its content
-        _LAST[0], _LAST[1] = regions, idx
+        _LAST[:] = [(infos, idx)]
     return idx
 
 

@@ -15,10 +15,13 @@ from __future__ import annotations
 import os
 from collections import OrderedDict
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any, Protocol, cast
 
 from .grounding import coerce_regions
 from .prompts import lift_names, render_prompt, run_model_pipeline, uses_special_tokens
+
+if TYPE_CHECKING:
+    from .result import Translation
 
 __all__ = [
     "LocalModel",
@@ -26,6 +29,21 @@ __all__ = [
     "load_model",
     "translate_llm",
 ]
+
+
+class _Generator(Protocol):
+    """What :func:`translate_llm` asks of a model: :meth:`LocalModel.generate`'s signature."""
+
+    def generate(
+        self,
+        messages: Sequence[dict[str, str]],
+        n: int = 1,
+        *,
+        max_new_tokens: int = 64,
+        temperature: float = 0.7,
+        seed: int | None = 0,
+        constraint_names: Sequence[str] | None = None,
+    ) -> list[str]: ...
 
 
 class LocalModel:
@@ -59,6 +77,8 @@ class LocalModel:
         if device == "auto":
             device = "cuda" if torch.cuda.is_available() else "cpu"
         self.device = device
+        # A transformers model: loaded here, or any model object the caller passes in.
+        self.model: Any
         if isinstance(model, (str, os.PathLike)):
             path = str(model)
             if local_files_only and not os.path.isdir(path):
@@ -154,7 +174,8 @@ class LocalModel:
         with torch.no_grad():
             out = self.model.generate(**enc, **gen_kw)
         start = 0 if self.is_seq2seq else enc["input_ids"].shape[1]
-        return [self.tokenizer.decode(seq[start:], skip_special_tokens=True) for seq in out]
+        # decode of one sequence of ids gives one string (a list only for a batch).
+        return [cast(str, self.tokenizer.decode(seq[start:], skip_special_tokens=True)) for seq in out]
 
 
 #: Loaded models kept by :func:`load_model` (least recently used out): a model is large.
@@ -201,7 +222,7 @@ def translate_llm(
     examples: Sequence[tuple[str, str, list[str]]] | None = None,
     system: str | None = None,
     constrained: bool = True,
-) -> Any:
+) -> Translation:
     """Translate with a local transformers model (see :func:`ltlplan.nl.translate`).
 
     Parameters
@@ -227,7 +248,7 @@ def translate_llm(
             raise ValueError(
                 "model: give a local model directory (or set LTLPLAN_LLM_MODEL) for method='llm'"
             )
-    lm: Any
+    lm: _Generator
     if isinstance(model, LocalModel):
         lm = model
     elif isinstance(model, (str, os.PathLike)):

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import re
 import unicodedata
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from functools import lru_cache
 
 from .lexicon import NUMBER_WORDS, ORDINAL_WORDS
@@ -320,6 +320,22 @@ def _deletes(word: str, depth: int) -> set[str]:
     return out
 
 
+def _correct_tokens(
+    correct: Callable[[str], str | None], tokens: list[str]
+) -> tuple[list[str], list[tuple[str, str]]]:
+    """Every token through ``correct``: the new tokens and the ``(was, now)`` changes."""
+    out: list[str] = []
+    changes: list[tuple[str, str]] = []
+    for t in tokens:
+        c = correct(t)
+        if c is not None and c != t:
+            changes.append((t, c))
+            out.append(c)
+        else:
+            out.append(t)
+    return out, changes
+
+
 class SpellCorrector:
     """Corrects misspelt words to the nearest word of a vocabulary (symmetric-delete index).
 
@@ -408,16 +424,7 @@ class SpellCorrector:
 
     def correct_tokens(self, tokens: list[str]) -> tuple[list[str], list[tuple[str, str]]]:
         """Correct every token; returns the new tokens and the ``(was, now)`` changes."""
-        out: list[str] = []
-        changes: list[tuple[str, str]] = []
-        for t in tokens:
-            c = self.correct(t)
-            if c is not None and c != t:
-                changes.append((t, c))
-                out.append(c)
-            else:
-                out.append(t)
-        return out, changes
+        return _correct_tokens(self.correct, tokens)
 
 
 class CombinedSpeller:
@@ -454,7 +461,9 @@ class CombinedSpeller:
         self._cache[word] = res
         return res
 
-    correct_tokens = SpellCorrector.correct_tokens
+    def correct_tokens(self, tokens: list[str]) -> tuple[list[str], list[tuple[str, str]]]:
+        """As :meth:`SpellCorrector.correct_tokens`, over all the parts."""
+        return _correct_tokens(self.correct, tokens)
 
 
 def number_value(token: str) -> int | None:

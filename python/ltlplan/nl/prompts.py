@@ -19,11 +19,14 @@ import re
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 from ..ltl.formula import Formula
 from .grounding import RegionInfo, coerce_regions
 from .logic import LtlSyntaxError, english, equivalent, parse
+
+if TYPE_CHECKING:
+    from .result import Translation
 
 __all__ = [
     "FEW_SHOT",
@@ -160,7 +163,8 @@ def render_prompt(tokenizer: Any, messages: Sequence[dict[str, str]], seq2seq: b
     """The prompt text a model sees, in training and at inference alike: the tokenizer's chat
     template when it has one (causal models), else :func:`messages_to_text`."""
     if getattr(tokenizer, "chat_template", None) and not seq2seq:
-        return tokenizer.apply_chat_template(list(messages), tokenize=False, add_generation_prompt=True)
+        # The tokenizer is untyped here; with tokenize=False its chat template renders to a string.
+        return cast(str, tokenizer.apply_chat_template(list(messages), tokenize=False, add_generation_prompt=True))
     return messages_to_text(messages)
 
 
@@ -274,7 +278,7 @@ def run_model_pipeline(
     retries: int = 2,
     examples: Sequence[tuple[str, str, list[str]]] | None = None,
     system: str | None = None,
-) -> Any:
+) -> Translation:
     """Prompt, sample, extract, validate, retry and vote (see the module docstring).
 
     ``generate(messages, n)`` returns ``n`` answers.  Returns a

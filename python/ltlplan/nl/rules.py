@@ -954,10 +954,10 @@ def clause_semantics(cl: Clause) -> Sem:
         if not entries:
             sem.kind = "stay"
     counted = [
-        (it, it.count or cl.count)
+        (it, count)
         for a in visit_args
         for it in a.items
-        if not it.neg and (it.count or cl.count)
+        if not it.neg and (count := it.count or cl.count)
     ]
     if counted and entries:
         fns = {"ATLEAST": at_least, "ATMOST": at_most, "EXACTLY": exactly}
