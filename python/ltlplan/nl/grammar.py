@@ -28,12 +28,20 @@ from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
 from importlib import resources
+from typing import TYPE_CHECKING, Any, cast
 
 from ..ltl.formula import Ap, Finally, Formula, Globally, Implies, Next, Not, Until, WeakUntil
 from .grounding import Mention, RegionIndex
 from .lexicon import verb_forms
 from .logic import at_least, at_most, conj, disj, exactly, sequence
 from .normalize import number_value
+
+if TYPE_CHECKING:
+    from lark import Lark, Token, Tree
+    from lark.lexer import Lexer
+
+# A modifier of a verb phrase: ``(flag,)``, ``("each", n)`` or ``("count", mode, n)``.
+Mod = tuple[str] | tuple[str, int] | tuple[str, str, int]
 
 __all__ = [
     "GrammarResult",
@@ -545,23 +553,24 @@ _DECLARED = frozenset(
 
 
 @lru_cache(maxsize=1)
-def _parser():
+def _parser() -> Lark:
     from lark import Lark
 
     return Lark(GRAMMAR, parser="earley", lexer=_token_lexer(), ambiguity="explicit", start="start")
 
 
-def _token_lexer():
+def _token_lexer() -> type[Lexer]:
     from lark import Token
     from lark.lexer import Lexer
 
     class TokenLexer(Lexer):
         """Feeds the terminal sequence to Lark (``parse`` is given the list)."""
 
-        def __init__(self, lexer_conf) -> None:
+        def __init__(self, lexer_conf: object) -> None:
             pass
 
-        def lex(self, data, parser_state=None):
+        # Lark hands a custom lexer the input given to ``parse``: here the terminals.
+        def lex(self, data: Any, parser_state: Any = None) -> Iterator[Token]:
             for k, t in enumerate(data):
                 yield Token(t.kind, str(k))
 
@@ -589,7 +598,7 @@ class Act:
     kind: str  # visit, avoid, stay, leave, patrol, stop, return
     np: NP | None
     neg: bool = False
-    mods: tuple = ()
+    mods: tuple[Mod, ...] = ()
     via: NP | None = None  # waypoint of "go to B through A"
     via_first: bool = True
     through: bool = False  # "go through A": a place on the way
@@ -635,17 +644,17 @@ class Task:
 _REPEATABLE = frozenset({"immediately", "always", "eventually"})
 
 
-def _mods(mods: tuple) -> tuple[set[str], tuple[str, int] | None, int | None]:
+def _mods(mods: tuple[Mod, ...]) -> tuple[set[str], tuple[str, int] | None, int | None]:
     flags: set[str] = set()
     mods = tuple(m for m in mods if m[0] not in ("later", "either", "ontheway"))  # "afterwards", "either"
     count = None
     each = None
     for m in mods:
-        if m[0] == "count":
+        if m[0] == "count" and len(m) == 3:
             if count is not None:
                 raise Reject("two counts")
             count = (m[1], m[2])
-        elif m[0] == "each":
+        elif m[0] == "each" and len(m) == 2:
             each = m[1]
         else:
             if m[0] in flags and m[0] not in _REPEATABLE:
@@ -1052,7 +1061,7 @@ def _combine(t1: Task, t2: Task, then: bool, ctx: _Ctx) -> Task:
         return out
     if out.stay is not None or out.stay_here:
         if t2.stages:  # "stay in A and go to B": A holds throughout
-            if out.stay_here:
+            if out.stay_here or out.stay is None:
                 raise Reject("stay here, then more")
             out.cons.append(Globally(out.stay))
             out.stay = None
@@ -1104,17 +1113,19 @@ def _combine(t1: Task, t2: Task, then: bool, ctx: _Ctx) -> Task:
     if t2.stay is not None or t2.stay_here:
         if t1.stages:
             last = out.stages[-1] if out.stages else []
-            s = t2.stay
-            if t2.stay_here or (len(last) == 1 and last[0] == s):
+            stay = t2.stay
+            if t2.stay_here or (len(last) == 1 and last[0] == stay):
                 if len(last) != 1:
                     raise Reject("stay after several goals")
                 out.stay_here = True
+            elif stay is None:  # not reached: without stay_here, t2 has a place to stay in
+                raise Reject("stay with no place")
             elif then:  # "go to A, then stay in B"
-                out.stages.append([s])
+                out.stages.append([stay])
                 out.immediate.append(False)
                 out.stay_here = True
             else:  # "go to A and remain within B", "go to A while staying in B"
-                out.cons.append(Globally(s))
+                out.cons.append(Globally(stay))
         elif out.stages:
             raise Reject("stay")
         else:
@@ -1177,11 +1188,30 @@ class NoStartRegion(Reject):
     pass
 
 
-def _tok(ctx: _Ctx, tok) -> Terminal:
-    return ctx.terms[int(tok)]
+def _tok(ctx: _Ctx, tok: Token | Tree[Token]) -> Terminal:
+    # A token's value is its position in the terminal sequence (see _token_lexer).
+    return ctx.terms[int(cast("Token", tok))]
 
 
-def _children(tree):
+def _region(ctx: _Ctx, tok: Token | Tree[Token]) -> str:
+    """The region a ``REG`` terminal names."""
+    region = _tok(ctx, tok).region
+    if region is None:
+        raise Reject("a place with no region")
+    return region
+
+
+def _tree(child: Token | Tree[Token]) -> Tree[Token]:
+    """A child the grammar makes a subtree (Lark types every child as a token or a tree)."""
+    return cast("Tree[Token]", child)
+
+
+def _leaf(child: Token | Tree[Token]) -> Token:
+    """A child the grammar makes a terminal."""
+    return cast("Token", child)
+
+
+def _children(tree: Tree[Token]) -> tuple[list[Tree[Token]], list[Token]]:
     from lark import Token, Tree
 
     return [c for c in tree.children if isinstance(c, Tree)], [
@@ -1189,19 +1219,19 @@ def _children(tree):
     ]
 
 
-def _np(tree, ctx: _Ctx) -> NP:
+def _np(tree: Tree[Token], ctx: _Ctx) -> NP:
     if tree.data == "np_start":
         return NP("and", (ctx.start(),))
     if tree.data == "np_mixed":  # "A and B or C": which binds first is not said
         raise AmbiguousPhrase(" ".join(w for c in tree.children for w in _tok(ctx, c).words))
-    regs = tuple(Ap(_tok(ctx, c).region) for c in tree.children if getattr(c, "type", None) == "REG")
+    regs = tuple(Ap(_region(ctx, c)) for c in tree.children if getattr(c, "type", None) == "REG")
     if len(set(regs)) != len(regs):
         raise Reject("repeated place in a list")
     op = {"np_one": "and", "np_and": "and", "np_or": "or", "np_nor": "nor"}[tree.data]
     return NP(op, regs)
 
 
-def _num(tree, ctx: _Ctx) -> int:
+def _num(tree: Tree[Token], ctx: _Ctx) -> int:
     for c in tree.children:
         if getattr(c, "type", None) == "NUM":
             return int(_tok(ctx, c).value or 0)
@@ -1210,18 +1240,20 @@ def _num(tree, ctx: _Ctx) -> int:
     raise Reject("number")
 
 
-def _mods_of(tree, ctx: _Ctx) -> tuple:
-    out = []
-    for m in tree.children:
+def _mods_of(tree: Tree[Token], ctx: _Ctx) -> tuple[Mod, ...]:
+    out: list[Mod] = []
+    for child in tree.children:
+        m = _tree(child)
         if m.data == "m_each":
-            out.append(("each", _num(next(c for c in m.children if getattr(c, "data", None) == "num"), ctx)))
+            num = _tree(next(c for c in m.children if getattr(c, "data", None) == "num"))
+            out.append(("each", _num(num, ctx)))
             continue
         if m.data == "mod":  # a count
-            c = m.children[0]
+            c = _tree(m.children[0])
             n = 0
             for ch in c.children:
                 if getattr(ch, "data", None) in ("num", "num_times"):
-                    n = _num(ch, ctx)
+                    n = _num(_tree(ch), ctx)
             mode = {
                 "c_atmost": "atmost",
                 "c_atleast": "atleast",
@@ -1259,19 +1291,19 @@ class ZeroCount(Exception):
     """A count of visits below one ("visit A zero times")."""
 
 
-def _posact(tree, ctx: _Ctx, neg: bool = False) -> Act:
+def _posact(tree: Tree[Token], ctx: _Ctx, neg: bool = False) -> Act:
     from lark import Tree
 
     sub, _toks = _children(tree)
     nps = [_np(c, ctx) for c in sub if c.data.startswith("np_")]
     mods = next((_mods_of(c, ctx) for c in sub if c.data == "mods"), ())
     d = tree.data
-    back = any(t.type == "BACK" for c in sub if c.data == "vverb" for t in c.children)
+    back = any(t.type == "BACK" for c in sub if c.data == "vverb" for t in _children(c)[1])
     if d == "a_visit":
         vv = next(c for c in sub if c.data == "vverb")
         through = any(
             t.type == "THRU" or (t.type == "VISIT" and _tok(ctx, t).words[1:2] in (("through",), ("by",)))
-            for t in vv.children
+            for t in _children(vv)[1]
         )  # "going through A", "passing through A", "passing by A": a place on the way
         act = Act("visit", nps[0], neg, mods, through=through)
         act.again = back
@@ -1319,28 +1351,30 @@ def _posact(tree, ctx: _Ctx, neg: bool = False) -> Act:
     raise Reject(d)
 
 
-def _act(tree, ctx: _Ctx) -> Act:
+def _act(tree: Tree[Token], ctx: _Ctx) -> Act:
+    from lark import Tree
+
     if tree.data == "a_never_np":  # "after A, never B"
         sub, _ = _children(tree)
         mods = next((_mods_of(c, ctx) for c in sub if c.data == "mods"), ())
         return Act("visit", _np(sub[0], ctx), True, mods)
     if tree.data == "a_neither":  # "neither enter A nor B"
-        regs = tuple(Ap(_tok(ctx, c).region) for c in tree.children if getattr(c, "type", None) == "REG")
-        mods = next((_mods_of(c, ctx) for c in tree.children if getattr(c, "data", None) == "mods"), ())
+        regs = tuple(Ap(_region(ctx, c)) for c in tree.children if getattr(c, "type", None) == "REG")
+        mods = next((_mods_of(c, ctx) for c in tree.children if isinstance(c, Tree) and c.data == "mods"), ())
         return Act("visit", NP("and", regs), True, mods)
     if tree.data == "a_forbid":  # "you are not allowed to enter A": a prohibition only
-        act = _posact(next(c for c in tree.children if hasattr(c, "data")), ctx, neg=True)
+        act = _posact(next(c for c in tree.children if isinstance(c, Tree)), ctx, neg=True)
         act.prohibit = True
         return act
     if tree.data == "a_not":
-        inner = next(c for c in tree.children if hasattr(c, "data"))
+        inner = next(c for c in tree.children if isinstance(c, Tree))
         return _posact(inner, ctx, neg=True)
-    inner = next(c for c in tree.children if hasattr(c, "data"))
+    inner = next(c for c in tree.children if isinstance(c, Tree))
     return _posact(inner, ctx)
 
 
-def _ev(tree, ctx: _Ctx) -> tuple[Formula, bool]:
-    tree = next(c for c in tree.children if getattr(c, "data", None) == "ev_core")
+def _ev(tree: Tree[Token], ctx: _Ctx) -> tuple[Formula, bool]:
+    tree = _tree(next(c for c in tree.children if getattr(c, "data", None) == "ev_core"))
     sub, toks = _children(tree)
     nps = [_np(c, ctx) for c in sub if c.data.startswith("np_")]
     np = nps[0]
@@ -1349,11 +1383,11 @@ def _ev(tree, ctx: _Ctx) -> tuple[Formula, bool]:
     if np.op == "and" and len(np.items) > 1:
         raise SeveralPlaces(np)
     types = [t.type for t in toks]
-    state = "IN" in types or (types and types[0] == "BE" and "VISIT" not in types)
+    state = "IN" in types or (bool(types) and types[0] == "BE" and "VISIT" not in types)
     return np.any(), state
 
 
-def _sub(tree, ctx: _Ctx) -> Sub:
+def _sub(tree: Tree[Token], ctx: _Ctx) -> Sub:
     kind = tree.data[2:]
     sub, _ = _children(tree)
     if kind in ("without", "by"):
@@ -1400,7 +1434,7 @@ def _sub(tree, ctx: _Ctx) -> Sub:
     return Sub(kind, place=p, state=state)
 
 
-def _core(tree, ctx: _Ctx) -> tuple[str, object]:
+def _core(tree: Tree[Token], ctx: _Ctx) -> tuple[str, Act | Task]:
     """('act', Act) | ('task', Task)."""
     sub, toks = _children(tree)
     d = tree.data
@@ -1414,7 +1448,7 @@ def _core(tree, ctx: _Ctx) -> tuple[str, object]:
             "FIRST": "first",
             "ONLY": "only",
         }
-        pre = tuple((names[c.children[0].type],) for c in sub if c.data == "premod")
+        pre = tuple((names[_leaf(c.children[0]).type],) for c in sub if c.data == "premod")
         act.mods = act.mods + pre
         return "act", act
     if d == "c_may":
@@ -1438,7 +1472,7 @@ def _core(tree, ctx: _Ctx) -> tuple[str, object]:
             raise Reject("a finite verb is not a gerund subject")
     if d in ("c_pass", "c_gerund"):
         np = _np(next(c for c in sub if c.data.startswith("np_")), ctx)
-        pmods = [c.children[0].type for c in sub if c.data == "pmod"]
+        pmods = [_leaf(c.children[0]).type for c in sub if c.data == "pmod"]
         pred = next(c for c in sub if c.data in ("p_avoid", "p_visit", "p_allow", "p_leave"))
         mods = next((_mods_of(c, ctx) for c in sub if c.data == "mods"), ())
         if pred.data == "p_allow":  # "using A on the way is allowed"
@@ -1508,10 +1542,10 @@ def _core(tree, ctx: _Ctx) -> tuple[str, object]:
         if any(len(n.items) != 1 for n in nps):
             raise Reject("comes after several")
         if d == "c_comes":
-            a, b = nps[0].items[0], nps[1].items[0]
-            return "task", Task(cons=[Globally(Implies(a, Next(b)))], resp=(a, b))
-        b, a = nps[0].items[0], nps[1].items[0]
-        return "task", Task(cons=[Globally(Implies(Next(b), a))], resp=(a, b))
+            pa, pb = nps[0].items[0], nps[1].items[0]
+            return "task", Task(cons=[Globally(Implies(pa, Next(pb)))], resp=(pa, pb))
+        pb, pa = nps[0].items[0], nps[1].items[0]
+        return "task", Task(cons=[Globally(Implies(Next(pb), pa))], resp=(pa, pb))
     raise Reject(d)
 
 
@@ -1549,31 +1583,31 @@ def _immediate_links(task: Task, kind: str, p: Formula | None, b2: Formula | Non
     return out
 
 
-def _clause(tree, ctx: _Ctx) -> Task:
+def _clause(tree: Tree[Token], ctx: _Ctx) -> Task:
     sub, _toks = _children(tree)
     d = tree.data
-    if d == "clause":
-        kind, val = _core(sub[0], ctx)
-        return act_task(val, ctx) if kind == "act" else val  # type: ignore[arg-type,return-value]
+    if d == "clause":  # _core gives ("act", Act) or ("task", Task)
+        _kind, val = _core(sub[0], ctx)
+        return act_task(val, ctx) if isinstance(val, Act) else val
     cores = [c for c in sub if c.data.startswith("c_")]
     subs = [c for c in sub if c.data.startswith("s_")]
-    kind, val = _core(cores[0], ctx)
-    if kind == "task" and val.permits and not (val.stages or val.cons or val.avoid):  # type: ignore[union-attr]
+    _kind, val = _core(cores[0], ctx)
+    if isinstance(val, Task) and val.permits and not (val.stages or val.cons or val.avoid):
         # "if you reached B you may go to A": a permission from B on
         s = _sub(subs[0], ctx)
         if s.kind == "only_after" and s.place is not None:
             # "you may enter B only after you have visited A": B is forbidden before A and
             # nothing is required
-            return Task(cons=[WeakUntil(Not(g), s.place) for g, _ in val.permits])  # type: ignore[union-attr]
+            return Task(cons=[WeakUntil(Not(g), s.place) for g, _ in val.permits])
         if s.kind == "only_imm_after" and s.place is not None:
             # "you may enter B only right after A": B comes only right after A
-            gs = [g for g, _ in val.permits]  # type: ignore[union-attr]
+            gs = [g for g, _ in val.permits]
             if len(gs) != 1:
                 raise Reject("only right after, several places")
             return Task(cons=[Globally(Implies(Next(gs[0]), s.place))], resp=(s.place, gs[0]))
         when = s.place if s.kind in ("after", "if", "whenever") else None
-        return Task(permits=[(g, when) for g, _ in val.permits])  # type: ignore[union-attr]
-    if kind != "act":
+        return Task(permits=[(g, when) for g, _ in val.permits])
+    if not isinstance(val, Act):
         raise Reject("subordinate clause on a non-act")
     s = _sub(subs[0], ctx)
     if d == "only_then":  # "visit B right after A, and only then"
@@ -1583,14 +1617,15 @@ def _clause(tree, ctx: _Ctx) -> Task:
             or val.neg
             or val.np is None
             or len(val.np.items) != 1
+            or s.place is None
         ):
             raise Reject("only then")
         a, b = s.place, val.np.items[0]
         return Task(cons=[Globally(conj([Implies(a, Next(b)), Implies(Next(b), a)]))])
-    return attach(s, val, ctx)  # type: ignore[arg-type]
+    return attach(s, val, ctx)
 
 
-def _sent(tree, ctx: _Ctx) -> tuple[Task, bool | None]:
+def _sent(tree: Tree[Token], ctx: _Ctx) -> tuple[Task, bool | None]:
     """The sentence's task, and whether it opens with "then" (``None``: with "also")."""
     from lark import Tree
 
@@ -1601,41 +1636,42 @@ def _sent(tree, ctx: _Ctx) -> tuple[Task, bool | None]:
     started_bare = False
     task: Task | None = None
     for c in tree.children:
-        if not hasattr(c, "data"):
+        if not isinstance(c, Tree):
             continue
         if c.data == "lead":
-            lead_then = any(t.type in ("THEN", "FINALLY") for t in c.children)
-            if any(t.type == "ALSO" for t in c.children):
+            lead = _children(c)[1]
+            lead_then = any(t.type in ("THEN", "FINALLY") for t in lead)
+            if any(t.type == "ALSO" for t in lead):
                 lead_then = None  # "Also, go to B.": in any order with what came before
-            lead_first = any(t.type == "FIRST" for t in c.children)
+            lead_first = any(t.type == "FIRST" for t in lead)
         elif c.data == "clause" or c.data in ("fronted", "trailing", "only_then"):
             task = _clause(c, ctx)
         elif c.data in ("l_and", "l_then"):
-            cl = next(x for x in c.children if x.data not in ("conn_and", "conn_then"))
-            conn = c.children[0]
+            cl = next(x for x in _children(c)[0] if x.data not in ("conn_and", "conn_then"))
+            conn = _tree(c.children[0])
             if prev_condition and all(getattr(t, "type", None) == "COMMA" for t in conn.children):
                 # "visit A; if you enter B, go to C": the condition belongs to what follows
                 raise Reject("a trailing condition before a comma and a clause")
             if (
                 started_bare
                 and c.data == "l_and"
-                and not (cl.data == "clause" and cl.children[0].data == "c_act")
+                and not (cl.data == "clause" and _tree(cl.children[0]).data == "c_act")
             ):
                 raise Reject("'A and B is ...': the list is the subject")  # "g1 and g2 are off limits"
             t2 = _clause(cl, ctx)
             assert task is not None
-            conn = c.children[0]
+            conn = _tree(c.children[0])
             if any(getattr(t, "type", None) == "ALSO" for t in conn.children):
                 task = _parallel(task, t2)  # "reach A, and also reach B": in any order
             else:
                 task = _combine(task, t2, then=c.data == "l_then", ctx=ctx)
         elif c.data == "bare":  # "Kitchen, then the office."
             started_bare = True
-            kids = [x for x in c.children if hasattr(x, "data")]
+            kids = _children(c)[0]
             task = act_task(Act("visit", _np(kids[0], ctx), False, _mods_of(kids[1], ctx)), ctx)
         elif c.data in ("l_imm_always", "l_imm_only", "l_otherwise"):
             assert task is not None
-            kids = [x for x in c.children if hasattr(x, "data") and x.data != "conn_and"]
+            kids = [x for x in _children(c)[0] if x.data != "conn_and"]
             if c.data == "l_otherwise":
                 np = _np(next(x for x in kids if x.data.startswith("np_")), ctx)
                 if len(np.items) != 1:
@@ -1646,9 +1682,14 @@ def _sent(tree, ctx: _Ctx) -> tuple[Task, bool | None]:
                 task = _immediate_links(task, "always" if c.data == "l_imm_always" else "only", p, None)
         elif c.data == "l_only_then":  # "visit A first, and only then B": B not before A
             assert task is not None
-            cl = next((x for x in c.children if hasattr(x, "data") and not x.data.startswith("np_")), None)
-            npt = next((x for x in c.children if hasattr(x, "data") and x.data.startswith("np_")), None)
-            t2 = _clause(cl, ctx) if cl is not None else act_task(Act("visit", _np(npt, ctx), False), ctx)
+            then_cl = next((x for x in _children(c)[0] if not x.data.startswith("np_")), None)
+            npt = next((x for x in _children(c)[0] if x.data.startswith("np_")), None)
+            if then_cl is not None:
+                t2 = _clause(then_cl, ctx)
+            elif npt is not None:
+                t2 = act_task(Act("visit", _np(npt, ctx), False), ctx)
+            else:
+                raise Reject("'and only then' with no goal")
             goals1 = [g for st in task.stages for g in st]
             if len(task.stages) != 1 or len(goals1) != 1 or task.cons or task.avoid or task.stay is not None:
                 raise Reject("'and only then' after more than one goal")
@@ -1660,7 +1701,7 @@ def _sent(tree, ctx: _Ctx) -> tuple[Task, bool | None]:
             task.cons = task.cons + [Until(Not(b), a) for b in bs]
         elif c.data == "l_notbefore":  # "go to A and stay there, but not before B"
             assert task is not None
-            p, _state = _ev(next(x for x in c.children if getattr(x, "data", None) == "ev"), ctx)
+            p, _state = _ev(next(x for x in _children(c)[0] if x.data == "ev"), ctx)
             if len(task.stages) != 1 or task.first or task.last:
                 # "go to A and then C, but not before B": A, C or both?
                 raise Reject("'but not before' without exactly one goal stage")
@@ -1670,7 +1711,7 @@ def _sent(tree, ctx: _Ctx) -> tuple[Task, bool | None]:
             task.cons = task.cons + [Until(Not(g), p) for g in goals]
         elif c.data == "l_so":  # "A is off limits, and so is B": the same predicate for B
             assert task is not None
-            np = _np(next(x for x in c.children if hasattr(x, "data")), ctx)
+            np = _np(_children(c)[0][0], ctx)
             if np.op != "and":
                 raise Reject("'and so is' with a choice")
             if task.avoid and not (task.stages or task.cons or task.stay is not None or task.stay_here):
@@ -1681,7 +1722,7 @@ def _sent(tree, ctx: _Ctx) -> tuple[Task, bool | None]:
                 raise Reject("'and so is' after more than one avoidance or goal")
         elif c.data == "l_each":  # "A, then B, visiting each only once": strictly ordered
             assert task is not None
-            n = _num(next(x for x in c.children if getattr(x, "data", None) == "num"), ctx)
+            n = _num(next(x for x in _children(c)[0] if x.data == "num"), ctx)
             if (
                 n != 1
                 or len(task.stages) < 2
@@ -1701,14 +1742,14 @@ def _sent(tree, ctx: _Ctx) -> tuple[Task, bool | None]:
             task = Task(cons=[_strictly_ordered(goals)])
         elif c.data == "l_ellip_after":  # "A has to be visited first and B afterwards"
             assert task is not None
-            np = _np(next(x for x in c.children if hasattr(x, "data") and x.data.startswith("np_")), ctx)
+            np = _np(next(x for x in _children(c)[0] if x.data.startswith("np_")), ctx)
             task = _combine(task, act_task(Act("visit", np, False), ctx), then=True, ctx=ctx)
         elif c.data == "l_not":  # "visit A and B but not C"
             assert task is not None
-            np = _np(next(x for x in c.children if hasattr(x, "data")), ctx)
+            np = _np(_children(c)[0][0], ctx)
             task = _combine(task, act_task(Act("visit", np, True), ctx), then=False, ctx=ctx)
         elif c.data == "l_ellip_sub":  # "visit A and then B while never entering C"
-            kids = [x for x in c.children if hasattr(x, "data") and x.data != "conn_then"]
+            kids = [x for x in _children(c)[0] if x.data != "conn_then"]
             s = _sub(kids[-1], ctx)
             if s.kind not in ("while", "without") or s.act is None:
                 raise Reject("subordinate clause after an ellipsis")
@@ -1724,7 +1765,7 @@ def _sent(tree, ctx: _Ctx) -> tuple[Task, bool | None]:
         elif c.data in ("l_ellip", "l_ellip_and", "l_ellip_to"):
             if prev_trailing:  # "go to A after B and then C": the ellipsis continues the clause
                 raise Reject("ellipsis after a subordinate clause")
-            kids = [x for x in c.children if hasattr(x, "data") and x.data not in ("conn_then", "conn_and")]
+            kids = [x for x in _children(c)[0] if x.data not in ("conn_then", "conn_and")]
             np = _np(kids[0], ctx)
             if c.data in ("l_ellip", "l_ellip_to"):
                 mods = _mods_of(kids[1], ctx) if len(kids) > 1 else ()
@@ -1755,10 +1796,12 @@ def _sent(tree, ctx: _Ctx) -> tuple[Task, bool | None]:
     return task, lead_then
 
 
-def meaning(tree, ctx: _Ctx) -> Formula:
+def meaning(tree: Tree[Token], ctx: _Ctx) -> Formula:
+    from lark import Tree
+
     task: Task | None = None
     for c in tree.children:
-        if not hasattr(c, "data"):
+        if not isinstance(c, Tree):
             continue
         t, lead_then = _sent(c, ctx)
         if task is None:
@@ -1780,11 +1823,11 @@ def meaning(tree, ctx: _Ctx) -> Formula:
 # ---------------------------------------------------------------------------------------
 # all derivations
 # ---------------------------------------------------------------------------------------
-def _expand_tree(tree, limit: int) -> Iterator:
+def _expand_tree(tree: Tree[Token], limit: int) -> Iterator[Tree[Token]]:
     """Every derivation in a tree with ``_ambig`` nodes (lazily, at most ``limit``)."""
     from lark import Tree
 
-    def gen(t):
+    def gen(t: Token | Tree[Token]) -> Iterator[Token | Tree[Token]]:
         if not isinstance(t, Tree):
             yield t
             return
@@ -1796,11 +1839,12 @@ def _expand_tree(tree, limit: int) -> Iterator:
         for combo in itertools.islice(itertools.product(*options), limit):
             yield Tree(t.data, list(combo))
 
-    yield from itertools.islice(gen(tree), limit)
+    for d in itertools.islice(gen(tree), limit):
+        yield _tree(d)  # a tree gives trees: ``_ambig`` nodes hold alternative subtrees
 
 
 @lru_cache(maxsize=4096)
-def _derivations(kinds: tuple[str, ...]) -> tuple | None:
+def _derivations(kinds: tuple[str, ...]) -> tuple[Tree[Token], ...] | None:
     """The derivations of a terminal sequence (``None``: no parse).  They depend only on
     the terminals' kinds (tokens carry their position), so commands of the same shape
     share them."""

@@ -164,7 +164,8 @@ def render_prompt(tokenizer: Any, messages: Sequence[dict[str, str]], seq2seq: b
     template when it has one (causal models), else :func:`messages_to_text`."""
     if getattr(tokenizer, "chat_template", None) and not seq2seq:
         # The tokenizer is untyped here; with tokenize=False its chat template renders to a string.
-        return cast(str, tokenizer.apply_chat_template(list(messages), tokenize=False, add_generation_prompt=True))
+        text = tokenizer.apply_chat_template(list(messages), tokenize=False, add_generation_prompt=True)
+        return cast(str, text)
     return messages_to_text(messages)
 
 
