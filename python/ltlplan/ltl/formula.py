@@ -440,6 +440,19 @@ def format_name(name: str, spot: bool = False) -> str:
     return '"' + name.replace("\\", "\\\\").replace('"', '\\"') + '"'
 
 
+def _fmt_right_assoc(
+    f: Formula, sym: str, prec: int, spot: bool, memo: dict[int, tuple[str, int]]
+) -> str:
+    """``f``'s two operands joined by ``sym`` at precedence ``prec``, right-associative: the
+    left operand is bracketed at equal precedence, the right one only below it."""
+    (ls, lp), (rs, rp) = _fmt(f.args[0], spot, memo), _fmt(f.args[1], spot, memo)
+    if lp <= prec:
+        ls = f"({ls})"
+    if rp < prec:
+        rs = f"({rs})"
+    return f"{ls} {sym} {rs}"
+
+
 def _fmt(f: Formula, spot: bool, memo: dict[int, tuple[str, int]]) -> tuple[str, int]:
     hit = memo.get(id(f))
     if hit is not None:
@@ -470,12 +483,7 @@ def _fmt(f: Formula, spot: bool, memo: dict[int, tuple[str, int]]) -> tuple[str,
         else:
             res = (f"{sym} {s}", _P_UNARY)
     elif op in TEMPORAL_BINARY_OPS:
-        (ls, lp), (rs, rp) = _fmt(f.args[0], spot, memo), _fmt(f.args[1], spot, memo)
-        if lp <= _P_BIN:
-            ls = f"({ls})"
-        if rp < _P_BIN:
-            rs = f"({rs})"
-        res = (f"{ls} {_BIN_SYM[op]} {rs}", _P_BIN)
+        res = (_fmt_right_assoc(f, _BIN_SYM[op], _P_BIN, spot, memo), _P_BIN)
     elif op in (OP_AND, OP_OR):
         prec = _P_AND if op == OP_AND else _P_OR
         parts = []
@@ -485,12 +493,7 @@ def _fmt(f: Formula, spot: bool, memo: dict[int, tuple[str, int]]) -> tuple[str,
         res = ((" & " if op == OP_AND else " | ").join(parts), prec)
     else:  # implies / equiv: right-associative
         prec = _P_IMPLIES if op == OP_IMPLIES else _P_EQUIV
-        (ls, lp), (rs, rp) = _fmt(f.args[0], spot, memo), _fmt(f.args[1], spot, memo)
-        if lp <= prec:
-            ls = f"({ls})"
-        if rp < prec:
-            rs = f"({rs})"
-        res = (f"{ls} {'->' if op == OP_IMPLIES else '<->'} {rs}", prec)
+        res = (_fmt_right_assoc(f, "->" if op == OP_IMPLIES else "<->", prec, spot, memo), prec)
     memo[id(f)] = res
     return res
 
