@@ -43,31 +43,36 @@ __all__ = [
 ]
 
 
-def conj(items: Iterable[Formula]) -> Formula:
-    """Conjunction without duplicates and without ``true`` (``true`` when empty)."""
+def _flat(
+    items: Iterable[Formula], op: int, unit: Formula, zero: Formula
+) -> list[Formula] | None:
+    """The operands of an ``op`` chain over ``items``: nested ``op`` nodes flattened, ``unit``
+    and repeats dropped; ``None`` when some operand is ``zero`` (the chain collapses to it)."""
     out: list[Formula] = []
     for f in items:
-        parts = f.args if f.op == OP_AND else (f,)
+        parts = f.args if f.op == op else (f,)
         for p in parts:
-            if p is TRUE or p in out:
+            if p is unit or p in out:
                 continue
-            if p is FALSE:
-                return FALSE
+            if p is zero:
+                return None
             out.append(p)
+    return out
+
+
+def conj(items: Iterable[Formula]) -> Formula:
+    """Conjunction without duplicates and without ``true`` (``true`` when empty)."""
+    out = _flat(items, OP_AND, TRUE, FALSE)
+    if out is None:
+        return FALSE
     return And(*out) if out else TRUE
 
 
 def disj(items: Iterable[Formula]) -> Formula:
     """Disjunction without duplicates (``false`` when empty)."""
-    out: list[Formula] = []
-    for f in items:
-        parts = f.args if f.op == OP_OR else (f,)
-        for p in parts:
-            if p is FALSE or p in out:
-                continue
-            if p is TRUE:
-                return TRUE
-            out.append(p)
+    out = _flat(items, OP_OR, FALSE, TRUE)
+    if out is None:
+        return TRUE
     return Or(*out) if out else FALSE
 
 
