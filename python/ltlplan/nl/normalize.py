@@ -410,21 +410,32 @@ class SpellCorrector:
     def correct(self, word: str) -> str | None:
         """The correction of ``word``, or ``None`` when it is known, an English word, a
         polarity word or too far from every word."""
-        if word in self.known or not word.isalpha() or len(word) < 4:
-            return None
-        if word in self._cache:
-            return self._cache[word]
-        if _leave_alone(word):
-            self._cache[word] = None
-            return None
+        return _cached_correction(word, self.known, self._cache, self._nearest)
+
+    def _nearest(self, word: str) -> str | None:
         b = self.best(word)
-        res = b[3] if b else None
-        self._cache[word] = res
-        return res
+        return b[3] if b else None
 
     def correct_tokens(self, tokens: list[str]) -> tuple[list[str], list[tuple[str, str]]]:
         """Correct every token; returns the new tokens and the ``(was, now)`` changes."""
         return _correct_tokens(self.correct, tokens)
+
+
+def _cached_correction(
+    word: str,
+    known: frozenset[str],
+    cache: dict[str, str | None],
+    nearest: Callable[[str], str | None],
+) -> str | None:
+    """The correction of ``word`` found by ``nearest``, memoised in ``cache``; ``None`` for a
+    known word, a non-word, a short word, or one to be left alone."""
+    if word in known or not word.isalpha() or len(word) < 4:
+        return None
+    if word in cache:
+        return cache[word]
+    res = None if _leave_alone(word) else nearest(word)
+    cache[word] = res
+    return res
 
 
 class CombinedSpeller:
@@ -440,26 +451,19 @@ class CombinedSpeller:
     def correct(self, word: str) -> str | None:
         """As :meth:`SpellCorrector.correct`, over all the parts (nearest wins, then the
         earlier part)."""
-        if word in self.known or not word.isalpha() or len(word) < 4:
-            return None
-        if word in self._cache:
-            return self._cache[word]
-        if _leave_alone(word):
-            self._cache[word] = None
+        return _cached_correction(word, self.known, self._cache, self._nearest)
+
+    def _nearest(self, word: str) -> str | None:
+        if any(p.blocked(word) for p in self.parts):
             return None
         best: tuple[tuple[int, int, int, int, str], str] | None = None
-        if any(p.blocked(word) for p in self.parts):
-            self._cache[word] = None
-            return None
         for k, p in enumerate(self.parts):
             b = p.best(word)
             if b is not None:
                 key = (b[0], k, b[1], b[2], b[3])
                 if best is None or key < best[0]:
                     best = (key, b[3])
-        res = best[1] if best else None
-        self._cache[word] = res
-        return res
+        return best[1] if best else None
 
     def correct_tokens(self, tokens: list[str]) -> tuple[list[str], list[tuple[str, str]]]:
         """As :meth:`SpellCorrector.correct_tokens`, over all the parts."""
