@@ -141,15 +141,19 @@ _NEGATING_MODIFIERS = frozenset({"non", "not", "no", "other", "except", "anti", 
 _IGNORED = re.compile(r"ignored the phrase '([^']*)'")
 
 
+def _unreadable(exc: BaseException) -> TranslationError:
+    """The documented refusal for a defect of the translator (not of the command)."""
+    return TranslationError(
+        f"the translator could not read this command ({type(exc).__name__}: {exc}); "
+        "rephrase it, or give the formula with --ltl"
+    )
+
+
 def _grammar(toks: list[str], index: RegionIndex, mentions: list[Mention]) -> GrammarResult:
     try:
         return parse_task(toks, index, mentions)
     except (KeyError, IndexError, TypeError, AttributeError, RecursionError, StopIteration) as exc:
-        # a defect of the translator, not of the command: refuse with the documented error
-        raise TranslationError(
-            f"the translator could not read this command ({type(exc).__name__}: {exc}); "
-            "rephrase it, or give the formula with --ltl"
-        ) from exc
+        raise _unreadable(exc) from exc
 
 
 def _resolved_phrases(
@@ -218,11 +222,7 @@ def _rules_fallback(toks: list[str], index: RegionIndex, resolver: _PhraseResolv
     except (GroundingError, TranslationError):
         raise
     except (ValueError, KeyError, IndexError, TypeError, AttributeError, RecursionError) as exc:
-        # a defect of the translator, not of the command: refuse with the documented error
-        raise TranslationError(
-            f"the translator could not read this command ({type(exc).__name__}: {exc}); "
-            "rephrase it, or give the formula with --ltl"
-        ) from exc
+        raise _unreadable(exc) from exc
 
 
 def translate_with_rules(
