@@ -25,10 +25,10 @@ import difflib
 import heapq
 import re
 from collections import Counter, OrderedDict
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
-from typing import Any
+from typing import Any, TypeVar
 
 from .lexicon import (
     ADJECTIVES,
@@ -899,6 +899,24 @@ def _keyword_speller() -> SpellCorrector:
     return SpellCorrector(vocab, known)
 
 
+_K = TypeVar("_K")
+_V = TypeVar("_V")
+
+
+def lru_get(cache: OrderedDict[_K, _V], key: _K, size: int, make: Callable[[], _V]) -> _V:
+    """``cache[key]``, made by ``make()`` on a miss; the cache keeps the ``size`` most
+    recently used entries (the least recently used one goes out first)."""
+    value = cache.get(key)
+    if value is None:
+        value = make()
+        cache[key] = value
+        while len(cache) > size:
+            cache.popitem(last=False)
+    else:
+        cache.move_to_end(key)
+    return value
+
+
 #: Region indices kept (least recently used out), one per set of regions.
 INDEX_CACHE_SIZE = 64
 _INDICES: OrderedDict[tuple[Any, ...], RegionIndex] = OrderedDict()
@@ -908,18 +926,15 @@ _LAST: list[tuple[tuple[RegionInfo, ...], RegionIndex]] = []
 
 def _index_cached(regions: tuple[RegionInfo, ...]) -> RegionIndex:
     key = tuple((r.name, r.description, r.aliases) for r in regions)
-    idx = _INDICES.get(key)
-    if idx is None:
+
+    def build() -> RegionIndex:
         idx = RegionIndex(regions)
         for r in regions:
             idx._add_region(r)
         idx._finish()
-        _INDICES[key] = idx
-        while len(_INDICES) > INDEX_CACHE_SIZE:
-            _INDICES.popitem(last=False)
-    else:
-        _INDICES.move_to_end(key)
-    return idx
+        return idx
+
+    return lru_get(_INDICES, key, INDEX_CACHE_SIZE, build)
 
 
 def _cheap_key(regions: Any) -> tuple[Any, ...] | None:

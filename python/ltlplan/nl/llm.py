@@ -17,7 +17,7 @@ from collections import OrderedDict
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any, Protocol, cast
 
-from .grounding import coerce_regions
+from .grounding import coerce_regions, lru_get
 from .prompts import lift_names, render_prompt, run_model_pipeline, uses_special_tokens
 
 if TYPE_CHECKING:
@@ -189,15 +189,12 @@ def load_model(
     """A :class:`LocalModel`, cached per (path, device, dtype); at most
     :data:`MODEL_CACHE_SIZE` stay loaded (least recently used out)."""
     key = (str(model), device, local_files_only, str(dtype))
-    lm = _CACHE.get(key)
-    if lm is None:
-        lm = LocalModel(model, device=device, local_files_only=local_files_only, dtype=dtype)
-        _CACHE[key] = lm
-        while len(_CACHE) > MODEL_CACHE_SIZE:
-            _CACHE.popitem(last=False)
-    else:
-        _CACHE.move_to_end(key)
-    return lm
+    return lru_get(
+        _CACHE,
+        key,
+        MODEL_CACHE_SIZE,
+        lambda: LocalModel(model, device=device, local_files_only=local_files_only, dtype=dtype),
+    )
 
 
 def clear_model_cache() -> None:
