@@ -16,15 +16,6 @@
 namespace ltlplan {
 namespace {
 
-std::vector<std::vector<std::string>> trace(const Decomposition& d, const std::vector<Vec2>& path) {
-  std::vector<std::vector<std::string>> out;
-  for (int c : d.tracePolyline(path)) {
-    EXPECT_GE(c, 0) << "the path leaves the free cells";
-    if (c >= 0) out.push_back(d.labelNames(c));
-  }
-  return out;
-}
-
 void expectExactlyFree(const Decomposition& d, const std::vector<Vec2>& path) {
   ASSERT_GE(path.size(), 1U);
   EXPECT_EQ((path.front() - d.map().start).norm(), 0.0);
@@ -111,7 +102,7 @@ TEST(Channel, RouteFoundMeansSolvedOnRandomMaps) {
         ++routes;
         ASSERT_EQ(r.status, PlanStatus::Solved) << "seed " << seed << " " << planner << ": " << r.message;
         expectExactlyFree(*d, r.path);
-        EXPECT_TRUE(dfa.accepts(trace(*d, r.path))) << seed << " " << planner;
+        EXPECT_TRUE(dfa.accepts(testing::labelTrace(*d, r.path))) << seed << " " << planner;
         for (const StageResult& s : r.stages) {
           EXPECT_FALSE(s.channel_path.empty()) << "seed " << seed << " " << planner << " stage " << s.index;
           from_channel += s.source == "channel" ? 1 : 0;
@@ -149,7 +140,7 @@ TEST(Channel, SlotsForAPointRobotStayOpen) {
       const PlanResult r = plan(*d, dfa, o);
       ASSERT_EQ(r.status, PlanStatus::Solved) << planner << ": " << r.message;
       expectExactlyFree(*d, r.path);
-      EXPECT_TRUE(dfa.accepts(trace(*d, r.path)));
+      EXPECT_TRUE(dfa.accepts(testing::labelTrace(*d, r.path)));
       // Through both slots, and off their walls by a share of the half-width (0.1 m).
       double closest = 1e9;
       for (std::size_t i = 1; i < r.path.size(); ++i) closest = std::min(closest, d->collision().segmentDistance(r.path[i - 1], r.path[i]));
@@ -211,7 +202,7 @@ TEST(Channel, OfficeDoorsForARobotOfRealSize) {
       const PlanResult r = plan(*d, dfa, o);
       ASSERT_EQ(r.status, PlanStatus::Solved) << planner << ": " << r.message;
       expectExactlyFree(*d, r.path);
-      EXPECT_TRUE(dfa.accepts(trace(*d, r.path)));
+      EXPECT_TRUE(dfa.accepts(testing::labelTrace(*d, r.path)));
       // The doors leave 0.3 m each side of the robot's centre: the full clearance fits there. The
       // narrowest place of the route, the 0.7 m between a desk and a cabinet in the target room,
       // leaves 0.05 m each side: the path keeps half of that.

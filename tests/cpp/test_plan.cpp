@@ -12,16 +12,6 @@
 namespace ltlplan {
 namespace {
 
-// Label trace of a path through the decomposition, as lists of region names.
-std::vector<std::vector<std::string>> labelTrace(const Decomposition& d, const std::vector<Vec2>& path) {
-  std::vector<std::vector<std::string>> trace;
-  for (int c : d.tracePolyline(path)) {
-    EXPECT_GE(c, 0) << "the path leaves the free cells";
-    if (c >= 0) trace.push_back(d.labelNames(c));
-  }
-  return trace;
-}
-
 bool visits(const std::vector<std::vector<std::string>>& trace, const std::string& name, std::size_t* first = nullptr) {
   for (std::size_t i = 0; i < trace.size(); ++i) {
     if (std::find(trace[i].begin(), trace[i].end(), name) != trace[i].end()) {
@@ -55,7 +45,7 @@ TEST_P(PaperTasks, SequentialWithSafety) {
     for (std::size_t i = 1; i < r.path.size(); ++i) {
       ASSERT_TRUE(d->collision().segmentValid(r.path[i - 1], r.path[i])) << "segment " << i << " touches an obstacle";
     }
-    const auto trace = labelTrace(*d, r.path);
+    const auto trace = testing::labelTrace(*d, r.path);
     EXPECT_TRUE(dfa.accepts(trace));
     std::size_t g1 = 0;
     ASSERT_TRUE(visits(trace, "g1", &g1));
@@ -83,7 +73,7 @@ TEST_P(PaperTasks, ChoiceTask) {
     return;
   }
   ASSERT_EQ(r.status, PlanStatus::Solved) << r.message;
-  const auto trace = labelTrace(*d, r.path);
+  const auto trace = testing::labelTrace(*d, r.path);
   EXPECT_TRUE(dfa.accepts(trace));
   EXPECT_TRUE(visits(trace, "g2"));   // the nearer choice
   EXPECT_FALSE(visits(trace, "g1"));
@@ -141,7 +131,7 @@ TEST(Plan, LowLevelBudgetFailureIsAStatus) {
   o.low_level = LowLevel::Channel;
   const PlanResult c = plan(*d, testing::sequentialDfa(), o);
   ASSERT_EQ(c.status, PlanStatus::Solved) << c.message;
-  EXPECT_TRUE(testing::sequentialDfa().accepts(labelTrace(*d, c.path)));
+  EXPECT_TRUE(testing::sequentialDfa().accepts(testing::labelTrace(*d, c.path)));
   int from_channel = 0;
   for (const StageResult& s : c.stages) {
     EXPECT_FALSE(s.channel_path.empty());
@@ -220,7 +210,7 @@ TEST(Plan, FeedbackReroutesAroundAStageThatFails) {
   bool over = false;
   for (const Vec2& p : r.path) over |= p.y() > 3.0 && p.x() >= 4.0 && p.x() <= 6.0;
   EXPECT_TRUE(over);
-  EXPECT_TRUE(reach.accepts(labelTrace(*d, r.path)));
+  EXPECT_TRUE(reach.accepts(testing::labelTrace(*d, r.path)));
   o.max_replans = 0;
   const PlanResult no = plan(*d, reach, o);
   EXPECT_EQ(no.status, PlanStatus::LowLevelFailure);
@@ -236,7 +226,7 @@ TEST(Plan, FeedbackReroutesAroundAStageThatFails) {
     EXPECT_TRUE(d->collision().segmentValid(thin.path[i - 1], thin.path[i]));
   }
   EXPECT_TRUE(through);
-  EXPECT_TRUE(reach.accepts(labelTrace(*d, thin.path)));
+  EXPECT_TRUE(reach.accepts(testing::labelTrace(*d, thin.path)));
 }
 
 TEST(Plan, ShorteningNeverLengthensAndKeepsTheTaskSatisfied) {
@@ -248,7 +238,7 @@ TEST(Plan, ShorteningNeverLengthensAndKeepsTheTaskSatisfied) {
     const PlanResult r = plan(*d, dfa, o);
     ASSERT_EQ(r.status, PlanStatus::Solved);
     EXPECT_LE(pathLength(r.path), pathLength(r.raw_path) + 1e-9);
-    EXPECT_TRUE(dfa.accepts(labelTrace(*d, r.path)));
+    EXPECT_TRUE(dfa.accepts(testing::labelTrace(*d, r.path)));
     // Hard: the robot radius everywhere; soft: the clearance wherever the cells passed allow it.
     const std::vector<double> soft = cellClearances(*d, o.clearance);
     for (std::size_t i = 1; i < r.path.size(); ++i) {

@@ -283,15 +283,6 @@ json floorPlan(bool polygons) {
   return j;
 }
 
-std::vector<std::vector<std::string>> trace(const Decomposition& d, const std::vector<Vec2>& path) {
-  std::vector<std::vector<std::string>> out;
-  for (int c : d.tracePolyline(path)) {
-    EXPECT_GE(c, 0) << "the path leaves the free cells";
-    if (c >= 0) out.push_back(d.labelNames(c));
-  }
-  return out;
-}
-
 TEST(Polygon, LShapedRoomAndUObstacleWithEveryPlanner) {
   const auto m = std::make_shared<Map>(mapFromJson(floorPlan(true)));
   ASSERT_EQ(m->obstacles.size(), 3U);  // the U: two arms and the bottom
@@ -311,7 +302,7 @@ TEST(Polygon, LShapedRoomAndUObstacleWithEveryPlanner) {
     for (std::size_t i = 1; i < r.path.size(); ++i) {
       ASSERT_TRUE(d->collision().segmentValid(r.path[i - 1], r.path[i])) << planner << " segment " << i;
     }
-    EXPECT_TRUE(dfa.accepts(trace(*d, r.path))) << planner;
+    EXPECT_TRUE(dfa.accepts(testing::labelTrace(*d, r.path))) << planner;
     // The visit of the L keeps the robot's disc inside the L (the conservative erosion).
     bool deep = false;
     for (const Vec2& p : r.path) {

@@ -51,15 +51,6 @@ Map emptyMap(const Vec2& start) {
   return m;
 }
 
-std::vector<std::vector<std::string>> labelTrace(const Decomposition& d, const std::vector<Vec2>& path) {
-  std::vector<std::vector<std::string>> trace;
-  for (int c : d.tracePolyline(path)) {
-    EXPECT_GE(c, 0) << "the path leaves the free cells";
-    if (c >= 0) trace.push_back(d.labelNames(c));
-  }
-  return trace;
-}
-
 // Slow oracle: the same kind of graph built the plain way. Its points are the rectangle corners
 // and points along the region edges `spacing` apart, each moved `delta` off the edge into every
 // face around it (so that a path through it is really inside or outside, never on an edge); every
@@ -317,7 +308,7 @@ TEST(TaskOptimum, PaperTasksPlannedNearTheOptimumAndNeverBelowIt) {
         o.seed = seed;
         const PlanResult r = plan(*d, dfa, o);
         ASSERT_EQ(r.status, PlanStatus::Solved) << r.message;
-        EXPECT_TRUE(dfa.accepts(labelTrace(*d, r.path))) << pb.planner << " seed " << seed;
+        EXPECT_TRUE(dfa.accepts(testing::labelTrace(*d, r.path))) << pb.planner << " seed " << seed;
         for (std::size_t i = 1; i < r.path.size(); ++i) {
           ASSERT_TRUE(d->collision().segmentValid(r.path[i - 1], r.path[i])) << pb.planner << " segment " << i;
         }
@@ -344,7 +335,7 @@ TEST(TaskOptimum, PaperTasksRouteChannelPathAloneWithinFivePercent) {
     const PlanResult r = plan(*d, dfa, o);
     ASSERT_EQ(r.status, PlanStatus::Solved) << r.message;
     for (const StageResult& s : r.stages) ASSERT_EQ(s.source, "channel");
-    EXPECT_TRUE(dfa.accepts(labelTrace(*d, r.path)));
+    EXPECT_TRUE(dfa.accepts(testing::labelTrace(*d, r.path)));
     EXPECT_GE(r.path_length, opt.lower - 1e-6);
     EXPECT_LE(r.path_length / opt.lower, 1.05);
   }
@@ -373,7 +364,7 @@ TEST(TaskOptimum, WholeTaskShorteningKeepsTheTaskOnRobotSizeMaps) {
     const TaskOptimum opt = taskOptimum(*mp, dfa, to);
     ASSERT_TRUE(opt.found) << "seed " << seed;
     for (const PlanResult* r : {&on, &off}) {
-      EXPECT_TRUE(dfa.accepts(labelTrace(*d, r->path))) << "seed " << seed;
+      EXPECT_TRUE(dfa.accepts(testing::labelTrace(*d, r->path))) << "seed " << seed;
       for (std::size_t i = 1; i < r->path.size(); ++i) {
         EXPECT_TRUE(d->collision().segmentValid(r->path[i - 1], r->path[i])) << "seed " << seed << " segment " << i;
       }

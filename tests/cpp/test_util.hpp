@@ -1,6 +1,8 @@
 #pragma once
 // Shared fixtures for the GoogleTest suite: the paper's map, hand-written DFAs, random maps.
 
+#include <gtest/gtest.h>
+
 #include <memory>
 #include <random>
 #include <string>
@@ -13,6 +15,17 @@
 namespace ltlplan::testing {
 
 inline std::string sourcePath(const std::string& rel) { return std::string(LTLPLAN_SOURCE_DIR) + "/" + rel; }
+
+/// The label trace of a path through the decomposition, as lists of region names (a failed
+/// expectation where the path leaves the free cells).
+inline std::vector<std::vector<std::string>> labelTrace(const Decomposition& d, const std::vector<Vec2>& path) {
+  std::vector<std::vector<std::string>> out;
+  for (int c : d.tracePolyline(path)) {
+    EXPECT_GE(c, 0) << "the path leaves the free cells";
+    if (c >= 0) out.push_back(d.labelNames(c));
+  }
+  return out;
+}
 
 inline std::shared_ptr<Map> paperMap() { return std::make_shared<Map>(Map::fromFile(sourcePath("examples/paper.json"))); }
 
