@@ -170,7 +170,7 @@ const std::map<std::string, Factory>& registry() {
   return r;
 }
 
-class OmplPlanner final : public SamplingPlanner {
+class OmplPlanner final : public detail::TimedPlanner {
  public:
   explicit OmplPlanner(std::string name) : name_(std::move(name)) {
     if (registry().count(name_) == 0) {
@@ -181,13 +181,11 @@ class OmplPlanner final : public SamplingPlanner {
   }
   std::string name() const override { return "ompl:" + name_; }
 
-  StagePlan solve(const PlanningProblem& problem, Rng& rng, const SamplingOptions& given,
-                  Clock::time_point deadline) const override {
-    const SamplingOptions o = detail::resolvedOptions(given, problem);
+
+ protected:
+  void search(const PlanningProblem& problem, Rng& rng, const SamplingOptions& o, Clock::time_point deadline,
+              const detail::SolveClock& clock, StagePlan& out) const override {
     ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-    const auto t0 = Clock::now();
-    const std::size_t checks0 = problem.motionChecks();
-    StagePlan out;
     auto space = std::make_shared<ob::RealVectorStateSpace>(2);
     const Rect b = problem.bounds();
     ob::RealVectorBounds bounds(2);
@@ -222,11 +220,11 @@ class OmplPlanner final : public SamplingPlanner {
     planner->setup();
     const std::size_t check_budget = o.max_iterations;
     ob::PlannerTerminationCondition ptc([&]() {
-      return Clock::now() > deadline || problem.motionChecks() - checks0 >= check_budget || target->exhausted() ||
+      return Clock::now() > deadline || clock.checks() >= check_budget || target->exhausted() ||
              (o.cancel != nullptr && o.cancel->load(std::memory_order_relaxed));
     });
     const ob::PlannerStatus status = planner->solve(ptc);
-    out.iterations = problem.motionChecks() - checks0;
+    out.iterations = clock.checks();
     if (status == ob::PlannerStatus::EXACT_SOLUTION) {
       auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
       for (unsigned int i = 0; i < static_cast<unsigned int>(path->getStateCount()); ++i) out.path.push_back(toVec(path->getState(i)));
@@ -236,7 +234,7 @@ class OmplPlanner final : public SamplingPlanner {
       for (std::size_t i = 1; ok && i < out.path.size(); ++i) ok = problem.motionValid(out.path[i - 1], out.path[i], i == 1);
       if (ok) {
         out.status = PlannerStatus::Solved;
-        out.first_solution_s = std::chrono::duration<double>(Clock::now() - t0).count();
+        out.first_solution_s = clock.elapsed();
       } else {
         out.path.clear();
       }
@@ -255,8 +253,6 @@ class OmplPlanner final : public SamplingPlanner {
         for (unsigned int j : edges) out.graph.edges.push_back({static_cast<int>(i), static_cast<int>(j)});
       }
     }
-    detail::finish(&out, problem, checks0, t0);
-    return out;
   }
 
  private:

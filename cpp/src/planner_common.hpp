@@ -124,9 +124,38 @@ inline int prmStarK(std::size_t n) {
   return static_cast<int>(std::ceil(M_E * 1.5 * std::log(nn)));
 }
 
-inline void finish(StagePlan* out, const PlanningProblem& p, std::size_t checks0, Clock::time_point t0) {
-  out->motion_checks = p.motionChecks() - checks0;
-  out->time_s = std::chrono::duration<double>(Clock::now() - t0).count();
-}
+/// Seconds and motion checks since a solve started.
+class SolveClock {
+ public:
+  explicit SolveClock(const PlanningProblem& p) : problem_(p), t0_(Clock::now()), checks0_(p.motionChecks()) {}
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
+  std::size_t checks() const { return problem_.motionChecks() - checks0_; }
+
+ private:
+  const PlanningProblem& problem_;
+  Clock::time_point t0_;
+  std::size_t checks0_;
+};
+
+/// The frame of every planner's solve(): the options validated and resolved (resolvedOptions),
+/// the clock started, the algorithm run (search), and the plan's motion_checks and time_s set.
+class TimedPlanner : public SamplingPlanner {
+ public:
+  StagePlan solve(const PlanningProblem& problem, Rng& rng, const SamplingOptions& options,
+                  Clock::time_point deadline) const final {
+    const SamplingOptions o = resolvedOptions(options, problem);
+    const SolveClock clock(problem);
+    StagePlan out;
+    search(problem, rng, o, deadline, clock, out);
+    out.motion_checks = clock.checks();
+    out.time_s = clock.elapsed();
+    return out;
+  }
+
+ protected:
+  /// The algorithm, given resolved options: sets everything in `out` but motion_checks and time_s.
+  virtual void search(const PlanningProblem& problem, Rng& rng, const SamplingOptions& o,
+                      Clock::time_point deadline, const SolveClock& clock, StagePlan& out) const = 0;
+};
 
 }  // namespace ltlplan::detail

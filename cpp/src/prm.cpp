@@ -53,12 +53,8 @@ std::vector<int> shortestToGoal(const Adjacency& adj, const std::vector<bool>& g
 
 }  // namespace
 
-StagePlan Prm::solve(const PlanningProblem& problem, Rng& rng, const SamplingOptions& given,
-                     Clock::time_point deadline) const {
-  const SamplingOptions o = detail::resolvedOptions(given, problem);
-  const auto t0 = Clock::now();
-  const std::size_t checks0 = problem.motionChecks();
-  StagePlan out;
+void Prm::search(const PlanningProblem& problem, Rng& rng, const SamplingOptions& o, Clock::time_point deadline,
+                 const detail::SolveClock& clock, StagePlan& out) const {
   auto nn = makeNearestNeighbors(o.nearest_neighbors);
   Adjacency adj;  // directed out-edges with lengths
   std::vector<bool> goal;
@@ -182,7 +178,7 @@ StagePlan Prm::solve(const PlanningProblem& problem, Rng& rng, const SamplingOpt
       double cost = 0.0;
       const auto nodes = shortestToGoal(adj, goal, &cost);
       if (nodes.empty()) continue;  // cannot happen: the union-find only joins nodes reachable both ways
-      out.first_solution_s = std::chrono::duration<double>(Clock::now() - t0).count();
+      out.first_solution_s = clock.elapsed();
       takePath(nodes, cost);
       ++drawn;
       stop_at = std::min(stop_at, drawn + (star_ ? o.anytime_iterations : 0));
@@ -229,8 +225,6 @@ StagePlan Prm::solve(const PlanningProblem& problem, Rng& rng, const SamplingOpt
       }
     }
   }
-  detail::finish(&out, problem, checks0, t0);
-  return out;
 }
 
 }  // namespace ltlplan

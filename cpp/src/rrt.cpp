@@ -7,12 +7,8 @@
 
 namespace ltlplan {
 
-StagePlan Rrt::solve(const PlanningProblem& problem, Rng& rng, const SamplingOptions& given,
-                     Clock::time_point deadline) const {
-  const SamplingOptions o = detail::resolvedOptions(given, problem);
-  const auto t0 = Clock::now();
-  const std::size_t checks0 = problem.motionChecks();
-  StagePlan out;
+void Rrt::search(const PlanningProblem& problem, Rng& rng, const SamplingOptions& o, Clock::time_point deadline,
+                 const detail::SolveClock& clock, StagePlan& out) const {
   auto nn = makeNearestNeighbors(o.nearest_neighbors);
   std::vector<int> parent;
   nn->add(problem.start());
@@ -39,7 +35,7 @@ StagePlan Rrt::solve(const PlanningProblem& problem, Rng& rng, const SamplingOpt
     parent.push_back(near);
     if (problem.isGoal(to)) {
       goal_node = id;
-      out.first_solution_s = std::chrono::duration<double>(Clock::now() - t0).count();
+      out.first_solution_s = clock.elapsed();
     }
   }
   detail::recordTree(&out, *nn, parent, o.record_graph);
@@ -48,8 +44,6 @@ StagePlan Rrt::solve(const PlanningProblem& problem, Rng& rng, const SamplingOpt
     out.path = detail::tracePath(*nn, parent, goal_node);
   }
   if (seeded) detail::finishSeeded(o, &out);
-  detail::finish(&out, problem, checks0, t0);
-  return out;
 }
 
 }  // namespace ltlplan

@@ -51,12 +51,8 @@ Extend extend(Tree& t, const PlanningProblem& pr, const Vec2& target, double ste
 
 }  // namespace
 
-StagePlan RrtConnect::solve(const PlanningProblem& problem, Rng& rng, const SamplingOptions& given,
-                            Clock::time_point deadline) const {
-  const SamplingOptions o = detail::resolvedOptions(given, problem);
-  const auto t0 = Clock::now();
-  const std::size_t checks0 = problem.motionChecks();
-  StagePlan out;
+void RrtConnect::search(const PlanningProblem& problem, Rng& rng, const SamplingOptions& o, Clock::time_point deadline,
+                        const detail::SolveClock& clock, StagePlan& out) const {
   Tree start(o.nearest_neighbors, true);
   Tree goal(o.nearest_neighbors, false);
   start.add(problem.start(), -1);
@@ -78,8 +74,7 @@ StagePlan RrtConnect::solve(const PlanningProblem& problem, Rng& rng, const Samp
     out.status = PlannerStatus::Solved;
     out.path = {problem.start()};
     finishGraph();
-    detail::finish(&out, problem, checks0, t0);
-    return out;
+    return;
   }
   auto addGoalRoot = [&]() {
     Vec2 g;
@@ -118,7 +113,7 @@ StagePlan RrtConnect::solve(const PlanningProblem& problem, Rng& rng, const Samp
           out.path = detail::tracePath(*start.nn, start.parent, ns);
           detail::cutAtGoal(problem, &out.path);
           out.status = PlannerStatus::Solved;
-          out.first_solution_s = std::chrono::duration<double>(Clock::now() - t0).count();
+          out.first_solution_s = clock.elapsed();
           break;
         }
       }
@@ -134,7 +129,7 @@ StagePlan RrtConnect::solve(const PlanningProblem& problem, Rng& rng, const Samp
     if (a->from_start && problem.isGoal(q)) {  // the start tree itself reached the goal
       out.path = detail::tracePath(*start.nn, start.parent, na);
       out.status = PlannerStatus::Solved;
-      out.first_solution_s = std::chrono::duration<double>(Clock::now() - t0).count();
+      out.first_solution_s = clock.elapsed();
       break;
     }
     // Connect the other tree to the new node.
@@ -153,7 +148,7 @@ StagePlan RrtConnect::solve(const PlanningProblem& problem, Rng& rng, const Samp
       if (problem.isGoal(path.back())) {
         out.path = std::move(path);
         out.status = PlannerStatus::Solved;
-        out.first_solution_s = std::chrono::duration<double>(Clock::now() - t0).count();
+        out.first_solution_s = clock.elapsed();
         break;
       }
     }
@@ -161,8 +156,6 @@ StagePlan RrtConnect::solve(const PlanningProblem& problem, Rng& rng, const Samp
   }
   if (seeded) detail::finishSeeded(o, &out);
   finishGraph();
-  detail::finish(&out, problem, checks0, t0);
-  return out;
 }
 
 }  // namespace ltlplan

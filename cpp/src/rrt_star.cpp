@@ -9,12 +9,8 @@
 
 namespace ltlplan {
 
-StagePlan RrtStar::solve(const PlanningProblem& problem, Rng& rng, const SamplingOptions& given,
-                         Clock::time_point deadline) const {
-  const SamplingOptions o = detail::resolvedOptions(given, problem);
-  const auto t0 = Clock::now();
-  const std::size_t checks0 = problem.motionChecks();
-  StagePlan out;
+void RrtStar::search(const PlanningProblem& problem, Rng& rng, const SamplingOptions& o, Clock::time_point deadline,
+                     const detail::SolveClock& clock, StagePlan& out) const {
   auto nn = makeNearestNeighbors(o.nearest_neighbors);
   std::vector<int> parent;
   std::vector<double> cost;
@@ -75,7 +71,7 @@ StagePlan RrtStar::solve(const PlanningProblem& problem, Rng& rng, const Samplin
     const int id = addNode(x, par, best_cost);
     if (goal[static_cast<std::size_t>(id)]) {
       if (best_goal < 0) {
-        out.first_solution_s = std::chrono::duration<double>(Clock::now() - t0).count();
+        out.first_solution_s = clock.elapsed();
         stop_at = std::min(o.max_iterations, it + 1 + o.anytime_iterations);
       }
       if (best_goal < 0 || best_cost < cost[static_cast<std::size_t>(best_goal)]) best_goal = id;
@@ -115,8 +111,6 @@ StagePlan RrtStar::solve(const PlanningProblem& problem, Rng& rng, const Samplin
     out.status = PlannerStatus::Solved;
     out.path = detail::tracePath(*nn, parent, best_goal);
   }
-  detail::finish(&out, problem, checks0, t0);
-  return out;
 }
 
 }  // namespace ltlplan
