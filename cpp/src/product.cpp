@@ -14,24 +14,38 @@
 
 namespace ltlplan {
 
+namespace {
+
+/// The high-level searches and their names, the one list of them (in highLevelNames() order).
+struct HighLevelName {
+  HighLevel value;
+  const char* name;
+};
+constexpr HighLevelName kHighLevels[] = {
+    {HighLevel::Dijkstra, "dijkstra"}, {HighLevel::Bfs, "bfs"}, {HighLevel::None, "none"}};
+
+}  // namespace
+
 std::string toString(HighLevel h) {
-  switch (h) {
-    case HighLevel::Bfs: return "bfs";
-    case HighLevel::Dijkstra: return "dijkstra";
-    case HighLevel::None: return "none";
+  for (const HighLevelName& e : kHighLevels) {
+    if (e.value == h) return e.name;
   }
   return "?";
 }
 
 const std::vector<std::string>& highLevelNames() {
-  static const std::vector<std::string> kNames = {"dijkstra", "bfs", "none"};
+  static const std::vector<std::string> kNames = [] {
+    std::vector<std::string> names;
+    for (const HighLevelName& e : kHighLevels) names.emplace_back(e.name);
+    return names;
+  }();
   return kNames;
 }
 
 HighLevel highLevelFromString(const std::string& s) {
-  if (s == "bfs") return HighLevel::Bfs;
-  if (s == "dijkstra") return HighLevel::Dijkstra;
-  if (s == "none") return HighLevel::None;
+  for (const HighLevelName& e : kHighLevels) {
+    if (s == e.name) return e.value;
+  }
   std::string names;
   for (const auto& n : highLevelNames()) names += (names.empty() ? "\"" : ", \"") + n + "\"";
   throw std::invalid_argument("high_level: '" + s + "' is not one of " + names);
