@@ -32,18 +32,23 @@ enum class NearestNeighborsType { KdTree, Linear };
 NearestNeighborsType nearestNeighborsTypeFromString(const std::string& s);  // "kdtree" | "linear"
 std::unique_ptr<NearestNeighbors> makeNearestNeighbors(NearestNeighborsType type);
 
+/// The points of a structure that keeps its own copy of them, in insertion order.
+class StoredPointsNearestNeighbors : public NearestNeighbors {
+ public:
+  int size() const final { return static_cast<int>(pts_.size()); }
+  const Vec2& point(int i) const final { return pts_[static_cast<std::size_t>(i)]; }
+
+ protected:
+  std::vector<Vec2> pts_;
+};
+
 /// Brute force; the oracle for the kd-tree and faster below a few dozen points.
-class LinearNearestNeighbors final : public NearestNeighbors {
+class LinearNearestNeighbors final : public StoredPointsNearestNeighbors {
  public:
   int add(const Vec2& p) override;
-  int size() const override { return static_cast<int>(pts_.size()); }
-  const Vec2& point(int i) const override { return pts_[static_cast<std::size_t>(i)]; }
   int nearest(const Vec2& q) const override;
   void kNearest(const Vec2& q, int k, std::vector<int>* out) const override;
   void withinRadius(const Vec2& q, double r, std::vector<int>* out) const override;
-
- private:
-  std::vector<Vec2> pts_;
 };
 
 /// The linear scans, shared by LinearNearestNeighbors and the kd-tree's small-set mode. Ties go
@@ -55,7 +60,7 @@ void linearWithinRadius(const std::vector<Vec2>& pts, const Vec2& q, double r, s
 /// nanoflann's dynamic kd-tree (log-structured forest of static trees). Below kLinearBelow
 /// points it scans linearly instead (building and querying the forest costs more than a scan
 /// of a few dozen points); the index is built on the point that reaches the threshold.
-class KdTreeNearestNeighbors final : public NearestNeighbors {
+class KdTreeNearestNeighbors final : public StoredPointsNearestNeighbors {
  public:
   static constexpr std::size_t kLinearBelow = 48;
   KdTreeNearestNeighbors();
@@ -66,15 +71,12 @@ class KdTreeNearestNeighbors final : public NearestNeighbors {
   /// Whether queries go to the kd-tree yet (false while the set is small).
   bool indexed() const { return index_ != nullptr; }
   int add(const Vec2& p) override;
-  int size() const override { return static_cast<int>(pts_.size()); }
-  const Vec2& point(int i) const override { return pts_[static_cast<std::size_t>(i)]; }
   int nearest(const Vec2& q) const override;
   void kNearest(const Vec2& q, int k, std::vector<int>* out) const override;
   void withinRadius(const Vec2& q, double r, std::vector<int>* out) const override;
 
  private:
   struct Index;  // nanoflann's dynamic kd-tree over pts_ (defined in nearest.cpp)
-  std::vector<Vec2> pts_;
   std::unique_ptr<Index> index_;
 };
 
