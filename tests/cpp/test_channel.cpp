@@ -24,6 +24,30 @@ void expectExactlyFree(const Decomposition& d, const std::vector<Vec2>& path) {
   }
 }
 
+/// The least distance from a path's segments to the obstacles (the exact segment distances).
+double pathClearance(const Decomposition& d, const std::vector<Vec2>& path) {
+  double closest = 1e9;
+  for (std::size_t i = 1; i < path.size(); ++i) closest = std::min(closest, d.collision().segmentDistance(path[i - 1], path[i]));
+  return closest;
+}
+
+/// Plans with every built-in planner for seeds 0, 1 and 2 and checks that each plan is solved,
+/// exactly free and accepted; `check(planner, seed, clearance)` is given each path's clearance.
+template <class Check>
+void planWithEveryBuiltinPlanner(const Decomposition& d, const Dfa& dfa, Check check) {
+  for (const std::string& planner : builtinPlannerNames()) {
+    for (std::uint64_t seed = 0; seed < 3; ++seed) {
+      PlanOptions o;
+      o.planner = planner;
+      o.seed = seed;
+      const PlanResult r = plan(d, dfa, o);
+      testing::expectSolvedFreeAccepted(d, dfa, r, planner + " seed " + std::to_string(seed));
+      if (::testing::Test::HasFatalFailure()) return;
+      check(planner, seed, pathClearance(d, r.path));
+    }
+  }
+}
+
 /// F a & G !b over every letter of {a, b}: 0 = not yet, 1 = done, 2 = trap.
 Dfa reachAvoid() {
   return testing::dfaOverAllLetters({"a", "b"}, 3, 0, {1}, [](int q, int mask) {
@@ -131,22 +155,11 @@ std::shared_ptr<Map> twoSlots() {
 TEST(Channel, SlotsForAPointRobotStayOpen) {
   const auto d = Decomposition::build(twoSlots());
   const Dfa dfa({"a"}, {{}, {"a"}}, 2, 0, {1}, {{0, 1}, {1, 1}}, -1);
-  for (const std::string planner : samplingPlannerNames()) {
-    if (planner.rfind("ompl:", 0) == 0) continue;
-    for (std::uint64_t seed = 0; seed < 3; ++seed) {
-      PlanOptions o;
-      o.planner = planner;
-      o.seed = seed;
-      const PlanResult r = plan(*d, dfa, o);
-      ASSERT_EQ(r.status, PlanStatus::Solved) << planner << ": " << r.message;
-      expectExactlyFree(*d, r.path);
-      EXPECT_TRUE(dfa.accepts(testing::labelTrace(*d, r.path)));
-      // Through both slots, and off their walls by a share of the half-width (0.1 m).
-      double closest = 1e9;
-      for (std::size_t i = 1; i < r.path.size(); ++i) closest = std::min(closest, d->collision().segmentDistance(r.path[i - 1], r.path[i]));
-      EXPECT_GT(closest, 0.01) << planner;
-    }
-  }
+  // Through both slots, and off their walls by a share of the half-width (0.1 m).
+  planWithEveryBuiltinPlanner(*d, dfa, [](const std::string& planner, std::uint64_t seed, double clearance) {
+    EXPECT_GT(clearance, 0.01) << planner << " " << seed;
+  });
+  if (HasFatalFailure()) return;
   // The sampler alone threads the slots too: the soft clearance leaves them open.
   PlanOptions o;
   o.low_level = LowLevel::Sampling;
@@ -194,24 +207,13 @@ std::shared_ptr<Map> office() {
 TEST(Channel, OfficeDoorsForARobotOfRealSize) {
   const auto d = Decomposition::build(office());
   const Dfa dfa = reachAvoid();  // lab a, never the wet patch b
-  for (const std::string planner : {"rrt", "rrtconnect", "prm", "rrtstar", "prmstar"}) {
-    for (std::uint64_t seed = 0; seed < 3; ++seed) {
-      PlanOptions o;
-      o.planner = planner;
-      o.seed = seed;
-      const PlanResult r = plan(*d, dfa, o);
-      ASSERT_EQ(r.status, PlanStatus::Solved) << planner << ": " << r.message;
-      expectExactlyFree(*d, r.path);
-      EXPECT_TRUE(dfa.accepts(testing::labelTrace(*d, r.path)));
-      // The doors leave 0.3 m each side of the robot's centre: the full clearance fits there. The
-      // narrowest place of the route, the 0.7 m between a desk and a cabinet in the target room,
-      // leaves 0.05 m each side: the path keeps half of that.
-      double closest = 1e9;
-      for (std::size_t i = 1; i < r.path.size(); ++i) closest = std::min(closest, d->collision().segmentDistance(r.path[i - 1], r.path[i]));
-      EXPECT_GE(closest, 0.3 + 0.5 * 0.05 - 1e-6) << planner << " " << seed;
-      EXPECT_LE(closest, 0.3 + 0.05) << planner << " " << seed;
-    }
-  }
+  // The doors leave 0.3 m each side of the robot's centre: the full clearance fits there. The
+  // narrowest place of the route, the 0.7 m between a desk and a cabinet in the target room,
+  // leaves 0.05 m each side: the path keeps half of that.
+  planWithEveryBuiltinPlanner(*d, dfa, [](const std::string& planner, std::uint64_t seed, double clearance) {
+    EXPECT_GE(clearance, 0.3 + 0.5 * 0.05 - 1e-6) << planner << " " << seed;
+    EXPECT_LE(clearance, 0.3 + 0.05) << planner << " " << seed;
+  });
 }
 
 TEST(Channel, CellClearancesAgreeWithABruteForceFreeRadius) {

@@ -22,15 +22,21 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-/// A random grid: blobs of occupied pixels, unknown patches and single noise pixels.
-OccupancyGrid randomGrid(unsigned seed, int w, int h, double res = 0.1) {
-  std::mt19937 rng(seed);
+/// A grid of free pixels.
+OccupancyGrid freeGrid(int w, int h, double res) {
   OccupancyGrid g;
   g.width = w;
   g.height = h;
   g.resolution = res;
-  g.origin = Vec2(-1.0, 2.0);
   g.cells.assign(static_cast<std::size_t>(w * h), OccupancyGrid::kFree);
+  return g;
+}
+
+/// A random grid: blobs of occupied pixels, unknown patches and single noise pixels.
+OccupancyGrid randomGrid(unsigned seed, int w, int h, double res = 0.1) {
+  std::mt19937 rng(seed);
+  OccupancyGrid g = freeGrid(w, h, res);
+  g.origin = Vec2(-1.0, 2.0);
   std::uniform_int_distribution<int> px(0, w - 1);
   std::uniform_int_distribution<int> py(0, h - 1);
   std::uniform_int_distribution<int> size(1, 6);
@@ -80,11 +86,7 @@ TEST(Grid, RectanglesCoverExactlyTheBlockedPixels) {
 }
 
 TEST(Grid, RunsMergeAcrossRows) {
-  OccupancyGrid g;
-  g.width = 6;
-  g.height = 4;
-  g.resolution = 0.5;
-  g.cells.assign(24, OccupancyGrid::kFree);
+  OccupancyGrid g = freeGrid(6, 4, 0.5);
   for (int r = 0; r < 4; ++r) {
     for (int c = 1; c < 4; ++c) g.cells[static_cast<std::size_t>(r * 6 + c)] = OccupancyGrid::kOccupied;
   }
@@ -144,11 +146,7 @@ TEST(Grid, DiscCheckIsTheEuclideanInflation) {
 TEST(Grid, InflatedCornersAreRound) {
   // One occupied pixel [0, 1]^2; a point diagonally off its corner at 0.8 r along each axis is
   // 1.13 r away: free for the disc check, though inside the square-inflated pixel.
-  OccupancyGrid g;
-  g.width = 3;
-  g.height = 3;
-  g.resolution = 1.0;
-  g.cells.assign(9, OccupancyGrid::kFree);
+  OccupancyGrid g = freeGrid(3, 3, 1.0);
   g.cells[4] = OccupancyGrid::kOccupied;
   const double r = 0.5;
   CollisionChecker cc(gridObstacleRects(g), r, g.extent());
@@ -324,17 +322,7 @@ TEST_F(GridFiles, GridMapPlansWithEveryPlanner) {
     PlanOptions o;
     o.planner = planner;
     o.seed = 2;
-    const PlanResult r = plan(*d, dfa, o);
-    ASSERT_EQ(r.status, PlanStatus::Solved) << planner << ": " << r.message;
-    for (std::size_t i = 1; i < r.path.size(); ++i) {
-      ASSERT_TRUE(d->collision().segmentValid(r.path[i - 1], r.path[i])) << planner;
-    }
-    std::vector<std::vector<std::string>> trace;
-    for (int c : d->tracePolyline(r.path)) {
-      ASSERT_GE(c, 0) << planner;
-      trace.push_back(d->labelNames(c));
-    }
-    EXPECT_TRUE(dfa.accepts(trace)) << planner;
+    testing::expectSolvedFreeAccepted(*d, dfa, plan(*d, dfa, o), planner);
   }
   // The same map from the grid in memory.
   json j = json::parse(readTextFile(path("map.json")));

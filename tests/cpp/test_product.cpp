@@ -12,15 +12,7 @@ namespace ltlplan {
 namespace {
 
 // Task DFAs over regions a (bit 1), b (bit 2), c (bit 4), all 8 letters.
-Dfa sequencing() {  // F(a & F(b & F c))
-  return testing::dfaOverAllLetters({"a", "b", "c"}, 4, 0, {3}, [](int q, int m) {
-    int s = q;
-    if (s == 0 && (m & 1)) s = 1;
-    if (s == 1 && (m & 2)) s = 2;
-    if (s == 2 && (m & 4)) s = 3;
-    return s;
-  }, -1);
-}
+Dfa sequencing() { return testing::sequenceAbc(); }  // F(a & F(b & F c))
 Dfa disjunction() {  // F((a | b) & F c)
   return testing::dfaOverAllLetters({"a", "b", "c"}, 3, 0, {2}, [](int q, int m) {
     int s = q;

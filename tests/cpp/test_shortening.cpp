@@ -50,13 +50,7 @@ TEST(Funnel, BendsAtTheInnerCorner) {
 }
 
 TEST(Funnel, MatchesTheDynamicProgramOnRandomRoutes) {
-  const Dfa reach = testing::dfaOverAllLetters({"a", "b", "c"}, 4, 0, {3}, [](int q, int m) {
-    int s = q;
-    if (s == 0 && (m & 1)) s = 1;
-    if (s == 1 && (m & 2)) s = 2;
-    if (s == 2 && (m & 4)) s = 3;
-    return s;
-  }, -1);
+  const Dfa reach = testing::sequenceAbc();
   int checked = 0;
   for (int seed = 0; seed < 60; ++seed) {
     const auto m = testing::randomMap(static_cast<unsigned>(seed) + 9000, 2 + seed % 5, 3);

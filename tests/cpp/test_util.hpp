@@ -11,6 +11,7 @@
 #include "ltlplan/decomposition.hpp"
 #include "ltlplan/dfa.hpp"
 #include "ltlplan/map.hpp"
+#include "ltlplan/planner.hpp"
 
 namespace ltlplan::testing {
 
@@ -62,6 +63,29 @@ Dfa dfaOverAllLetters(const std::vector<std::string>& props, int num_states, int
     for (int mask = 0; mask < (1 << n); ++mask) rows[static_cast<std::size_t>(q)].push_back(step(q, mask));
   }
   return Dfa(props, letters, num_states, initial, std::move(accepting), rows, trap);
+}
+
+/// F(a & F(b & F c)) over all 8 letters of {a, b, c}: 0 = none yet, 1 = a, 2 = a then b, 3 = done.
+inline Dfa sequenceAbc() {
+  return dfaOverAllLetters({"a", "b", "c"}, 4, 0, {3}, [](int q, int m) {
+    int s = q;
+    if (s == 0 && (m & 1)) s = 1;
+    if (s == 1 && (m & 2)) s = 2;
+    if (s == 2 && (m & 4)) s = 3;
+    return s;
+  }, -1);
+}
+
+/// A plan is solved, its path starts at the map's start, every segment passes the exact
+/// collision check and the DFA accepts its label trace (failed expectations name `what`).
+inline void expectSolvedFreeAccepted(const Decomposition& d, const Dfa& dfa, const PlanResult& r, const std::string& what) {
+  ASSERT_EQ(r.status, PlanStatus::Solved) << what << ": " << r.message;
+  ASSERT_GE(r.path.size(), 1U) << what;
+  EXPECT_EQ((r.path.front() - d.map().start).norm(), 0.0) << what;
+  for (std::size_t i = 1; i < r.path.size(); ++i) {
+    EXPECT_TRUE(d.collision().segmentValid(r.path[i - 1], r.path[i])) << what << " segment " << i;
+  }
+  EXPECT_TRUE(dfa.accepts(labelTrace(d, r.path))) << what;
 }
 
 /// Random map on [0, 10]^2 with coordinates on a 0.5 grid (so edges often coincide).
