@@ -104,6 +104,28 @@ def add_run_arguments(ap: argparse.ArgumentParser, planners_help: str) -> None:
     )
 
 
+def parse_run_options(
+    ap: argparse.ArgumentParser, argv: list[str] | None, table: Callable[[list[dict]], str]
+) -> argparse.Namespace | None:
+    """The command line of a script with :func:`add_run_arguments`. With ``--table``: prints
+    ``table`` of the saved runs and returns None (nothing left to run); else checks ``--seeds``
+    and ``--first_seed`` (``ap.error`` on bad values) and returns the options."""
+    args = ap.parse_args(argv)
+    if args.table:
+        print(table(load_runs(args.table)))
+        return None
+    if args.seeds < 1 or args.first_seed < 0:
+        ap.error("--seeds: must be >= 1, --first_seed >= 0")
+    return args
+
+
+def report_runs(rows: list[dict], args: argparse.Namespace, table: Callable[[list[dict]], str]) -> None:
+    """The table of the runs on stdout, and the runs in the ``--json`` file where one was given."""
+    print(table(rows))
+    if args.json is not None:
+        save_runs(rows, args.json)
+
+
 def _clean(v: Any) -> Any:
     if isinstance(v, float) and not math.isfinite(v):
         return None if math.isnan(v) else ("inf" if v > 0 else "-inf")

@@ -37,6 +37,40 @@ def write(name: str, m: dict, legs: list[dict]) -> None:
     print(f"wrote {name}: {len(m['obstacles'])} obstacles, {len(m['regions'])} regions, {len(legs)} legs")
 
 
+def carve_maze(rng: random.Random, n: int) -> set[frozenset[tuple[int, int]]]:
+    """The open walls of a perfect maze on an n x n grid of cells, carved by depth-first search
+    from cell (0, 0): each a pair of neighbouring cells."""
+    visited = [[False] * n for _ in range(n)]
+    open_walls: set[frozenset[tuple[int, int]]] = set()
+    stack = [(0, 0)]
+    visited[0][0] = True
+    while stack:
+        i, j = stack[-1]
+        nbrs = [
+            (i + di, j + dj)
+            for di, dj in ((1, 0), (-1, 0), (0, 1), (0, -1))
+            if 0 <= i + di < n and 0 <= j + dj < n and not visited[i + di][j + dj]
+        ]
+        if not nbrs:
+            stack.pop()
+            continue
+        a, b = rng.choice(nbrs)
+        open_walls.add(frozenset({(i, j), (a, b)}))
+        visited[a][b] = True
+        stack.append((a, b))
+    return open_walls
+
+
+def clip_walls(rects: list[list[float]], size: float) -> list[dict]:
+    """Wall rectangles clipped to the workspace [0, size]^2, named w0, w1, ... (empty ones dropped)."""
+    walls: list[dict] = []
+    for r in rects:
+        c = [max(r[0], 0.0), max(r[1], 0.0), min(r[2], size), min(r[3], size)]
+        if c[0] < c[2] and c[1] < c[3]:
+            walls.append({"name": f"w{len(walls)}", "rect": [round(v, 6) for v in c]})
+    return walls
+
+
 def narrow() -> None:
     walls = []
     slots = [(3.0, 7.5), (5.0, 2.5), (7.0, 6.0)]  # wall x, slot centre y
@@ -91,24 +125,7 @@ def clutter(seed: int = 7) -> None:
 def maze(seed: int = 3, n: int = 10, cell: float = 2.0, wall: float = 0.5) -> None:
     """A perfect maze on an n x n grid of cells, carved by depth-first search."""
     rng = random.Random(seed)
-    visited = [[False] * n for _ in range(n)]
-    open_walls = set()
-    stack = [(0, 0)]
-    visited[0][0] = True
-    while stack:
-        i, j = stack[-1]
-        nbrs = [
-            (i + di, j + dj)
-            for di, dj in ((1, 0), (-1, 0), (0, 1), (0, -1))
-            if 0 <= i + di < n and 0 <= j + dj < n and not visited[i + di][j + dj]
-        ]
-        if not nbrs:
-            stack.pop()
-            continue
-        a, b = rng.choice(nbrs)
-        open_walls.add(frozenset({(i, j), (a, b)}))
-        visited[a][b] = True
-        stack.append((a, b))
+    open_walls = carve_maze(rng, n)
     size = n * cell
     obstacles = []
     half = wall / 2
@@ -127,12 +144,7 @@ def maze(seed: int = 3, n: int = 10, cell: float = 2.0, wall: float = 0.5) -> No
             if 0 < i < n and frozenset({(i - 1, j), (i, j)}) in open_walls:
                 continue
             obstacles.append([i * cell - half, j * cell + half, i * cell + half, (j + 1) * cell - half])
-    # Clip to the workspace.
-    clipped = []
-    for r in obstacles:
-        c = [max(r[0], 0.0), max(r[1], 0.0), min(r[2], size), min(r[3], size)]
-        if c[0] < c[2] and c[1] < c[3]:
-            clipped.append({"name": f"w{len(clipped)}", "rect": [round(v, 6) for v in c]})
+    clipped = clip_walls(obstacles, size)
     centre = lambda i, j: ((i + 0.5) * cell, (j + 0.5) * cell)  # noqa: E731
     goals = [centre(n - 1, n - 1), centre(0, n - 1), centre(n - 1, 0), centre(n // 2, n // 2)]
     regions = [{"name": f"goal{k}", "rect": square(g, 0.3)} for k, g in enumerate(goals)]
@@ -169,8 +181,29 @@ def paper() -> None:
 # --------------------------------------------------------------------------------------------
 # maps for a robot of real size (robot_size.py); every map carries one task of each kind
 # --------------------------------------------------------------------------------------------
-def tasks_of(kinds: dict[str, tuple[str, str]]) -> dict:
-    return {name: {"text": text, "ltl": ltl} for name, (text, ltl) in kinds.items()}
+def task_map(
+    name: str,
+    description: str,
+    extent: tuple[float, float],
+    start: list[float],
+    robot_radius: float,
+    regions: list[dict],
+    obstacles: list[dict],
+    tasks: dict[str, tuple[str, str]],
+) -> dict:
+    """A map of this section: workspace [0, w] x [0, h] for extent (w, h), and its tasks, one of
+    each kind, given as kind -> (English text, LTL formula)."""
+    return {
+        "schema_version": 1,
+        "name": name,
+        "description": description,
+        "workspace": {"rect": [0, 0, extent[0], extent[1]]},
+        "start": start,
+        "robot_radius": robot_radius,
+        "regions": regions,
+        "obstacles": obstacles,
+        "tasks": {kind: {"text": text, "ltl": ltl} for kind, (text, ltl) in tasks.items()},
+    }
 
 
 def wall_with_doors(axis: str, at: float, lo: float, hi: float, doors, thick: float, name: str) -> list[dict]:
@@ -259,49 +292,39 @@ def office(name: str = "office", width: float = 20.0, rooms_per_side: int = 4, s
     regions.append({"name": "corridor", "rect": [0.0, 5.0, width, 7.0]})
     b = bottom_names
     t = top_names
-    m = {
-        "schema_version": 1,
-        "name": name,
-        "description": f"office floor {width:g} x {height:g} m, robot radius {radius} m, doors {door} m",
-        "workspace": {"rect": [0, 0, width, height]},
-        "start": [0.8, 6.5],
-        "robot_radius": radius,
-        "regions": regions,
-        "obstacles": obstacles,
-        "tasks": tasks_of(
-            {
-                "visit": ("Go to the charging dock.", "F dock"),
-                "sequence": (f"Visit {t[0]}, then {t[1]}.", f"F({t[0]} & F {t[1]})"),
-                "coverage": (
-                    f"Visit {t[1]}, {b[0]} and the dock in any order.",
-                    f"F {t[1]} & F {b[0]} & F dock",
-                ),
-                "choice": (f"Go to {t[0]} or {b[0]}, then to the dock.", f"F(({t[0]} | {b[0]}) & F dock)"),
-                "reach_avoid": ("Go to the dock and never step on the wet floor.", "F dock & G !wet_floor"),
-                "avoid_until": (
-                    f"Do not enter {t[1]} before {t[0]}; then visit {t[1]}.",
-                    f"(!{t[1]} U {t[0]}) & F {t[1]}",
-                ),
-                "future_avoidance": (
-                    f"Visit {t[0]}, then {t[1]}, then the charging dock; never the wet floor.",
-                    f"F({t[0]} & F({t[1]} & F dock)) & G !wet_floor",
-                ),
-                "after_avoid": (
-                    f"Go to {b[0]}, then the dock; once in {b[0]}, never enter the wet floor.",
-                    f"F({b[0]} & F dock) & G({b[0]} -> G !wet_floor)",
-                ),
-                "patrol": (
-                    f"Patrol {t[0]} and {t[1]} twice, then go to the dock.",
-                    f"F({t[0]} & F({t[1]} & F({t[0]} & F({t[1]} & F dock))))",
-                ),
-                "response": (
-                    f"Visit {b[0]}; every time you are in {b[0]}, go to the dock afterwards.",
-                    f"F {b[0]} & G({b[0]} -> F dock)",
-                ),
-                "counting": (f"Visit {b[0]} twice.", f"F({b[0]} & F(!{b[0]} & F {b[0]}))"),
-            }
+    tasks = {
+        "visit": ("Go to the charging dock.", "F dock"),
+        "sequence": (f"Visit {t[0]}, then {t[1]}.", f"F({t[0]} & F {t[1]})"),
+        "coverage": (
+            f"Visit {t[1]}, {b[0]} and the dock in any order.",
+            f"F {t[1]} & F {b[0]} & F dock",
         ),
+        "choice": (f"Go to {t[0]} or {b[0]}, then to the dock.", f"F(({t[0]} | {b[0]}) & F dock)"),
+        "reach_avoid": ("Go to the dock and never step on the wet floor.", "F dock & G !wet_floor"),
+        "avoid_until": (
+            f"Do not enter {t[1]} before {t[0]}; then visit {t[1]}.",
+            f"(!{t[1]} U {t[0]}) & F {t[1]}",
+        ),
+        "future_avoidance": (
+            f"Visit {t[0]}, then {t[1]}, then the charging dock; never the wet floor.",
+            f"F({t[0]} & F({t[1]} & F dock)) & G !wet_floor",
+        ),
+        "after_avoid": (
+            f"Go to {b[0]}, then the dock; once in {b[0]}, never enter the wet floor.",
+            f"F({b[0]} & F dock) & G({b[0]} -> G !wet_floor)",
+        ),
+        "patrol": (
+            f"Patrol {t[0]} and {t[1]} twice, then go to the dock.",
+            f"F({t[0]} & F({t[1]} & F({t[0]} & F({t[1]} & F dock))))",
+        ),
+        "response": (
+            f"Visit {b[0]}; every time you are in {b[0]}, go to the dock afterwards.",
+            f"F {b[0]} & G({b[0]} -> F dock)",
+        ),
+        "counting": (f"Visit {b[0]} twice.", f"F({b[0]} & F(!{b[0]} & F {b[0]}))"),
     }
+    description = f"office floor {width:g} x {height:g} m, robot radius {radius} m, doors {door} m"
+    m = task_map(name, description, (width, height), [0.8, 6.5], radius, regions, obstacles, tasks)
     write_map(name, m)
 
 
@@ -357,55 +380,45 @@ def warehouse(name: str = "warehouse", seed: int = 5) -> None:
             "rect": [20.0, round(aisle_centres[2] - 0.6, 3), 22.0, round(aisle_centres[2] + 0.6, 3)],
         },
     ]
-    m = {
-        "schema_version": 1,
-        "name": name,
-        "description": "warehouse floor 30 x 20 m, robot radius 0.35 m, aisles 1.2 m, doors 1.0 and 1.4 m",
-        "workspace": {"rect": [0, 0, W, H]},
-        "start": [3.0, 1.0],
-        "robot_radius": radius,
-        "regions": regions,
-        "obstacles": obstacles,
-        "tasks": tasks_of(
-            {
-                "visit": ("Go to pick station b.", "F pick_b"),
-                "sequence": ("Go to pick a, then pick b, then packing.", "F(pick_a & F(pick_b & F packing))"),
-                "coverage": (
-                    "Visit pick a, pick b and pick c in any order.",
-                    "F pick_a & F pick_b & F pick_c",
-                ),
-                "choice": ("Go to pick a or pick c, then to packing.", "F((pick_a | pick_c) & F packing)"),
-                "reach_avoid": (
-                    "Go to the charger, avoiding the forklift lane.",
-                    "F charger & G !forklift_lane",
-                ),
-                "avoid_until": (
-                    "Stay out of packing until you have been to pick c; then go to packing.",
-                    "(!packing U pick_c) & F packing",
-                ),
-                "future_avoidance": (
-                    "Pick a, then pick b, then the charger; never the spill or the forklift lane.",
-                    "F(pick_a & F(pick_b & F charger)) & G !spill & G !forklift_lane",
-                ),
-                "after_avoid": (
-                    "Go to pick b, then the loading bay; after pick b, never cross the forklift lane.",
-                    "F(pick_b & F loading_bay) & G(pick_b -> G !forklift_lane)",
-                ),
-                "patrol": (
-                    "Go between pick a and pick c twice, then to the charger.",
-                    "F(pick_a & F(pick_c & F(pick_a & F(pick_c & F charger))))",
-                ),
-                "response": (
-                    "Visit pick b; whenever you are at pick b, go to packing afterwards.",
-                    "F pick_b & G(pick_b -> F packing)",
-                ),
-                "counting": (
-                    "Visit the loading bay twice.",
-                    "F(loading_bay & F(!loading_bay & F loading_bay))",
-                ),
-            }
+    tasks = {
+        "visit": ("Go to pick station b.", "F pick_b"),
+        "sequence": ("Go to pick a, then pick b, then packing.", "F(pick_a & F(pick_b & F packing))"),
+        "coverage": (
+            "Visit pick a, pick b and pick c in any order.",
+            "F pick_a & F pick_b & F pick_c",
+        ),
+        "choice": ("Go to pick a or pick c, then to packing.", "F((pick_a | pick_c) & F packing)"),
+        "reach_avoid": (
+            "Go to the charger, avoiding the forklift lane.",
+            "F charger & G !forklift_lane",
+        ),
+        "avoid_until": (
+            "Stay out of packing until you have been to pick c; then go to packing.",
+            "(!packing U pick_c) & F packing",
+        ),
+        "future_avoidance": (
+            "Pick a, then pick b, then the charger; never the spill or the forklift lane.",
+            "F(pick_a & F(pick_b & F charger)) & G !spill & G !forklift_lane",
+        ),
+        "after_avoid": (
+            "Go to pick b, then the loading bay; after pick b, never cross the forklift lane.",
+            "F(pick_b & F loading_bay) & G(pick_b -> G !forklift_lane)",
+        ),
+        "patrol": (
+            "Go between pick a and pick c twice, then to the charger.",
+            "F(pick_a & F(pick_c & F(pick_a & F(pick_c & F charger))))",
+        ),
+        "response": (
+            "Visit pick b; whenever you are at pick b, go to packing afterwards.",
+            "F pick_b & G(pick_b -> F packing)",
+        ),
+        "counting": (
+            "Visit the loading bay twice.",
+            "F(loading_bay & F(!loading_bay & F loading_bay))",
         ),
     }
+    description = "warehouse floor 30 x 20 m, robot radius 0.35 m, aisles 1.2 m, doors 1.0 and 1.4 m"
+    m = task_map(name, description, (W, H), [3.0, 1.0], radius, regions, obstacles, tasks)
     write_map(name, m)
 
 
@@ -446,37 +459,27 @@ def slots(name: str = "slots", walls: int = 2, size: float = 10.0) -> None:
             ],
         },
     ]
-    m = {
-        "schema_version": 1,
-        "name": name,
-        "description": f"{walls} walls with 0.2 m slots, point robot",
-        "workspace": {"rect": [0, 0, size, size]},
-        "start": [1.0, 1.0],
-        "robot_radius": 0.0,
-        "regions": regions,
-        "obstacles": obstacles,
-        "tasks": tasks_of(
-            {
-                "visit": ("Go to a.", "F a"),
-                "sequence": ("Go to c, then a, then b.", "F(c & F(a & F b))"),
-                "coverage": ("Visit a, b and c.", "F a & F b & F c"),
-                "choice": ("Go to a or b, then c.", "F((a | b) & F c)"),
-                "reach_avoid": ("Go to b, never through the hazard.", "F b & G !hazard"),
-                "avoid_until": ("Stay out of a until you have been to b, then go to a.", "(!a U b) & F a"),
-                "future_avoidance": (
-                    "Go to c, then b, then a; never the hazard.",
-                    "F(c & F(b & F a)) & G !hazard",
-                ),
-                "after_avoid": (
-                    "Go to b, then a; after b never the hazard.",
-                    "F(b & F a) & G(b -> G !hazard)",
-                ),
-                "patrol": ("Go between a and b twice.", "F(a & F(b & F(a & F b)))"),
-                "response": ("Visit c; whenever you are in c, go to a afterwards.", "F c & G(c -> F a)"),
-                "counting": ("Visit c twice.", "F(c & F(!c & F c))"),
-            }
+    tasks = {
+        "visit": ("Go to a.", "F a"),
+        "sequence": ("Go to c, then a, then b.", "F(c & F(a & F b))"),
+        "coverage": ("Visit a, b and c.", "F a & F b & F c"),
+        "choice": ("Go to a or b, then c.", "F((a | b) & F c)"),
+        "reach_avoid": ("Go to b, never through the hazard.", "F b & G !hazard"),
+        "avoid_until": ("Stay out of a until you have been to b, then go to a.", "(!a U b) & F a"),
+        "future_avoidance": (
+            "Go to c, then b, then a; never the hazard.",
+            "F(c & F(b & F a)) & G !hazard",
         ),
+        "after_avoid": (
+            "Go to b, then a; after b never the hazard.",
+            "F(b & F a) & G(b -> G !hazard)",
+        ),
+        "patrol": ("Go between a and b twice.", "F(a & F(b & F(a & F b)))"),
+        "response": ("Visit c; whenever you are in c, go to a afterwards.", "F c & G(c -> F a)"),
+        "counting": ("Visit c twice.", "F(c & F(!c & F c))"),
     }
+    description = f"{walls} walls with 0.2 m slots, point robot"
+    m = task_map(name, description, (size, size), [1.0, 1.0], 0.0, regions, obstacles, tasks)
     write_map(name, m)
 
 
@@ -486,24 +489,7 @@ def robot_maze(
     """A perfect maze (depth-first carving) for a robot of radius 0.25 m: corridors 1.3 m
     (5.2 radii), openings between wall posts 1.3 m."""
     rng = random.Random(seed)
-    visited = [[False] * n for _ in range(n)]
-    open_walls = set()
-    stack = [(0, 0)]
-    visited[0][0] = True
-    while stack:
-        i, j = stack[-1]
-        nbrs = [
-            (i + di, j + dj)
-            for di, dj in ((1, 0), (-1, 0), (0, 1), (0, -1))
-            if 0 <= i + di < n and 0 <= j + dj < n and not visited[i + di][j + dj]
-        ]
-        if not nbrs:
-            stack.pop()
-            continue
-        a, b = rng.choice(nbrs)
-        open_walls.add(frozenset({(i, j), (a, b)}))
-        visited[a][b] = True
-        stack.append((a, b))
+    open_walls = carve_maze(rng, n)
     # a few extra openings so that tasks have alternative routes
     for _ in range(n):
         i, j = rng.randrange(n - 1), rng.randrange(n)
@@ -521,11 +507,7 @@ def robot_maze(
             if 0 < i < n and frozenset({(i - 1, j), (i, j)}) in open_walls:
                 continue
             rects.append([i * cell - half, j * cell - half, i * cell + half, (j + 1) * cell + half])
-    obstacles = []
-    for r in rects:
-        c = [max(r[0], 0.0), max(r[1], 0.0), min(r[2], size), min(r[3], size)]
-        if c[0] < c[2] and c[1] < c[3]:
-            obstacles.append({"name": f"w{len(obstacles)}", "rect": [round(v, 6) for v in c]})
+    obstacles = clip_walls(rects, size)
 
     def room(i: int, j: int, h: float = 0.4) -> list[float]:
         return square(((i + 0.5) * cell, (j + 0.5) * cell), h)
@@ -537,40 +519,30 @@ def robot_maze(
         {"name": "c", "rect": room(n // 2, n // 2)},
         {"name": "trap", "rect": room(*trap, 0.5)},
     ]
-    m = {
-        "schema_version": 1,
-        "name": name,
-        "description": f"{n} x {n} maze, {cell} m cells, {wall} m walls, robot radius 0.25 m",
-        "workspace": {"rect": [0, 0, size, size]},
-        "start": [0.5 * cell, 0.5 * cell],
-        "robot_radius": 0.25,
-        "regions": regions,
-        "obstacles": obstacles,
-        "tasks": tasks_of(
-            {
-                "visit": ("Find the exit.", "F exit"),
-                "sequence": ("Go to a, then b, then the exit.", "F(a & F(b & F exit))"),
-                "coverage": ("Visit a, b and c.", "F a & F b & F c"),
-                "choice": ("Go to a or b, then c.", "F((a | b) & F c)"),
-                "reach_avoid": ("Find the exit without entering the trap.", "F exit & G !trap"),
-                "avoid_until": (
-                    "Keep out of the exit until you have been to b; then go to the exit.",
-                    "(!exit U b) & F exit",
-                ),
-                "future_avoidance": (
-                    "Go to c, then b, then the exit; never the trap.",
-                    "F(c & F(b & F exit)) & G !trap",
-                ),
-                "after_avoid": ("Go to c, then a; after c never the trap.", "F(c & F a) & G(c -> G !trap)"),
-                "patrol": ("Go between a and c twice.", "F(a & F(c & F(a & F c)))"),
-                "response": (
-                    "Visit b; whenever you are in b, go to the exit afterwards.",
-                    "F b & G(b -> F exit)",
-                ),
-                "counting": ("Visit c twice.", "F(c & F(!c & F c))"),
-            }
+    tasks = {
+        "visit": ("Find the exit.", "F exit"),
+        "sequence": ("Go to a, then b, then the exit.", "F(a & F(b & F exit))"),
+        "coverage": ("Visit a, b and c.", "F a & F b & F c"),
+        "choice": ("Go to a or b, then c.", "F((a | b) & F c)"),
+        "reach_avoid": ("Find the exit without entering the trap.", "F exit & G !trap"),
+        "avoid_until": (
+            "Keep out of the exit until you have been to b; then go to the exit.",
+            "(!exit U b) & F exit",
         ),
+        "future_avoidance": (
+            "Go to c, then b, then the exit; never the trap.",
+            "F(c & F(b & F exit)) & G !trap",
+        ),
+        "after_avoid": ("Go to c, then a; after c never the trap.", "F(c & F a) & G(c -> G !trap)"),
+        "patrol": ("Go between a and c twice.", "F(a & F(c & F(a & F c)))"),
+        "response": (
+            "Visit b; whenever you are in b, go to the exit afterwards.",
+            "F b & G(b -> F exit)",
+        ),
+        "counting": ("Visit c twice.", "F(c & F(!c & F c))"),
     }
+    description = f"{n} x {n} maze, {cell} m cells, {wall} m walls, robot radius 0.25 m"
+    m = task_map(name, description, (size, size), [0.5 * cell, 0.5 * cell], 0.25, regions, obstacles, tasks)
     write_map(name, m)
 
 
@@ -597,43 +569,33 @@ def random_field(name: str, count: int, size: float, seed: int, radius: float = 
         obstacles.append({"name": f"o{len(obstacles)}", "rect": r})
     regions = [{"name": g, "rect": square(c, 0.4)} for g, c in goals.items()]
     regions.append({"name": "zone", "rect": square(avoid, 0.8)})
-    m = {
-        "schema_version": 1,
-        "name": name,
-        "description": f"{count} random rectangles in {size:g} x {size:g} m",
-        "workspace": {"rect": [0, 0, size, size]},
-        "start": list(start),
-        "robot_radius": radius,
-        "regions": regions,
-        "obstacles": obstacles,
-        "tasks": tasks_of(
-            {
-                "visit": ("Go to g1.", "F g1"),
-                "sequence": ("Go to g2, then g1, then g3.", "F(g2 & F(g1 & F g3))"),
-                "coverage": ("Visit g1, g2 and g3.", "F g1 & F g2 & F g3"),
-                "choice": ("Go to g2 or g3, then g4.", "F((g2 | g3) & F g4)"),
-                "reach_avoid": ("Go to g2, never through the zone.", "F g2 & G !zone"),
-                "avoid_until": (
-                    "Stay out of g1 until you have been to g4; then go to g1.",
-                    "(!g1 U g4) & F g1",
-                ),
-                "future_avoidance": (
-                    "Go to g4, then g2, then g1; never the zone.",
-                    "F(g4 & F(g2 & F g1)) & G !zone",
-                ),
-                "after_avoid": (
-                    "Go to g4, then g2; after g4 never the zone.",
-                    "F(g4 & F g2) & G(g4 -> G !zone)",
-                ),
-                "patrol": ("Go between g4 and g3 twice.", "F(g4 & F(g3 & F(g4 & F g3)))"),
-                "response": (
-                    "Visit g3; whenever you are in g3, go to g4 afterwards.",
-                    "F g3 & G(g3 -> F g4)",
-                ),
-                "counting": ("Visit g4 twice.", "F(g4 & F(!g4 & F g4))"),
-            }
+    tasks = {
+        "visit": ("Go to g1.", "F g1"),
+        "sequence": ("Go to g2, then g1, then g3.", "F(g2 & F(g1 & F g3))"),
+        "coverage": ("Visit g1, g2 and g3.", "F g1 & F g2 & F g3"),
+        "choice": ("Go to g2 or g3, then g4.", "F((g2 | g3) & F g4)"),
+        "reach_avoid": ("Go to g2, never through the zone.", "F g2 & G !zone"),
+        "avoid_until": (
+            "Stay out of g1 until you have been to g4; then go to g1.",
+            "(!g1 U g4) & F g1",
         ),
+        "future_avoidance": (
+            "Go to g4, then g2, then g1; never the zone.",
+            "F(g4 & F(g2 & F g1)) & G !zone",
+        ),
+        "after_avoid": (
+            "Go to g4, then g2; after g4 never the zone.",
+            "F(g4 & F g2) & G(g4 -> G !zone)",
+        ),
+        "patrol": ("Go between g4 and g3 twice.", "F(g4 & F(g3 & F(g4 & F g3)))"),
+        "response": (
+            "Visit g3; whenever you are in g3, go to g4 afterwards.",
+            "F g3 & G(g3 -> F g4)",
+        ),
+        "counting": ("Visit g4 twice.", "F(g4 & F(!g4 & F g4))"),
     }
+    description = f"{count} random rectangles in {size:g} x {size:g} m"
+    m = task_map(name, description, (size, size), list(start), radius, regions, obstacles, tasks)
     write_map(name, m, compact=len(obstacles) > 500)
 
 

@@ -65,10 +65,10 @@ from bench_common import (
     check_planners,
     first_solution_s,
     fmt_ms,
-    load_runs,
+    parse_run_options,
     ratio,
+    report_runs,
     run_all,
-    save_runs,
 )
 
 import ltlplan
@@ -213,12 +213,9 @@ def main(argv: list[str] | None = None) -> int:
         help="the planners' low level (default channel; sampling: the pure sampling mode, every "
         "planner on its own, a stage it cannot solve fails)",
     )
-    args = ap.parse_args(argv)
-    if args.table:
-        print(table(load_runs(args.table)))
+    args = parse_run_options(ap, argv, table)
+    if args is None:
         return 0
-    if args.seeds < 1 or args.first_seed < 0:
-        ap.error("--seeds: must be >= 1, --first_seed >= 0")
     if not _core.has_ompl():
         print("this build has no OMPL backend (build with -DLTLPLAN_WITH_OMPL=ON)", file=sys.stderr)
         return 2
@@ -235,9 +232,7 @@ def main(argv: list[str] | None = None) -> int:
         return run_one(m, ltl, planner, seed, optimum, args.low_level)
 
     rows = run_all(ap, args, planners, run, prepare)
-    print(table(rows))
-    if args.json is not None:
-        save_runs(rows, args.json)
+    report_runs(rows, args, table)
     return 0
 
 

@@ -54,9 +54,9 @@ from bench_common import (
     check_planners,
     first_solution_s,
     fmt_ms,
-    load_runs,
+    parse_run_options,
+    report_runs,
     run_all,
-    save_runs,
 )
 
 import ltlplan
@@ -194,12 +194,9 @@ def table(rows: list[dict]) -> str:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     add_run_arguments(ap, "default: the five built-in ones and ompl:RRTConnect with OMPL")
-    args = ap.parse_args(argv)
-    if args.table:
-        print(table(load_runs(args.table)))
+    args = parse_run_options(ap, argv, table)
+    if args is None:
         return 0
-    if args.seeds < 1 or args.first_seed < 0:
-        ap.error("--seeds: must be >= 1, --first_seed >= 0")
     planners = args.planners or default_planners()
     check_planners(planners)
     t_start = time.perf_counter()
@@ -217,10 +214,8 @@ def main(argv: list[str] | None = None) -> int:
         return indices[id(m)][1]
 
     rows = run_all(ap, args, planners, run_one, prepare)
-    print(table(rows))
+    report_runs(rows, args, table)
     print(f"\n{len(rows)} runs in {time.perf_counter() - t_start:.1f} s", file=sys.stderr)
-    if args.json is not None:
-        save_runs(rows, args.json)
     return 0
 
 

@@ -32,6 +32,8 @@ def test_the_scripts_use_the_shared_code():
         assert script.first_solution_s is bench_common.first_solution_s
         assert script.fmt_ms is bench_common.fmt_ms
         assert script.run_all is bench_common.run_all
+        assert script.parse_run_options is bench_common.parse_run_options
+        assert script.report_runs is bench_common.report_runs
         for own in ("median_or_dash", "ratio", "clean", "restore"):
             assert getattr(script, own, None) in (None, getattr(bench_common, own, None)), own
 
@@ -121,3 +123,27 @@ def test_robot_size_table_end_to_end(capsys):
 def test_robot_size_rejects_an_unknown_task():
     with pytest.raises(SystemExit), contextlib.redirect_stderr(io.StringIO()):
         robot_size.main(["--seeds", "1", "--maps", "office_small", "--tasks", "nonesuch"])
+
+
+def test_saved_runs_print_as_a_table_and_bad_seeds_are_refused(tmp_path, capsys):
+    rows = [{"map": "a", "planner": "x", "t_s": 1.0}, {"map": "a", "planner": "x", "t_s": 3.0}]
+
+    def table(rs: list[dict]) -> str:
+        return "|".join(f"{r['planner']}={r['t_s']}" for r in rs)
+
+    ap = argparse.ArgumentParser()
+    bench_common.add_run_arguments(ap, "planners")
+    args = bench_common.parse_run_options(ap, ["--seeds", "2", "--json", str(tmp_path / "runs.json")], table)
+    assert args is not None and args.seeds == 2
+    bench_common.report_runs(rows, args, table)
+    assert capsys.readouterr().out == "x=1.0|x=3.0\n"
+    assert bench_common.load_runs([tmp_path / "runs.json"]) == rows
+    # --table: the saved runs' table, and nothing left to run.
+    assert bench_common.parse_run_options(ap, ["--table", str(tmp_path / "runs.json")], table) is None
+    assert capsys.readouterr().out == "x=1.0|x=3.0\n"
+    # Without --json, nothing is written.
+    args = bench_common.parse_run_options(ap, [], table)
+    assert args is not None and args.json is None
+    for bad in (["--seeds", "0"], ["--first_seed", "-1"]):
+        with pytest.raises(SystemExit), contextlib.redirect_stderr(io.StringIO()):
+            bench_common.parse_run_options(ap, bad, table)
