@@ -33,8 +33,7 @@ def run(args: argparse.Namespace) -> int:
     """Run ``ltlplan batch``; 1 when a problem errs or fails verification."""
     from ..batch import run_batch
 
-    bar = CountBar("batch")
-    try:
+    with CountBar("batch") as bar:
         summary = run_batch(
             args.problems,
             args.out,
@@ -43,8 +42,6 @@ def run(args: argparse.Namespace) -> int:
             include_path=args.path,
             progress=bar,
         )
-    finally:
-        bar.close()
     say(summary)
     say(f"results in {args.out}")
     return EXIT_OK if summary.errors == 0 and summary.verification_failed == 0 else EXIT_NOT_SOLVED

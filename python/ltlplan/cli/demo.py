@@ -60,8 +60,7 @@ def run(args: argparse.Namespace) -> int:
     """Run ``ltlplan demo``; 1 when a result of the paper is not reproduced."""
     from ..demo import DEFAULT_MAP, run_demo
 
-    bar = CountBar("demo")
-    try:
+    with CountBar("demo") as bar:
         report = run_demo(
             args.map or DEFAULT_MAP,
             args.out,
@@ -75,8 +74,6 @@ def run(args: argparse.Namespace) -> int:
             palette=args.palette,
             progress=bar,
         )
-    finally:
-        bar.close()
     say(report.summary())
     for p in report.files:
         say(f"wrote {p}")

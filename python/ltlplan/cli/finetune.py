@@ -27,19 +27,18 @@ def run(args: argparse.Namespace) -> int:
     """Run ``ltlplan finetune``."""
     from ..nl import finetune
 
-    bar = CountBar("finetune")
-    result = finetune.finetune(
-        args.data,
-        args.model,
-        args.out,
-        epochs=args.epochs,
-        learning_rate=args.learning_rate,
-        batch_size=args.batch_size,
-        max_steps=args.max_steps,
-        seed=args.seed,
-        progress=bar,
-    )
-    bar.close()
+    with CountBar("finetune") as bar:
+        result = finetune.finetune(
+            args.data,
+            args.model,
+            args.out,
+            epochs=args.epochs,
+            learning_rate=args.learning_rate,
+            batch_size=args.batch_size,
+            max_steps=args.max_steps,
+            seed=args.seed,
+            progress=bar,
+        )
     eval_loss = f", eval loss {result.eval_loss:.4f}" if result.eval_loss is not None else ""
     say(
         f"fine-tuned on {result.num_examples} examples for {result.steps} steps "

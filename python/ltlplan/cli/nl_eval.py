@@ -29,13 +29,10 @@ def run(args: argparse.Namespace) -> int:
     """Run ``ltlplan nl-eval``."""
     from ..nl import evaluate
 
-    bar = CountBar("nl-eval")
-    try:
+    with CountBar("nl-eval") as bar:
         report = evaluate.evaluate_file(
             args.file, method=args.method, limit=args.limit, progress=bar, **nl_kwargs(args)
         )
-    finally:
-        bar.close()
     say(report.summary(max_failures=args.failures))
     if args.json:
         write_output(args.json, json.dumps(report.to_dict(), indent=1))

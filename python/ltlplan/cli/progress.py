@@ -49,6 +49,12 @@ class CountBar:
             self.bar.close()
             self.bar = None
 
+    def __enter__(self) -> CountBar:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
 
 class PlanProgress:
     """The ``progress(phase, share)`` callback of :func:`ltlplan.plan` as a tqdm display: one
