@@ -37,6 +37,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from ._io import read_jsonl
+
 EXECUTORS = ("process", "ray", "dask")
 _TASK_KEYS = ("ltl", "task", "dfa")
 
@@ -76,19 +78,9 @@ class BatchSummary:
 def read_problems(path: str | os.PathLike[str]) -> list[dict[str, Any]]:
     """Parse and check a problems file. Raises ValueError naming the line."""
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as e:
-        raise ValueError(f"cannot read problems file '{p}': {e.strerror or e}") from None
     problems: list[dict[str, Any]] = []
     seen: set[str] = set()
-    for n, line in enumerate(text.splitlines(), start=1):
-        if not line.strip():
-            continue
-        try:
-            prob = json.loads(line)
-        except json.JSONDecodeError as e:
-            raise ValueError(f"{p}:{n}: invalid JSON ({e.msg} at column {e.colno})") from None
+    for n, prob in read_jsonl(p, "problems file"):
         if not isinstance(prob, dict):
             raise ValueError(f"{p}:{n}: a problem must be a JSON object")
         prob.setdefault("id", f"line-{n}")

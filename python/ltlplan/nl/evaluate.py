@@ -37,6 +37,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
+from .._io import read_jsonl
 from ..ltl.checks import is_satisfiable
 from ..ltl.formula import OP_AND, OP_AP, OP_F, OP_G, OP_IMPLIES, OP_NOT, OP_OR, OP_U, OP_X, And, Formula
 from .logic import LtlSyntaxError, counterexample, parse
@@ -408,18 +409,8 @@ def load_jsonl(path: str | os.PathLike[str]) -> list[dict[str, Any]]:
         line with ``"ltl": null`` that is not marked ``"expect": "refuse"``.
     """
     p = Path(path)
-    try:
-        lines = p.read_text(encoding="utf-8").splitlines()
-    except OSError as e:
-        raise ValueError(f"cannot read '{p}': {e.strerror or e}") from None
     rows = []
-    for k, line in enumerate(lines, 1):
-        if not line.strip():
-            continue
-        try:
-            row = json.loads(line)
-        except json.JSONDecodeError as e:
-            raise ValueError(f"{p}:{k}: invalid JSON ({e.msg})") from None
+    for k, row in read_jsonl(p):
         if not isinstance(row, dict) or "text" not in row or "ltl" not in row:
             raise ValueError(f"{p}:{k}: each line needs 'text' and 'ltl' (and 'props': the region names)")
         if (row["ltl"] is None) != (row.get("expect") == "refuse"):
