@@ -10,7 +10,6 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from enum import Enum
-from pathlib import Path
 from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
@@ -179,20 +178,9 @@ class PlanResult:
             d["explanation"] = self.explanation.to_dict()
         return d
 
-    def export(
-        self,
-        path: str | os.PathLike[str],
-        format: str | None = None,
-        *,
-        source: str = "path",
-        max_spacing: float | None = None,
-        stamp_s: float = 0.0,
-    ) -> Path:
-        """Write the path (``source="path"``) or the driven trajectory (``"trajectory"``,
-        after ``verify=True``) as ``"csv"``, ``"json"`` or ``"nav_path"`` (a ROS
-        ``nav_msgs/Path`` in YAML); the format defaults from the file's suffix. See
-        :mod:`ltlplan.export`."""
-        return _export.export(self, path, format, source=source, max_spacing=max_spacing, stamp_s=stamp_s)
+    #: ``result.export(path, format=None, *, source="path", max_spacing=None, stamp_s=0.0)``:
+    #: :func:`ltlplan.export.export` as a method.
+    export = _export.export
 
     def to_json(self, indent: int | None = 1) -> str:
         return json.dumps(self.to_dict(), indent=indent)
@@ -283,12 +271,29 @@ def _timeout_result(
     if detail:
         message += f": {detail}"
     core_result = _core.timeout_result(opts, message, dec_s, total)  # validates the options
-    timings = core_result.timings
-    timings["dfa_s"] = dfa_s
+    return _wrap_core(
+        core_result, PlanStatus.TIMEOUT, message, {"dfa_s": dfa_s}, m, decomposition, dfa, formula
+    )
+
+
+def _wrap_core(
+    core_result: _core.PlanResult,
+    status: PlanStatus,
+    message: str,
+    timings: dict[str, float],
+    m: Map,
+    decomposition: _core.Decomposition | None,
+    dfa: _core.Dfa | None,
+    formula: str | None,
+) -> PlanResult:
+    """The result of a call around its core result, the phases timed in Python added to the
+    core's timings."""
+    all_timings = core_result.timings
+    all_timings.update(timings)
     return PlanResult(
-        status=PlanStatus.TIMEOUT,
+        status=status,
         message=message,
-        timings=timings,
+        timings=all_timings,
         map=m,
         decomposition=decomposition,
         dfa=dfa,
@@ -402,19 +407,17 @@ def plan(
     report("planning", 1.0)
     if core_result.status == "cancelled" and in_main:
         raise KeyboardInterrupt("planning was interrupted")
-    timings = core_result.timings
-    timings["decomposition_s"] = dec_s
-    timings["dfa_s"] = dfa_s
-    result = PlanResult(
-        status=PlanStatus(core_result.status),
-        message=core_result.message,
-        timings=timings,
-        map=m,
-        decomposition=decomposition,
-        dfa=dfa,
-        core=core_result,
-        formula=formula,
+    result = _wrap_core(
+        core_result,
+        PlanStatus(core_result.status),
+        core_result.message,
+        {"decomposition_s": dec_s, "dfa_s": dfa_s},
+        m,
+        decomposition,
+        dfa,
+        formula,
     )
+    timings = result.timings
     if result.status == PlanStatus.UNSATISFIABLE:
         from .explain import explain_result
 
