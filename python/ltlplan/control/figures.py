@@ -7,7 +7,7 @@ verified plan; :func:`ltlplan.control.plot_tracking` adds the map underneath.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypedDict
 
 import numpy as np
 
@@ -16,7 +16,18 @@ if TYPE_CHECKING:
 
     from .tracking import TrackingReport
 
-__all__ = ["draw_tracking", "plot_cross_track_error"]
+__all__ = ["TrackingStyle", "draw_tracking", "plot_cross_track_error"]
+
+
+class TrackingStyle(TypedDict, total=False):
+    """The keywords of :func:`draw_tracking` after the report, for functions that pass them on."""
+
+    waypoints: bool
+    headings: int
+    max_error: bool
+    title: str | None
+    path_kw: dict[str, Any] | None
+    trajectory_kw: dict[str, Any] | None
 
 
 def draw_tracking(

@@ -8,12 +8,13 @@ the control package uses :mod:`ltlplan.plotting`.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
-from .figures import draw_tracking, plot_cross_track_error
+from .figures import TrackingStyle, draw_tracking, plot_cross_track_error
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
+    from typing_extensions import Unpack
 
     from ..map import Map
     from .tracking import TrackingReport
@@ -22,33 +23,17 @@ __all__ = ["plot_cross_track_error", "plot_tracking"]
 
 
 def plot_tracking(
-    ax: Axes,
-    report: TrackingReport,
-    *,
-    map: Map | None = None,
-    waypoints: bool = False,
-    headings: int = 0,
-    max_error: bool = True,
-    title: str | None = None,
-    path_kw: dict[str, Any] | None = None,
-    trajectory_kw: dict[str, Any] | None = None,
+    ax: Axes, report: TrackingReport, *, map: Map | None = None, **style: Unpack[TrackingStyle]
 ) -> Axes:
     """The planned path and the driven trajectory (on the map, if given).
 
-    ``map``: draw it first (:func:`ltlplan.plotting.plot_map`). The other parameters are
-    :func:`ltlplan.control.figures.draw_tracking`'s, which draws the rest; returns ``ax``.
+    ``map``: draw it first (:func:`ltlplan.plotting.plot_map`). The other keywords are
+    :func:`ltlplan.control.figures.draw_tracking`'s (``waypoints``, ``headings``,
+    ``max_error``, ``title``, ``path_kw``, ``trajectory_kw``), which draws the rest; returns
+    ``ax``.
     """
     if map is not None:
         from ..plotting import plot_map
 
         plot_map(ax, map)
-    return draw_tracking(
-        ax,
-        report,
-        waypoints=waypoints,
-        headings=headings,
-        max_error=max_error,
-        title=title,
-        path_kw=path_kw,
-        trajectory_kw=trajectory_kw,
-    )
+    return draw_tracking(ax, report, **style)
