@@ -53,6 +53,42 @@ CHOICE_DFA = {
 }
 
 
+def load_script(path: Path) -> Any:
+    """A script of the project (a benchmark or data generator, not a package module) loaded
+    as a module named after its file."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def rect_map(
+    name: str,
+    obstacles: Any = (),
+    regions: Any = (),
+    radius: float = 0.0,
+    start: Any = (0.5, 0.5),
+    size: float = 5.0,
+) -> Any:
+    """A size x size map whose obstacles and regions are given as (name, (x0, y0, x1, y1))."""
+    import ltlplan
+
+    return ltlplan.Map.from_dict(
+        {
+            "schema_version": 1,
+            "name": name,
+            "workspace": {"rect": [0.0, 0.0, size, size]},
+            "start": list(start),
+            "robot_radius": radius,
+            "regions": [{"name": n, "rect": list(r)} for n, r in regions],
+            "obstacles": [{"name": n, "rect": list(r)} for n, r in obstacles],
+        }
+    )
+
+
 @pytest.fixture(scope="session")
 def paper_map_path() -> Path:
     return EXAMPLES / "paper.json"

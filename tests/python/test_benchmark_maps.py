@@ -5,7 +5,6 @@ task is satisfiable for the map's robot radius."""
 from __future__ import annotations
 
 import contextlib
-import importlib.util
 import io
 import itertools
 import json
@@ -13,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import load_script
 
 import ltlplan
 from ltlplan import _core
@@ -23,15 +23,7 @@ ROOT = Path(__file__).resolve().parents[2]
 MAPS = ROOT / "benchmarks" / "maps"
 
 
-def _make_maps():
-    spec = importlib.util.spec_from_file_location("make_maps", ROOT / "benchmarks" / "make_maps.py")
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-make_maps = _make_maps()
+make_maps = load_script(ROOT / "benchmarks" / "make_maps.py")
 ALL_MAPS = make_maps.ROBOT_SIZE_MAPS + make_maps.SMALL_MAPS
 KINDS = {
     "visit",

@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 import pytest
+from conftest import rect_map
 
 import ltlplan
 from ltlplan import _core
@@ -22,17 +23,7 @@ from ltlplan.control.tracking import obstacle_distances
 
 
 def make_map(obstacles=(), regions=(), radius=0.0, start=(0.5, 0.5), size=5.0):
-    return ltlplan.Map.from_dict(
-        {
-            "schema_version": 1,
-            "name": "clearance",
-            "workspace": {"rect": [0.0, 0.0, size, size]},
-            "start": list(start),
-            "robot_radius": radius,
-            "regions": [{"name": n, "rect": list(r)} for n, r in regions],
-            "obstacles": [{"name": n, "rect": list(r)} for n, r in obstacles],
-        }
-    )
+    return rect_map("clearance", obstacles, regions, radius, start, size)
 
 
 def true_dfa():

@@ -10,10 +10,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import rect_map
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import ltlplan
 from ltlplan import _core
 from ltlplan.control import (
     TrackingOptions,
@@ -27,17 +27,7 @@ DOCS = Path(__file__).resolve().parents[2] / "docs" / "control.md"
 
 
 def make_map(obstacles=(), regions=(), radius=0.0, start=(0.5, 1.0), size=5.0):
-    return ltlplan.Map.from_dict(
-        {
-            "schema_version": 1,
-            "name": "test",
-            "workspace": {"rect": [0.0, 0.0, size, size]},
-            "start": list(start),
-            "robot_radius": radius,
-            "regions": [{"name": n, "rect": list(r)} for n, r in regions],
-            "obstacles": [{"name": n, "rect": list(r)} for n, r in obstacles],
-        }
-    )
+    return rect_map("test", obstacles, regions, radius, start, size)
 
 
 def reach_dfa(goal="g"):

@@ -3,13 +3,13 @@ every planner on generated office floors (rooms, corridors, noise pixels, unknow
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import math
 from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import load_script
 from PIL import Image
 
 import ltlplan
@@ -19,15 +19,7 @@ ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "examples" / "grid" / "office.json"
 
 
-def _grid_maps():
-    spec = importlib.util.spec_from_file_location("grid_maps", ROOT / "benchmarks" / "grid_maps.py")
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-GM = _grid_maps()
+GM = load_script(ROOT / "benchmarks" / "grid_maps.py")
 
 
 def _blocked(image: np.ndarray, unknown_is_free: bool = False) -> np.ndarray:

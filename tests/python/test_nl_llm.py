@@ -3,6 +3,8 @@ model and a character-level tokenizer built here (nothing is downloaded)."""
 
 from __future__ import annotations
 
+from typing import Any
+
 import pytest
 import tiny_lm
 
@@ -22,6 +24,13 @@ SYSTEM = "Translate the command to LTL."
 
 _tokenizer = tiny_lm.tokenizer
 _model = tiny_lm.model
+
+
+def _untrained(seed: int) -> tuple[Any, dict[str, Any]]:
+    """An untrained tiny model, and the keywords that go with it: its tokenizer, no examples,
+    the test prompt."""
+    tok = _tokenizer()
+    return _model(len(tok), seed=seed), {"tokenizer": tok, "examples": (), "system": SYSTEM}
 
 
 ROWS = [{"text": "go to g1", "ltl": "F g1", "props": ["g1", "g2"]}] * 8
@@ -83,35 +92,25 @@ def test_finetune_loss_decreases_and_model_reloads(tmp_path) -> None:
 
 
 def test_untrained_model_gives_clear_error() -> None:
-    tok = _tokenizer()
+    model, kw = _untrained(3)
     with pytest.raises(TranslationError, match="no valid formula"):
         translate(
             "go to g1",
             ["g1"],
             method="llm",
-            model=_model(len(tok), seed=3),
-            tokenizer=tok,
-            examples=(),
-            system=SYSTEM,
+            model=model,
             max_new_tokens=6,
             retries=1,
             constrained=False,
+            **kw,
         )
 
 
 def test_untrained_model_constrained_gives_a_formula_over_the_map() -> None:
-    tok = _tokenizer()
     for seed in (3, 4):
+        model, kw = _untrained(seed)
         tr = translate(
-            "go to g1",
-            ["g1", "home"],
-            method="llm",
-            model=_model(len(tok), seed=seed),
-            tokenizer=tok,
-            examples=(),
-            system=SYSTEM,
-            max_new_tokens=12,
-            retries=0,
+            "go to g1", ["g1", "home"], method="llm", model=model, max_new_tokens=12, retries=0, **kw
         )
         assert tr.method == "llm"
         assert parse(tr.ltl).propositions <= {"g1", "home"} and tr.formula.propositions
@@ -180,17 +179,8 @@ def test_second_opinion_when_the_parser_refuses() -> None:
 
 
 def test_second_opinion_with_the_tiny_model() -> None:
-    tok = _tokenizer()
-    op = second_opinion(
-        "Go to g1, then g2.",
-        ["g1", "g2"],
-        _model(len(tok), seed=5),
-        tokenizer=tok,
-        examples=(),
-        system=SYSTEM,
-        max_new_tokens=12,
-        retries=0,
-    )
+    model, kw = _untrained(5)
+    op = second_opinion("Go to g1, then g2.", ["g1", "g2"], model, max_new_tokens=12, retries=0, **kw)
     # a random model writes some formula over the map; it is not the parser's
     assert op.parser_ltl == "F(g1 & F g2)"
     assert op.status == "disagree" and op.agree is False
