@@ -5,20 +5,27 @@ Formats (``format=``; by default from the file's suffix: ``.csv``, ``.json``, ``
 
 ``csv``
     A header row, then one row per pose: ``x,y,heading,s`` (metres, radians, arc length in
-    metres from the start) and, for the driven trajectory, ``t`` (seconds).
+    metres from the start) and, where the plan was tracked, ``t`` (seconds).
 ``json``
     ``{"format": "ltlplan.path", "version": 1, "source": "path"|"trajectory", "frame_id",
     "map", "status", "formula", "poses": [{"x", "y", "heading", "s"[, "t"]}, ...]}``.
 ``nav_path``
     A ``nav_msgs/Path`` (ROS 2 field names) in YAML: ``header`` (``stamp``, ``frame_id``
     from the map's ``frame_id``) and ``poses``, each a ``geometry_msgs/PoseStamped`` with the
-    position and the heading as an orientation quaternion about z. The driven trajectory's
-    poses carry their time as ``header.stamp`` (from ``stamp_s``, default 0). The text is what
-    ``ros2 topic pub /plan nav_msgs/msg/Path "$(cat plan.yaml)"`` takes.
+    position and the heading as an orientation quaternion about z. Poses with a time ``t``
+    carry it as ``header.stamp`` (``stamp_s + t``; ``stamp_s`` defaults to 0), the others
+    ``stamp_s``. The text is what ``ros2 topic pub /plan nav_msgs/msg/Path "$(cat plan.yaml)"``
+    takes.
 
 ``source``: ``"path"`` (the planned path; the heading of a waypoint is the direction of the
 segment leaving it, the last one keeps the previous) or ``"trajectory"`` (the poses the tracker
 drove, with their times; needs a plan made with ``verify=True``).
+
+Times ``t``: the trajectory's poses carry the simulation time. The planned path's points carry
+the time the tracker reached them when the plan was made with ``verify=True`` and the tracker
+reached the path's end (``TrackingReport.waypoint_times``; a point between two of the
+tracker's waypoints, which are at most ``waypoint_spacing`` apart, gets the time interpolated
+by arc length); otherwise the path has no ``t``.
 
 ``max_spacing`` (metres): waypoints at most this far apart along the path. The planned path's
 corners are kept and longer segments are split evenly; the trajectory's samples are thinned
@@ -130,7 +137,12 @@ def poses(result: Any, source: str = "path", max_spacing: float | None = None) -
         xy = np.asarray(result.path, dtype=float)
         if max_spacing is not None and len(xy) >= 2:
             xy = densify(xy, max_spacing)
-        return {"x": xy[:, 0], "y": xy[:, 1], "heading": _segment_headings(xy), "s": _arc_length(xy)}
+        s = _arc_length(xy)
+        out = {"x": xy[:, 0], "y": xy[:, 1], "heading": _segment_headings(xy), "s": s}
+        t = path_times(result.tracking, s)
+        if t is not None:
+            out["t"] = t
+        return out
     tr = result.tracking
     if tr is None:
         raise ValueError(
@@ -143,6 +155,21 @@ def poses(result: Any, source: str = "path", max_spacing: float | None = None) -
         keep = thin(s, max_spacing)
         traj, t, s = traj[keep], t[keep], s[keep]
     return {"x": traj[:, 0], "y": traj[:, 1], "heading": traj[:, 2], "s": s, "t": t}
+
+
+def path_times(tracking: Any, s: np.ndarray) -> np.ndarray | None:
+    """The times the tracker reached the points at arc lengths ``s`` along the planned path:
+    its waypoints' times (``tracking.waypoint_times``) interpolated by arc length. None without
+    a tracking report, or when the tracker did not reach every waypoint."""
+    if tracking is None:
+        return None
+    wp = np.asarray(tracking.waypoints, dtype=float).reshape(-1, 2)
+    wt = np.asarray(getattr(tracking, "waypoint_times", ()), dtype=float)
+    if len(wp) == 0 or wt.shape != (len(wp),) or not np.all(np.isfinite(wt)):
+        return None
+    if len(wp) == 1:
+        return np.full(len(s), wt[0])
+    return np.asarray(np.interp(s, _arc_length(wp), wt), dtype=float)
 
 
 def _stamp(t: float) -> dict[str, int]:
@@ -225,7 +252,11 @@ def export(
     max_spacing: float | None = None,
     stamp_s: float = 0.0,
 ) -> Path:
-    """Write a plan's path (or its driven trajectory) to ``path``; returns the path written.
+    """Write a plan's path (``source="path"``) or its driven trajectory (``"trajectory"``,
+    after ``verify=True``) to ``path`` as ``"csv"``, ``"json"`` or ``"nav_path"`` (a ROS
+    ``nav_msgs/Path`` in YAML; the format defaults from the file's suffix, see the module
+    docstring); returns the path written. Also ``PlanResult.export``.
+
     Raises ``ValueError`` naming the argument for a bad format, source or spacing, or when
     there is nothing to export (no path; no trajectory without ``verify=True``)."""
     fmt = format_for(path, format)

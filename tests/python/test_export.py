@@ -14,7 +14,7 @@ import yaml
 
 import ltlplan
 from ltlplan.cli import main
-from ltlplan.export import densify, read_csv, thin
+from ltlplan.export import densify, path_times, read_csv, thin
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = ROOT / "examples" / "paper.json"
@@ -49,12 +49,60 @@ def _arc(xy: np.ndarray) -> np.ndarray:
 def test_csv_round_trip_path(result, tmp_path: Path) -> None:
     f = result.export(tmp_path / "p.csv")
     back = read_csv(f)
-    assert list(back) == ["x", "y", "heading", "s"]
+    assert list(back) == ["x", "y", "heading", "s", "t"]
     xy = np.asarray(result.path)
     np.testing.assert_array_equal(np.stack([back["x"], back["y"]], axis=1), xy)  # repr floats: exact
     np.testing.assert_allclose(back["heading"], _headings(xy), atol=1e-12)
     np.testing.assert_allclose(back["s"], _arc(xy), atol=1e-9)
     assert back["s"][-1] == pytest.approx(result.path_length)
+    _check_path_times(result, xy, back["t"])
+
+
+def _check_path_times(result, xy: np.ndarray, t: np.ndarray) -> None:
+    """Times along the planned path after tracking: from 0 to the arrival, never decreasing, and
+    at each time the driven robot is at that point of the path (within the cross-track error
+    and one step's travel)."""
+    tr = result.tracking
+    assert tr.completed
+    assert t[0] == 0.0 and t[-1] == pytest.approx(tr.duration_s, abs=1e-9)
+    assert np.all(np.diff(t) >= 0.0)
+    dt = tr.options.dt
+    for p, ti in zip(xy, t, strict=True):
+        k = round(ti / dt)
+        assert tr.times[k] == pytest.approx(ti, abs=dt)
+        near = min(
+            np.linalg.norm(tr.trajectory[j, :2] - p) for j in range(max(0, k - 1), min(len(tr.times), k + 2))
+        )
+        assert (
+            near <= tr.max_cross_track_error + max(tr.options.switch_radius, tr.options.goal_tolerance) + 0.01
+        )
+
+
+def test_path_times_are_the_trackers_waypoint_times(result) -> None:
+    tr = result.tracking
+    wt = np.asarray(tr.waypoint_times)
+    assert wt.shape == (len(tr.waypoints),) and wt[0] == 0.0 and np.all(np.diff(wt) >= 0.0)
+    assert wt[-1] == tr.duration_s  # the tracker stops on reaching the last waypoint
+    # Every waypoint of the tracker is a point of the path: its own time comes back exactly.
+    s = _arc(np.asarray(tr.waypoints))
+    np.testing.assert_allclose(path_times(tr, s), wt, atol=1e-12)
+    # Halfway along arc length between two waypoints: halfway between their times.
+    mid = 0.5 * (s[3] + s[4])
+    assert path_times(tr, np.array([mid]))[0] == pytest.approx(0.5 * (wt[3] + wt[4]))
+
+
+def test_untracked_or_unfinished_paths_have_no_times(tmp_path: Path) -> None:
+    plain = ltlplan.plan(PAPER, TASK, planner="rrt", seed=3)
+    assert list(read_csv(plain.export(tmp_path / "plain.csv"))) == ["x", "y", "heading", "s"]
+    # The tracker runs out of time half-way: it did not reach every point, so the path gets none.
+    short = ltlplan.plan(PAPER, TASK, planner="rrt", seed=3, verify=True, tracking={"max_time_s": 5.0})
+    assert short.tracking is not None and not short.tracking.completed
+    assert np.isnan(short.tracking.waypoint_times[-1]) and short.tracking.waypoint_times[0] == 0.0
+    assert list(read_csv(short.export(tmp_path / "short.csv"))) == ["x", "y", "heading", "s"]
+    doc = json.loads(short.export(tmp_path / "short.json").read_text())
+    assert "t" not in doc["poses"][0]
+    # The trajectory it drove has its times all the same.
+    assert list(read_csv(short.export(tmp_path / "drove.csv", source="trajectory")))[-1] == "t"
 
 
 def test_csv_round_trip_trajectory(result, tmp_path: Path) -> None:
@@ -75,7 +123,11 @@ def test_json_round_trip(result, tmp_path: Path) -> None:
         xy = np.array([[p["x"], p["y"]] for p in doc["poses"]])
         want = np.asarray(result.path if source == "path" else result.tracking.trajectory[:, :2])
         np.testing.assert_array_equal(xy, want)
-        assert ("t" in doc["poses"][0]) == (source == "trajectory")
+        t = np.array([p["t"] for p in doc["poses"]])
+        if source == "path":
+            _check_path_times(result, xy, t)
+        else:
+            np.testing.assert_array_equal(t, np.asarray(result.tracking.times))
 
 
 def _yaw(q: dict) -> float:
@@ -89,9 +141,12 @@ def test_nav_path_yaml_field_by_field(result, tmp_path: Path) -> None:
     xy = np.asarray(result.path)
     assert len(msg["poses"]) == len(xy)
     headings = _headings(xy)
+    times = read_csv(result.export(tmp_path / "p.csv"))["t"]
     for k, ps in enumerate(msg["poses"]):
         assert set(ps) == {"header", "pose"}
         assert ps["header"]["frame_id"] == "odom"
+        stamp = ps["header"]["stamp"]
+        assert stamp["sec"] + 1e-9 * stamp["nanosec"] == pytest.approx(times[k], abs=1e-9)
         assert set(ps["pose"]) == {"position", "orientation"}
         pos, q = ps["pose"]["position"], ps["pose"]["orientation"]
         assert (pos["x"], pos["y"], pos["z"]) == (xy[k, 0], xy[k, 1], 0.0)
@@ -131,6 +186,10 @@ def test_max_spacing_on_the_path(result, tmp_path: Path) -> None:
     assert idx == sorted(idx)
     assert all(np.linalg.norm(xy[i] - c) < 1e-12 for i, c in zip(idx, path, strict=True))
     assert back["s"][-1] == pytest.approx(result.path_length)
+    # The corners keep their times; the points between them get times in between.
+    corners = read_csv(result.export(tmp_path / "corners.csv"))["t"]
+    np.testing.assert_allclose(back["t"][idx], corners, atol=1e-9)
+    assert np.all(np.diff(back["t"]) >= 0.0)
 
 
 def test_densify_and_thin_oracles() -> None:
@@ -171,12 +230,14 @@ def test_trajectory_needs_tracking(tmp_path: Path) -> None:
         res.export(tmp_path / "t.csv", source="trajectory")
 
 
+def _plan_paper(*args: str) -> int:
+    """``ltlplan plan`` of the paper's task on its map, with more arguments; the exit status."""
+    return main(["plan", str(PAPER), "--ltl", TASK, *args])
+
+
 def test_cli_export(tmp_path: Path, capsys) -> None:
     out = tmp_path / "plan.yaml"
-    assert (
-        main(["plan", str(PAPER), "--ltl", TASK, "--seed", "2", "--export", str(out), "--max_spacing", "0.5"])
-        == 0
-    )
+    assert _plan_paper("--seed", "2", "--export", str(out), "--max_spacing", "0.5") == 0
     msg = yaml.safe_load(out.read_text())
     assert msg["header"]["frame_id"] == "map" and len(msg["poses"]) >= 2
     gaps = [
@@ -189,37 +250,17 @@ def test_cli_export(tmp_path: Path, capsys) -> None:
     assert max(gaps) <= 0.5 + 1e-12
     csv_out = tmp_path / "traj.txt"
     assert (
-        main(
-            [
-                "plan",
-                str(PAPER),
-                "--ltl",
-                TASK,
-                "--verify",
-                "--export",
-                str(csv_out),
-                "--export_format",
-                "csv",
-                "--export_source",
-                "trajectory",
-            ]
+        _plan_paper(
+            "--verify", "--export", str(csv_out), "--export_format", "csv", "--export_source", "trajectory"
         )
         == 0
     )
     assert list(read_csv(csv_out)) == ["x", "y", "heading", "s", "t"]
-    assert (
-        main(
-            [
-                "plan",
-                str(PAPER),
-                "--ltl",
-                TASK,
-                "--export",
-                str(tmp_path / "t.csv"),
-                "--export_source",
-                "trajectory",
-            ]
-        )
-        == 2
-    )
+    # The planned path after --verify: the time the tracker reached each point.
+    tracked = tmp_path / "tracked.csv"
+    assert _plan_paper("--seed", "2", "--verify", "--export", str(tracked)) == 0
+    back = read_csv(tracked)
+    assert list(back) == ["x", "y", "heading", "s", "t"]
+    assert back["t"][0] == 0.0 and back["t"][-1] > 0.0 and np.all(np.diff(back["t"]) >= 0.0)
+    assert _plan_paper("--export", str(tmp_path / "t.csv"), "--export_source", "trajectory") == 2
     assert "verify=True" in capsys.readouterr().err

@@ -380,6 +380,10 @@ class Simulation:
         The options used.
     robot_radius
         Radius of the simulated robot (m).
+    waypoint_times
+        ``(K,)`` time (s) the tracker reached each waypoint (the first at 0; a waypoint is
+        reached when the tracker switches past it, or stops at it as the last); NaN for the
+        waypoints it never reached.
     """
 
     trajectory: np.ndarray
@@ -394,6 +398,7 @@ class Simulation:
     max_time_s: float
     options: TrackingOptions
     robot_radius: float = 0.0
+    waypoint_times: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     @property
     def path(self) -> np.ndarray:
@@ -575,6 +580,8 @@ def simulate(
     poses: list[tuple[float, float, float]] = [robot.pose]
     commands: list[tuple[float, float]] = []
     windows: list[tuple[int, int]] = []
+    reached_at = [math.nan] * K
+    reached_at[0] = 0.0
     target = min(1, last)
     completed = False
     step = 0
@@ -603,6 +610,7 @@ def simulate(
                     break
             if not reached:
                 break
+            reached_at[target] = step * dt
             if target == last:
                 completed = True
                 break
@@ -643,6 +651,7 @@ def simulate(
         max_time_s=float(max_time),
         options=opts,
         robot_radius=robot.radius,
+        waypoint_times=np.array(reached_at, dtype=float),
     )
 
 
@@ -841,6 +850,9 @@ class TrackingReport:
         Name of the obstacle it is measured to, or ``"workspace boundary"``.
     options
         The tracking options used.
+    waypoint_times
+        ``(K,)`` time (s) the tracker reached each of ``waypoints`` (NaN: never), from the
+        simulation; empty for a trajectory verified as a plain array.
     """
 
     passed: bool
@@ -878,6 +890,7 @@ class TrackingReport:
     nearest_obstacle: str = ""
     dfa_state_sets: list[list[int]] = field(default_factory=list)
     options: TrackingOptions = field(default_factory=TrackingOptions)
+    waypoint_times: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     def summary(self) -> str:
         """One line: verdict, errors, time."""
@@ -933,6 +946,7 @@ class TrackingReport:
             d["cross_track_error"] = self.cross_track_error.tolist()
             d["path"] = self.path.tolist()
             d["waypoints"] = self.waypoints.tolist()
+            d["waypoint_times"] = [num(float(t)) for t in self.waypoint_times]
         return d
 
 
@@ -1274,6 +1288,7 @@ def verify_trajectory(
         completed, timed_out = sim.completed, sim.timed_out
         wheel = sim.wheel_speeds
         wps = sim.waypoints.points
+        wp_times = sim.waypoint_times
     else:
         opts = options if isinstance(options, TrackingOptions) else TrackingOptions.from_kwargs(options)
         raw = np.asarray(trajectory, dtype=float)
@@ -1294,6 +1309,7 @@ def verify_trajectory(
         completed, timed_out = True, False
         wheel = np.zeros((0, 2))
         wps = plan_path
+        wp_times = np.zeros(0)
     if opts.robot_radius is not None:
         radius = float(opts.robot_radius)
     elif isinstance(trajectory, Simulation):
@@ -1497,6 +1513,7 @@ def verify_trajectory(
         min_obstacle_distance_position=(float(xy[k_min_pose, 0]), float(xy[k_min_pose, 1])),
         nearest_obstacle=nearest_name,
         options=opts,
+        waypoint_times=wp_times,
     )
 
 
