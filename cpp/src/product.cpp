@@ -583,6 +583,22 @@ Route searchProduct(const TransitionSystem& ts, const SearchOptions& options) {
     r.stages = splitStages(r.steps);
     return r;
   };
+  // The search's end: the route to product state `goal` (slot * nq + q) read back through the
+  // table's parents, cellOf(slot) giving a slot's cell; unsatisfiable when goal < 0.
+  auto finishAt = [&](const StateTable& table, std::int64_t goal, auto cellOf) -> Route& {
+    if (goal < 0) {
+      route.status = SearchStatus::Unsatisfiable;
+      route.message = unsatMessage(ts);
+      return finish(route);
+    }
+    route.cost = table.dist(static_cast<std::uint64_t>(goal));
+    for (std::int64_t s = goal; s >= 0; s = table.parent(static_cast<std::uint64_t>(s))) {
+      route.steps.push_back({cellOf(s / nq), static_cast<int>(s % nq)});
+    }
+    std::reverse(route.steps.begin(), route.steps.end());
+    route.status = SearchStatus::Solved;
+    return finish(route);
+  };
   if (!options.blocked_cells.empty() && options.blocked_cells.size() != static_cast<std::size_t>(d.numCells())) {
     throw std::invalid_argument("search: blocked_cells needs one entry per cell");
   }
@@ -655,18 +671,7 @@ Route searchProduct(const TransitionSystem& ts, const SearchOptions& options) {
         queue.push_back(s2);
       }
     }
-    if (goal < 0) {
-      route.status = SearchStatus::Unsatisfiable;
-      route.message = unsatMessage(ts);
-      return finish(route);
-    }
-    route.cost = table.dist(static_cast<std::uint64_t>(goal));
-    for (std::int64_t s = goal; s >= 0; s = table.parent(static_cast<std::uint64_t>(s))) {
-      route.steps.push_back({static_cast<int>(s / nq), static_cast<int>(s % nq)});
-    }
-    std::reverse(route.steps.begin(), route.steps.end());
-    route.status = SearchStatus::Solved;
-    return finish(route);
+    return finishAt(table, goal, [](std::int64_t slot) { return static_cast<int>(slot); });
   }
 
   // Dijkstra over (entry point, q): slot 0 is "at the start point", the other slots are "just
@@ -747,20 +752,7 @@ Route searchProduct(const TransitionSystem& ts, const SearchOptions& options) {
       }
     }
   }
-  if (goal < 0) {
-    route.status = SearchStatus::Unsatisfiable;
-    route.message = unsatMessage(ts);
-    return finish(route);
-  }
-  route.cost = table.dist(static_cast<std::uint64_t>(goal));
-  for (std::int64_t s = goal; s >= 0; s = table.parent(static_cast<std::uint64_t>(s))) {
-    const std::int64_t slot = s / nq;
-    const int cell = slot == 0 ? start : pieces.cell(slot - 1);
-    route.steps.push_back({cell, static_cast<int>(s % nq)});
-  }
-  std::reverse(route.steps.begin(), route.steps.end());
-  route.status = SearchStatus::Solved;
-  return finish(route);
+  return finishAt(table, goal, [&](std::int64_t slot) { return slot == 0 ? start : pieces.cell(slot - 1); });
 }
 
 }  // namespace ltlplan
