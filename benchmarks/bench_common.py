@@ -83,6 +83,14 @@ def by_map_and_planner(rows: Iterable[dict]) -> dict[tuple[str, str], list[dict]
     return by
 
 
+def run_parser(doc: str | None, planners_help: str) -> argparse.ArgumentParser:
+    """The command line of a robot-size benchmark script: described by the first paragraph of
+    its docstring ``doc``, with :func:`add_run_arguments`."""
+    ap = argparse.ArgumentParser(description=(doc or "").split("\n\n")[0])
+    add_run_arguments(ap, planners_help)
+    return ap
+
+
 def add_run_arguments(ap: argparse.ArgumentParser, planners_help: str) -> None:
     """The options every robot-size benchmark script has."""
     ap.add_argument("--seeds", type=int, default=10, help="seeds 0..N-1 (default 10)")

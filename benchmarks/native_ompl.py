@@ -49,7 +49,6 @@ what the stage may drive):
 
 from __future__ import annotations
 
-import argparse
 import math
 import statistics
 import sys
@@ -60,7 +59,6 @@ import numpy as np
 from bench_common import (
     PLANNERS,
     REFERENCE,
-    add_run_arguments,
     by_map_and_planner,
     check_planners,
     first_solution_s,
@@ -69,6 +67,7 @@ from bench_common import (
     ratio,
     report_runs,
     run_all,
+    run_parser,
 )
 
 import ltlplan
@@ -203,8 +202,7 @@ def table(rows: list[dict]) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    add_run_arguments(ap, f"default: {' '.join(PLANNERS)} {REFERENCE}")
+    ap = run_parser(__doc__, f"default: {' '.join(PLANNERS)} {REFERENCE}")
     ap.add_argument("--no-optimum", action="store_true", help="skip the leg optima (faster)")
     ap.add_argument(
         "--low_level",

@@ -35,7 +35,6 @@ and planner:
 
 from __future__ import annotations
 
-import argparse
 import importlib.util
 import re
 import statistics
@@ -49,7 +48,6 @@ from bench_common import (
     PLANNERS,
     REFERENCE,
     ROOT,
-    add_run_arguments,
     by_map_and_planner,
     check_planners,
     first_solution_s,
@@ -57,6 +55,7 @@ from bench_common import (
     parse_run_options,
     report_runs,
     run_all,
+    run_parser,
 )
 
 import ltlplan
@@ -192,8 +191,7 @@ def table(rows: list[dict]) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    add_run_arguments(ap, "default: the five built-in ones and ompl:RRTConnect with OMPL")
+    ap = run_parser(__doc__, "default: the five built-in ones and ompl:RRTConnect with OMPL")
     args = parse_run_options(ap, argv, table)
     if args is None:
         return 0

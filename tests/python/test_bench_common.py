@@ -34,6 +34,7 @@ def test_the_scripts_use_the_shared_code():
         assert script.run_all is bench_common.run_all
         assert script.parse_run_options is bench_common.parse_run_options
         assert script.report_runs is bench_common.report_runs
+        assert script.run_parser is bench_common.run_parser
         for own in ("median_or_dash", "ratio", "clean", "restore"):
             assert getattr(script, own, None) in (None, getattr(bench_common, own, None)), own
 
@@ -131,8 +132,8 @@ def test_saved_runs_print_as_a_table_and_bad_seeds_are_refused(tmp_path, capsys)
     def table(rs: list[dict]) -> str:
         return "|".join(f"{r['planner']}={r['t_s']}" for r in rs)
 
-    ap = argparse.ArgumentParser()
-    bench_common.add_run_arguments(ap, "planners")
+    ap = bench_common.run_parser("Runs of a script.\n\nMore text.", "planners")
+    assert ap.description == "Runs of a script."
     args = bench_common.parse_run_options(ap, ["--seeds", "2", "--json", str(tmp_path / "runs.json")], table)
     assert args is not None and args.seeds == 2
     bench_common.report_runs(rows, args, table)
