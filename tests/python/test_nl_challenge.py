@@ -75,7 +75,13 @@ HELDOUT3 = [
     if line
 ]
 
-ALL_ROWS = ROWS + HELDOUT + HELDOUT2 + HELDOUT3
+HELDOUT4 = [
+    json.loads(line)
+    for line in (DIR.parent / "nl_heldout" / "heldout4.jsonl").read_text(encoding="utf-8").splitlines()
+    if line
+]
+
+ALL_ROWS = ROWS + HELDOUT + HELDOUT2 + HELDOUT3 + HELDOUT4
 
 
 @pytest.mark.parametrize("row", ALL_ROWS, ids=[r["id"] for r in ALL_ROWS])
@@ -133,6 +139,24 @@ def test_third_heldout_set_is_separate_and_is_what_its_generator_writes() -> Non
     spec.loader.exec_module(mod)
     assert len(HELDOUT3) == len(mod.LINES)
     for row, (construction, text, ltl, regions) in zip(HELDOUT3, mod.LINES, strict=True):
+        assert (row["construction"], row["text"], row["ltl"]) == (construction, text, ltl)
+        assert row["regions"] == regions
+
+
+def test_fourth_heldout_set_is_separate_and_is_what_its_generator_writes() -> None:
+    import importlib.util
+
+    assert len(HELDOUT4) >= 200
+    texts = {r["text"] for r in HELDOUT4}
+    assert len(texts) == len(HELDOUT4)
+    assert not texts & {r["text"] for r in ROWS + HELDOUT + HELDOUT2 + HELDOUT3}
+    assert len({r["id"] for r in HELDOUT4}) == len(HELDOUT4)
+    path = DIR.parent / "nl_heldout" / "make_heldout4.py"
+    spec = importlib.util.spec_from_file_location("make_heldout4", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    assert len(HELDOUT4) == len(mod.LINES)
+    for row, (construction, text, ltl, regions) in zip(HELDOUT4, mod.LINES, strict=True):
         assert (row["construction"], row["text"], row["ltl"]) == (construction, text, ltl)
         assert row["regions"] == regions
 
