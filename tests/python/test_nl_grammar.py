@@ -388,6 +388,48 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("go straight to the hall right after you visit g1", "F(g1 & X hall)"),
         ("make sure not to visit the lobby until you have been to the hall", "(!lobby U hall) & F lobby"),
     ],
+    "robot registers: task verbs, drone verbs, fillers": [
+        # a task on a place is a visit of it
+        ("clean the kitchen then return to the dock", "F(kitchen & F dock)"),
+        ("vacuum the hall, mop the kitchen and then go to the garden", "F(hall & F(kitchen & F garden))"),
+        ("inspect g1 and after that inspect g2", "F(g1 & F g2)"),
+        ("keep checking the lobby and the office over and over", "G F lobby & G F office"),
+        ("stay out of the garden until you have cleaned the office", "!garden U office"),
+        ("whenever you sweep the hall, go to the lobby afterwards", "G(hall -> F lobby)"),
+        ("the office must be cleaned", "F office"),
+        ("take a picture of g3", "F g3"),
+        # a task on a thing is done at the place its preposition names
+        ("pick up the box in the kitchen", "F kitchen"),
+        ("grab the keys from the office and bring them to the garden", "F(office & F garden)"),
+        ("fetch the mail from the lobby and deliver it to g2", "F(lobby & F g2)"),
+        ("bring the tray from the kitchen to the hall", "F(kitchen & F hall)"),
+        ("take the parcel to the lobby", "F lobby"),
+        ("get the broom from the hall and drop it off at the garden", "F(hall & F garden)"),
+        ("go to the hall and bring the chair back", "F(hall & F dock)"),
+        # ... and without a place, where the robot is: it adds no place
+        ("go to the kitchen, pick up a cup, go to the office and then go to the hall",
+         "F(kitchen & F(office & F hall))"),
+        ("go to the lobby and grab a coffee then go to g1", "F(lobby & F g1)"),
+        ("go to the garden, collect the apples and come back", "F(garden & F dock)"),
+        # drone verbs
+        ("hover over g2", "F g2"),
+        ("fly past the hall and go on to the office", "F(hall & F office)"),
+        ("head on to the garden", "F garden"),
+        ("take off and fly to the lobby", "F lobby"),
+        ("the drone should make its way to g1", "F g1"),
+        # fillers and sequencing words
+        ("hey go to the office thank you", "F office"),
+        ("so basically just go to the lobby", "F lobby"),
+        ("first go to g1 second go to g2 and third go to g3", "F(g1 & F(g2 & F g3))"),
+        ("go to the hall then the lobby then back to the office", "F(hall & F(lobby & F office))"),
+        ("when you are done in the kitchen, go to the garden", "F(kitchen & F garden)"),
+        ("go to the office and come back here", "F(office & F dock)"),
+        # "and also" joins tasks in any order
+        ("go to the office and also go to the lobby", "F office & F lobby"),
+        # the subject after a fronted clause without a comma
+        ("after the robot has been in the hall it must avoid the lobby", "G(hall -> G !lobby)"),
+        ("once you reach g1 it should go to g2", "F(g1 & F g2)"),
+    ],
 }
 
 ALL = [(c, t, f) for c, lst in CASES.items() for t, f in lst]
@@ -503,7 +545,8 @@ def test_every_lexicon_terminal_is_a_grammar_terminal() -> None:
             declared.update(line.split()[1:])
     used = {t for terms in lexicon().phrases.values() for t in terms}
     # THERE and THEM (anaphors) and NUMn become REG (lists of REG) and NUM before parsing
-    assert {t for t in used if not t.startswith("NUM")} - {"THERE", "THEM"} <= declared
+    # TASK, FETCH and DELIVER (verbs of tasks) become VISIT / GO or are refused
+    assert {t for t in used if not t.startswith("NUM")} - {"THERE", "THEM", "TASK", "FETCH", "DELIVER"} <= declared
 
 
 # -- the derivation cache (fast) against parsing every time (slow oracle) --------------
@@ -585,3 +628,33 @@ def test_translation_records_whether_embeddings_took_part(monkeypatch) -> None:
 def test_crowd_phrasings_outside_the_grammar_are_refused(text: str) -> None:
     with pytest.raises(TranslationError):
         translate(text, REGIONS, embeddings=False)
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "do not clean the kitchen",  # not cleaning it is not staying out of it
+        "never pick up the cup in the kitchen",
+        "go to the office without cleaning the hall",
+        "the office must not be cleaned",
+        "pick up the cup",  # no place
+        "deliver the box",
+        "bring the box over there",  # "there" with no place named before
+        "take the bread to",  # no object place
+    ],
+)
+def test_tasks_on_things_and_negated_tasks_are_refused(text: str) -> None:
+    with pytest.raises((TranslationError, UnknownReferenceError)):
+        translate(text, REGIONS, embeddings=False)
+
+
+def test_task_verbs_are_rewritten_to_visits_before_parsing() -> None:
+    idx = region_index(REGIONS)
+    for text, kinds in [
+        ("pick up the box in the kitchen", ["VISIT", "REG"]),
+        ("bring the tray from the kitchen to the hall", ["GO", "FROM", "REG", "TO", "REG"]),
+        ("go to the hall, grab a cup, go to g1", ["GO", "TO", "REG", "COMMA", "GO", "TO", "REG"]),
+        ("never clean the office", ["NEVER", "TASK", "REG"]),
+    ]:
+        toks = tokenize(text)
+        assert [t.kind for t in prepare(terminals(toks, idx.find_mentions(toks)))] == kinds, text

@@ -201,6 +201,7 @@ def terminals(
         else:
             out.append(Terminal("UNK", (tokens[i],)))
         i += 1
+    out = _task_objects(out)
     # "it" as the subject ("until it reaches A", "it must go to A"): the robot, not a place
     _subject_pronoun(out)
     # "until you arrive", "once you arrive": the arrival is at the latest destination
@@ -218,6 +219,90 @@ def terminals(
     return out
 
 
+_THING_PRONOUNS = frozenset({("it",), ("them",), ("this",), ("that",), ("these",), ("those",), ("one",)})
+_CLAUSE_END = frozenset({"COMMA", "PERIOD", "AND", "THEN", "FINALLY", "BUT"})
+
+
+def _is_thing(t: Terminal) -> bool:
+    """A word of a task's object that is not a place: unknown words ("the box") and
+    pronouns read as a thing ("bring it to B")."""
+    return t.mention is None and (t.kind == "UNK" or (t.kind in ("REG", "THEM") and t.words in _THING_PRONOUNS))
+
+
+_TASK_NEGATORS = frozenset({"NOT", "NEVER", "FORBID", "WITHOUT", "STOP", "NEITHER", "NOR", "AVOID"})
+
+
+def _negated(terms: list[Terminal], k: int) -> bool:
+    """Whether a negation governs the verb at ``k`` (in its clause, before it)."""
+    for t in reversed(terms[:k]):
+        if t.kind in _TASK_NEGATORS:
+            return True
+        if t.kind in _CLAUSE_START:
+            return False
+    return False
+
+
+def _task_objects(terms: list[Terminal]) -> list[Terminal]:
+    """Verbs of tasks on things ("pick up", "grab", "fetch", "deliver", "bring"; "take" and
+    "get" when a thing follows): the thing is not a place, the place is the one the
+    preposition after it names, and doing the task there is visiting it.  "pick up the
+    box in / from / at A" and "deliver the box to / at A" are "visit A"; "bring the box
+    from A to B" is "go from A to B"; "bring it back" is "come back".  A task on a thing
+    with no place ("go to A, pick up the cup, then go to B") is done where the robot is
+    and adds no place; the clause is dropped with the connective before it.  A task verb
+    left in any other shape stays and is refused."""
+    out = list(terms)
+    k = 0
+    while k < len(out):
+        t = out[k]
+        if t.kind in ("TASK", "FETCH", "DELIVER") and _negated(out, k):
+            k += 1  # "never pick up the cup in A", "do not clean A": not "never enter A"
+            continue
+        if t.kind == "TASK":  # "clean the bedroom", "inspect A": a visit of the place
+            out[k] = Terminal("VISIT", t.words)
+            k += 1
+            continue
+        verb = t.kind in ("FETCH", "DELIVER") or (
+            t.kind == "GO" and t.words[:1] and t.words[0] in _TAKE_GET and len(t.words) == 1
+        )
+        if not verb:
+            k += 1
+            continue
+        j = k + 1
+        while j < len(out) and _is_thing(out[j]) and out[j].words != ("back",):
+            j += 1
+        if j == k + 1:  # no thing: "take A to B" is a route, "get to A" a visit
+            k += 1
+            continue
+        kind = "DELIVER" if t.kind == "GO" and t.words[0] in verb_forms("take") else t.kind
+        nxt = out[j] if j < len(out) else None
+        after = out[j + 1] if j + 1 < len(out) else None
+        place = after is not None and after.kind == "REG" and after.mention is not None
+        if nxt is not None and nxt.words == ("back",) and nxt.kind == "UNK" and kind == "DELIVER":
+            out[k : j + 1] = [Terminal("GO", t.words), Terminal("BACK", ("back",))]
+            k += 2
+        elif nxt is not None and place and nxt.kind == "FROM" and kind == "DELIVER":
+            out[k:j] = [Terminal("GO", t.words)]  # "bring the box from A to B"
+            k += 1
+        elif nxt is not None and place and (nxt.kind in ("IN", "FROM") or (nxt.kind == "TO" and kind == "DELIVER")):
+            out[k : j + 1] = [Terminal("VISIT", t.words)]
+            k += 1
+        elif t.kind != "GO" and (nxt is None or nxt.kind in _CLAUSE_END):
+            # no place: the task is done where the robot is
+            start = k
+            if start and out[start - 1].kind in ("COMMA", "AND", "THEN"):
+                start -= 1
+                if start and out[start - 1].kind == "COMMA":
+                    start -= 1
+            elif nxt is not None and nxt.kind in ("COMMA", "AND"):
+                j += 1  # "pick up the cup and go to B"
+            del out[start:j]
+            k = start
+        else:
+            k = j
+    return out
+
+
 def _latest_destination(out: list[Terminal]) -> str | None:
     for k in range(len(out) - 1, -1, -1):
         if out[k].kind == "REG" and out[k].mention is not None and _goal_like(out[: k + 1]):
@@ -225,6 +310,7 @@ def _latest_destination(out: list[Terminal]) -> str | None:
     return None
 
 
+_TAKE_GET = frozenset(verb_forms("take") + verb_forms("get") + verb_forms("bring"))
 _SUBJECT_AFTER = frozenset({"MUST", "MAY", "NOT", "NEVER", "ALWAYS", "EVENTUALLY"})
 _VERBS = frozenset({"GO", "VISIT", "AVOID", "STAY", "LEAVE", "KEEP", "STOP", "PATROL", "BE", "FORBID"})
 _CLAUSE_START = frozenset({"PERIOD", "COMMA", "AND", "THEN", "BUT", "UNTIL", "BEFORE", "AFTER", "ONCE",
@@ -238,8 +324,14 @@ def _subject_pronoun(out: list[Terminal]) -> None:
     k = 0
     while k < len(out):
         t = out[k]
+        # after a fronted subordinate clause without a comma ("after you reach A it must
+        # avoid B") the subject follows the clause's place, and a modal must follow it
+        fronted = (
+            k > 0 and out[k - 1].kind == "REG" and _in_subordinate(out[:k])
+            and k + 1 < len(out) and out[k + 1].kind in _SUBJECT_AFTER
+        )
         if t.kind in ("REG", "UNK") and t.mention is None and t.words == ("it",) and (
-            k == 0 or out[k - 1].kind in _CLAUSE_START
+            k == 0 or out[k - 1].kind in _CLAUSE_START or fronted
         ):
             j = k + 1
             while j < len(out) and out[j].kind in _SUBJECT_AFTER:
