@@ -81,7 +81,13 @@ HELDOUT4 = [
     if line
 ]
 
-ALL_ROWS = ROWS + HELDOUT + HELDOUT2 + HELDOUT3 + HELDOUT4
+HELDOUT5 = [
+    json.loads(line)
+    for line in (DIR.parent / "nl_heldout" / "heldout5.jsonl").read_text(encoding="utf-8").splitlines()
+    if line
+]
+
+ALL_ROWS = ROWS + HELDOUT + HELDOUT2 + HELDOUT3 + HELDOUT4 + HELDOUT5
 
 
 @pytest.mark.parametrize("row", ALL_ROWS, ids=[r["id"] for r in ALL_ROWS])
@@ -143,20 +149,27 @@ def test_third_heldout_set_is_separate_and_is_what_its_generator_writes() -> Non
         assert row["regions"] == regions
 
 
-def test_fourth_heldout_set_is_separate_and_is_what_its_generator_writes() -> None:
+@pytest.mark.parametrize(("rows", "earlier", "script", "minimum"), [
+    ("HELDOUT4", ("ROWS", "HELDOUT", "HELDOUT2", "HELDOUT3"), "make_heldout4.py", 200),
+    ("HELDOUT5", ("ROWS", "HELDOUT", "HELDOUT2", "HELDOUT3", "HELDOUT4"), "make_heldout5.py", 80),
+])
+def test_later_heldout_sets_are_separate_and_are_what_their_generators_write(
+    rows: str, earlier: tuple[str, ...], script: str, minimum: int
+) -> None:
     import importlib.util
 
-    assert len(HELDOUT4) >= 200
-    texts = {r["text"] for r in HELDOUT4}
-    assert len(texts) == len(HELDOUT4)
-    assert not texts & {r["text"] for r in ROWS + HELDOUT + HELDOUT2 + HELDOUT3}
-    assert len({r["id"] for r in HELDOUT4}) == len(HELDOUT4)
-    path = DIR.parent / "nl_heldout" / "make_heldout4.py"
-    spec = importlib.util.spec_from_file_location("make_heldout4", path)
+    these = globals()[rows]
+    assert len(these) >= minimum
+    texts = {r["text"] for r in these}
+    assert len(texts) == len(these)
+    assert not texts & {r["text"] for name in earlier for r in globals()[name]}
+    assert len({r["id"] for r in these}) == len(these)
+    path = DIR.parent / "nl_heldout" / script
+    spec = importlib.util.spec_from_file_location(script[:-3], path)
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
-    assert len(HELDOUT4) == len(mod.LINES)
-    for row, (construction, text, ltl, regions) in zip(HELDOUT4, mod.LINES, strict=True):
+    assert len(these) == len(mod.LINES)
+    for row, (construction, text, ltl, regions) in zip(these, mod.LINES, strict=True):
         assert (row["construction"], row["text"], row["ltl"]) == (construction, text, ltl)
         assert row["regions"] == regions
 

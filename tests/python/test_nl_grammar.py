@@ -429,6 +429,30 @@ CASES: dict[str, list[tuple[str, str]]] = {
         # the subject after a fronted clause without a comma
         ("after the robot has been in the hall it must avoid the lobby", "G(hall -> G !lobby)"),
         ("once you reach g1 it should go to g2", "F(g1 & F g2)"),
+        # "go" before the verb of a task: the task says the motion
+        ("go clean the lobby and then come back", "F(lobby & F dock)"),
+        ("go and get the mail from the office", "F office"),
+        ("please fly over to the garden", "F garden"),
+        ("deliver this to the hall and do not enter g3", "F hall & G !g3"),
+        # a relative clause that only describes the place
+        ("go to the kitchen where the fridge is", "F kitchen"),
+        ("go to the office where the printers are and then go to the lobby", "F(office & F lobby)"),
+        # "home" / "base" is the start region
+        ("fly up to g1 and then fly back to base", "F(g1 & F dock)"),
+        ("go to the garden and come home", "F(garden & F dock)"),
+        ("land back at the dock", "F dock"),
+    ],
+    "when: a condition, like if": [
+        ("when you visit the kitchen, go to the office", "G(kitchen -> F office)"),
+        ("go to the hall when you reach g1", "G(g1 -> F hall)"),
+        ("when you reach g2 go to g3 right away", "G(g2 -> X g3)"),
+        ("when you are in the lobby, do not leave", "G(lobby -> G lobby)"),
+        ("when you have been to the garden, keep away from the hall for good", "G(garden -> G !hall)"),
+        # ... but an arrival at the place just named, and "when you are done with A", are
+        # that one occasion
+        ("go to g1 and when you arrive, go to g2", "F(g1 & F g2)"),
+        ("when you are done with the hall, go to the office", "F(hall & F office)"),
+        ("visit the garden and when you get there head to the lobby", "F(garden & F lobby)"),
     ],
 }
 
@@ -545,8 +569,9 @@ def test_every_lexicon_terminal_is_a_grammar_terminal() -> None:
             declared.update(line.split()[1:])
     used = {t for terms in lexicon().phrases.values() for t in terms}
     # THERE and THEM (anaphors) and NUMn become REG (lists of REG) and NUM before parsing
-    # TASK, FETCH and DELIVER (verbs of tasks) become VISIT / GO or are refused
-    assert {t for t in used if not t.startswith("NUM")} - {"THERE", "THEM", "TASK", "FETCH", "DELIVER"} <= declared
+    # TASK, FETCH and DELIVER (verbs of tasks) become VISIT / GO or are refused; REL
+    # (a relative clause describing a place) is dropped with its clause or refused
+    assert {t for t in used if not t.startswith("NUM")} - {"THERE", "THEM", "TASK", "FETCH", "DELIVER", "REL"} <= declared
 
 
 # -- the derivation cache (fast) against parsing every time (slow oracle) --------------
@@ -641,6 +666,9 @@ def test_crowd_phrasings_outside_the_grammar_are_refused(text: str) -> None:
         "deliver the box",
         "bring the box over there",  # "there" with no place named before
         "take the bread to",  # no object place
+        "go to the kitchen where you must not touch the oven",  # a clause with a negation
+        "go to the kitchen which is next to the office",  # a clause with a place
+        "go to where the fridge is",  # no place to describe
     ],
 )
 def test_tasks_on_things_and_negated_tasks_are_refused(text: str) -> None:
@@ -655,6 +683,8 @@ def test_task_verbs_are_rewritten_to_visits_before_parsing() -> None:
         ("bring the tray from the kitchen to the hall", ["GO", "FROM", "REG", "TO", "REG"]),
         ("go to the hall, grab a cup, go to g1", ["GO", "TO", "REG", "COMMA", "GO", "TO", "REG"]),
         ("never clean the office", ["NEVER", "TASK", "REG"]),
+        ("go clean the hall", ["VISIT", "REG"]),
+        ("go to the kitchen where the fridge is", ["GO", "TO", "REG"]),
     ]:
         toks = tokenize(text)
         assert [t.kind for t in prepare(terminals(toks, idx.find_mentions(toks)))] == kinds, text

@@ -201,7 +201,7 @@ def terminals(
         else:
             out.append(Terminal("UNK", (tokens[i],)))
         i += 1
-    out = _task_objects(out)
+    out = _relative_clauses(_task_objects(out))
     # "it" as the subject ("until it reaches A", "it must go to A"): the robot, not a place
     _subject_pronoun(out)
     # "until you arrive", "once you arrive": the arrival is at the latest destination
@@ -216,6 +216,8 @@ def terminals(
             ref = before if before is not None else (last_region if out[k - 1].kind == "UNTIL" else None)
             if ref is not None:
                 out.insert(k + 1, Terminal("REG", (), region=ref))
+                if out[k - 1].kind == "WHEN":  # "go to A and when you arrive, ...": that arrival
+                    out[k - 1] = Terminal("AFTER", out[k - 1].words)
     return out
 
 
@@ -255,6 +257,23 @@ def _task_objects(terms: list[Terminal]) -> list[Terminal]:
     k = 0
     while k < len(out):
         t = out[k]
+        if (
+            t.kind == "GO"
+            and len(t.words) == 1
+            and t.words[0] in _GO_COME
+            and (k == 0 or out[k - 1].kind in _CLAUSE_START or out[k - 1].kind == "MUST")
+        ):
+            # "go clean the bedroom", "go and get the mail from A": the verb of the task
+            # says the motion
+            skip = 2 if k + 2 < len(out) and out[k + 1].kind == "AND" else 1
+            v = out[k + skip] if k + skip < len(out) else None
+            if v is not None and (
+                v.kind in ("TASK", "FETCH", "DELIVER")
+                or (v.kind == "GO" and v.words[:1] and v.words[0] in _TAKE_GET and k + skip + 1 < len(out)
+                    and _is_thing(out[k + skip + 1]))
+            ):
+                del out[k : k + skip]
+                continue
         if t.kind in ("TASK", "FETCH", "DELIVER") and _negated(out, k):
             k += 1  # "never pick up the cup in A", "do not clean A": not "never enter A"
             continue
@@ -271,7 +290,7 @@ def _task_objects(terms: list[Terminal]) -> list[Terminal]:
         j = k + 1
         while j < len(out) and _is_thing(out[j]) and out[j].words != ("back",):
             j += 1
-        if j == k + 1:  # no thing: "take A to B" is a route, "get to A" a visit
+        if j == k + 1 and t.kind == "GO":  # no thing: "take A to B" is a route, "get to A" a visit
             k += 1
             continue
         kind = "DELIVER" if t.kind == "GO" and t.words[0] in verb_forms("take") else t.kind
@@ -287,7 +306,7 @@ def _task_objects(terms: list[Terminal]) -> list[Terminal]:
         elif nxt is not None and place and (nxt.kind in ("IN", "FROM") or (nxt.kind == "TO" and kind == "DELIVER")):
             out[k : j + 1] = [Terminal("VISIT", t.words)]
             k += 1
-        elif t.kind != "GO" and (nxt is None or nxt.kind in _CLAUSE_END):
+        elif t.kind != "GO" and j > k + 1 and (nxt is None or nxt.kind in _CLAUSE_END):
             # no place: the task is done where the robot is
             start = k
             if start and out[start - 1].kind in ("COMMA", "AND", "THEN"):
@@ -303,6 +322,25 @@ def _task_objects(terms: list[Terminal]) -> list[Terminal]:
     return out
 
 
+def _relative_clauses(terms: list[Terminal]) -> list[Terminal]:
+    """A relative clause that only describes a place ("the kitchen where the fridge is",
+    "the garage where the car is parked") is dropped: it holds words the lexicon does not
+    know and nothing else but "be" and prepositions, and it ends the clause.  One with a
+    place, a verb, a negation or a time word in it is left (and refused)."""
+    out = list(terms)
+    k = 1
+    while k < len(out):
+        if out[k].kind == "REL" and out[k - 1].kind == "REG" and out[k - 1].mention is not None:
+            j = k + 1
+            while j < len(out) and out[j].kind in ("UNK", "BE", "IN", "FROM"):
+                j += 1
+            if any(t.kind == "UNK" for t in out[k + 1 : j]) and (j == len(out) or out[j].kind in _CLAUSE_END):
+                del out[k:j]
+                continue
+        k += 1
+    return out
+
+
 def _latest_destination(out: list[Terminal]) -> str | None:
     for k in range(len(out) - 1, -1, -1):
         if out[k].kind == "REG" and out[k].mention is not None and _goal_like(out[: k + 1]):
@@ -310,6 +348,7 @@ def _latest_destination(out: list[Terminal]) -> str | None:
     return None
 
 
+_GO_COME = frozenset(("go", "come"))
 _TAKE_GET = frozenset(verb_forms("take") + verb_forms("get") + verb_forms("bring"))
 _SUBJECT_AFTER = frozenset({"MUST", "MAY", "NOT", "NEVER", "ALWAYS", "EVENTUALLY"})
 _VERBS = frozenset({"GO", "VISIT", "AVOID", "STAY", "LEAVE", "KEEP", "STOP", "PATROL", "BE", "FORBID"})
@@ -599,8 +638,8 @@ sub: UNTIL ev                                   -> s_until
    | WHILE act                                  -> s_while
    | AVOID np                                   -> s_avoiding
    | ONTHEWAY                                   -> s_ontheway
-   | WHEN ev                                    -> s_after
-   | WHEN posact                                -> s_while
+   | WHEN ev                                    -> s_if
+   | WHEN posact                                -> s_when_while
    | ASLONGAS AVOID np                          -> s_avoiding
    | ONTHEWAY TO np                             -> s_ontheway_to
    | FROM ev                                    -> s_after
@@ -1479,6 +1518,17 @@ def _ev(tree: Tree[Token], ctx: _Ctx) -> tuple[Formula, bool]:
     return np.any(), state
 
 
+def _first_token(tree: Tree[Token]) -> Token | None:
+    """The leftmost terminal of a derivation."""
+    for c in tree.children:
+        if hasattr(c, "type"):
+            return cast("Token", c)
+        t = _first_token(c)
+        if t is not None:
+            return t
+    return None
+
+
 def _sub(tree: Tree[Token], ctx: _Ctx) -> Sub:
     kind = tree.data[2:]
     sub, _ = _children(tree)
@@ -1492,6 +1542,11 @@ def _sub(tree: Tree[Token], ctx: _Ctx) -> Sub:
         return Sub("while", act=_posact(sub[0], ctx, neg=True))
     if kind == "avoiding":  # "go to B, avoiding A"
         return Sub("while", act=Act("avoid", _np(sub[0], ctx)))
+    if kind == "when_while":  # "when going to B": while; "when you have visited B" is no "while"
+        first = _first_token(sub[0])
+        if first is None or not _tok(ctx, first).words or not _tok(ctx, first).words[0].endswith("ing"):
+            raise Reject("when + a finite verb is not 'while'")
+        return Sub("while", act=_posact(sub[0], ctx))
     if kind == "while":
         if sub[0].data in ("act", "a_not", "a_never_np", "a_forbid"):
             return Sub(kind, act=_act(sub[0], ctx))
