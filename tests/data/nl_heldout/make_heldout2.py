@@ -9,8 +9,12 @@ root: ``python tests/data/nl_heldout/make_heldout2.py``.
 
 from __future__ import annotations
 
-import json
+import sys
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from heldout_common import at_least, at_most, exactly, strict, right_after_only, write_set  # noqa: E402
 
 HOME = ["kitchen", "bathroom", "garage", "attic", "laundry_room", "nursery", "study", "porch",
         "basement", "living_room"]
@@ -49,29 +53,6 @@ TOWN = [
     {"name": "harbor_dental", "description": "Harbor View Dental (dentist)"},
     START,
 ]
-
-
-def at_least(a: str, n: int) -> str:
-    f = f"F {a}"
-    for _ in range(n - 1):
-        f = f"F({a} & F(!{a} & {f}))"
-    return f
-
-
-def at_most(a: str, n: int) -> str:
-    return f"!({at_least(a, n + 1)})"
-
-
-def exactly(a: str, n: int) -> str:
-    return f"({at_least(a, n)}) & {at_most(a, n)}"
-
-
-def strict(a: str, b: str) -> str:
-    return f"(!{b} U {a}) & F {b} & (!{a} U ({a} U (!{a} U {b})))"
-
-
-def right_after_only(a: str, b: str) -> str:
-    return f"G(({a} -> X {b}) & (X {b} -> {a}))"
 
 
 # (construction, text, ltl or None for a refusal, regions)
@@ -325,18 +306,7 @@ LINES: list[tuple[str, str, str | None, list]] = [
 
 
 def main() -> None:
-    out = Path(__file__).with_name("heldout2.jsonl")
-    counts: dict[str, int] = {}
-    rows = []
-    for construction, text, ltl, regions in LINES:
-        counts[construction] = counts.get(construction, 0) + 1
-        row = {"id": f"h2-{construction}-{counts[construction]:03d}", "construction": construction,
-               "text": text, "ltl": ltl, "regions": regions}
-        if ltl is None:
-            row["expect"] = "refuse"
-        rows.append(row)
-    out.write_text("".join(json.dumps(r, ensure_ascii=False) + "\n" for r in rows), encoding="utf-8")
-    print(len(rows), "lines")
+    write_set(LINES, "h2", Path(__file__).with_name("heldout2.jsonl"))
 
 
 if __name__ == "__main__":

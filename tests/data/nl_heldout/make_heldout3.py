@@ -14,47 +14,27 @@ repository root: ``python tests/data/nl_heldout/make_heldout3.py``.
 
 from __future__ import annotations
 
-import json
+import sys
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from heldout_common import (  # noqa: E402
+    at_least,
+    at_most,
+    exactly,
+    ordered,
+    right_after_only,
+    stay_not_before,
+    strict,
+    write_set,
+)
 
 CAMPUS = ["library", "gym", "dorm", "quad", "bookstore", "chemistry_lab", "parking_lot", "chapel"]
 ROOMS = ["red_room", "blue_room", "green_room", "yellow_room", "orange_room", "purple_room"]
 G = [f"g{i}" for i in range(1, 7)]
 TOWN = ["bank", "post_office", "bus_stop", "fountain", "bridge", "church", "gas_station", "market"]
 DEPOT = ["dock", "freezer", "forklift_bay", "packing_area", "charging_station", "ramp"]
-
-
-def at_least(a: str, n: int) -> str:
-    f = f"F {a}"
-    for _ in range(n - 1):
-        f = f"F({a} & F(!{a} & {f}))"
-    return f
-
-
-def at_most(a: str, n: int) -> str:
-    return f"!({at_least(a, n + 1)})"
-
-
-def exactly(a: str, n: int) -> str:
-    return f"({at_least(a, n)}) & {at_most(a, n)}"
-
-
-def ordered(a: str, b: str) -> str:
-    """b, but not before a."""
-    return f"(!{b} U {a}) & F {b}"
-
-
-def strict(a: str, b: str) -> str:
-    return f"(!{b} U {a}) & F {b} & (!{a} U ({a} U (!{a} U {b})))"
-
-
-def right_after_only(a: str, b: str) -> str:
-    return f"G(({a} -> X {b}) & (X {b} -> {a}))"
-
-
-def stay_not_before(a: str, b: str) -> str:
-    """go to a and stay there, but not before b."""
-    return f"(!{a} U {b}) & F G {a}"
 
 
 # (construction, text, ltl or None for a refusal, regions)
@@ -312,18 +292,7 @@ LINES: list[tuple[str, str, str | None, list]] = [
 
 
 def main() -> None:
-    out = Path(__file__).with_name("heldout3.jsonl")
-    counts: dict[str, int] = {}
-    rows = []
-    for construction, text, ltl, regions in LINES:
-        counts[construction] = counts.get(construction, 0) + 1
-        row = {"id": f"h3-{construction}-{counts[construction]:03d}", "construction": construction,
-               "text": text, "ltl": ltl, "regions": regions}
-        if ltl is None:
-            row["expect"] = "refuse"
-        rows.append(row)
-    out.write_text("".join(json.dumps(r, ensure_ascii=False) + "\n" for r in rows), encoding="utf-8")
-    print(len(rows), "lines")
+    write_set(LINES, "h3", Path(__file__).with_name("heldout3.jsonl"))
 
 
 if __name__ == "__main__":

@@ -11,13 +11,12 @@ from the repository root: ``python tests/data/nl_heldout/make_heldout5.py``.
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from heldout_formulas import at_least, at_most, exactly, ordered, strict, unless  # noqa: E402
+from heldout_common import at_least, at_most, exactly, ordered, strict, unless, write_set  # noqa: E402
 
 HOME = {"name": "home_base", "description": "home base where the robot starts"}
 CITY = ["museum", "harbor", "lighthouse", "plaza", "train_station", "hospital", "rooftop"]
@@ -153,18 +152,7 @@ LINES: list[tuple[str, str, str | None, list]] = [
 
 
 def main() -> None:
-    out = Path(__file__).with_name("heldout5.jsonl")
-    counts: dict[str, int] = {}
-    rows = []
-    for construction, text, ltl, regions in LINES:
-        counts[construction] = counts.get(construction, 0) + 1
-        row = {"id": f"h5-{construction}-{counts[construction]:03d}", "construction": construction,
-               "text": text, "ltl": ltl, "regions": regions}
-        if ltl is None:
-            row["expect"] = "refuse"
-        rows.append(row)
-    out.write_text("".join(json.dumps(r, ensure_ascii=False) + "\n" for r in rows), encoding="utf-8")
-    print(len(rows), "lines")
+    write_set(LINES, "h5", Path(__file__).with_name("heldout5.jsonl"))
 
 
 if __name__ == "__main__":
