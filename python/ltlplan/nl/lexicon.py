@@ -22,6 +22,8 @@ __all__ = [
     "GENERIC_NOUNS",
     "HEAD_SYNONYMS",
     "NUMBER_WORDS",
+    "WORD_OF_NUMBER",
+    "WORD_OF_ORDINAL",
     "ORDINAL_WORDS",
     "STRONG_HEADS",
     "all_phrase_words",
@@ -1559,6 +1561,10 @@ ORDINAL_WORDS: dict[str, int] = {
     "nineteenth": 19,
     "twentieth": 20,
 }
+
+#: The word for a number and for an ordinal (the inverse maps; the last word of a value wins).
+WORD_OF_NUMBER: dict[int, str] = {v: k for k, v in NUMBER_WORDS.items()}
+WORD_OF_ORDINAL: dict[int, str] = {v: k for k, v in ORDINAL_WORDS.items()}
 
 #: Common English words that must never be "corrected" into a keyword by the speller.
 COMMON_WORDS: frozenset[str] = frozenset(

@@ -26,7 +26,7 @@ import unicodedata
 from collections.abc import Callable, Iterable
 from functools import lru_cache
 
-from .lexicon import NUMBER_WORDS, ORDINAL_WORDS
+from .lexicon import NUMBER_WORDS, WORD_OF_NUMBER, WORD_OF_ORDINAL
 
 __all__ = [
     "POLARITY_WORDS",
@@ -40,8 +40,6 @@ __all__ = [
     "tokenize",
 ]
 
-_NUMBER_BY_VALUE = {v: k for k, v in NUMBER_WORDS.items()}
-_ORDINAL_BY_VALUE = {v: k for k, v in ORDINAL_WORDS.items()}
 
 _CONTRACTIONS: list[tuple[re.Pattern[str], str]] = [
     (re.compile(r"\bcan'?t\b"), "can not"),
@@ -263,7 +261,7 @@ def _tokenize_cached(text: str) -> tuple[str, ...]:
         m = _NUMERIC_ORDINAL.match(tok)
         if m:
             val = int(m.group(1))
-            out.append(_ORDINAL_BY_VALUE.get(val, m.group(1)))
+            out.append(WORD_OF_ORDINAL.get(val, m.group(1)))
             continue
         m = _SPLIT_ALNUM.match(tok)
         if m:
@@ -482,11 +480,11 @@ def number_value(token: str) -> int | None:
 def number_variants(value: int) -> list[str]:
     """Spellings of a number inside a region name: ``3`` -> ``["3", "three"]``."""
     out = [str(value)]
-    if value in _NUMBER_BY_VALUE:
-        out.append(_NUMBER_BY_VALUE[value])
+    if value in WORD_OF_NUMBER:
+        out.append(WORD_OF_NUMBER[value])
     return out
 
 
 def ordinal_variants(value: int) -> list[str]:
     """``1`` -> ``["first"]`` (the tokenizer already turns ``1st`` into ``first``)."""
-    return [_ORDINAL_BY_VALUE[value]] if value in _ORDINAL_BY_VALUE else []
+    return [WORD_OF_ORDINAL[value]] if value in WORD_OF_ORDINAL else []

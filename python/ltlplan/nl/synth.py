@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from .grounding import coerce_regions
-from .lexicon import NUMBER_WORDS, ORDINAL_WORDS
+from .lexicon import WORD_OF_NUMBER, WORD_OF_ORDINAL
 
 __all__ = ["DEFAULT_REGIONS", "PATTERNS", "generate_pairs", "render_region", "write_jsonl"]
 
@@ -54,8 +54,6 @@ DEFAULT_REGIONS: tuple[str, ...] = (
     "loading_bay",
 )
 
-_NUM = {v: k for k, v in NUMBER_WORDS.items()}
-_ORD = {v: k for k, v in ORDINAL_WORDS.items()}
 
 
 def render_region(name: str, rng: random.Random) -> str:
@@ -64,11 +62,11 @@ def render_region(name: str, rng: random.Random) -> str:
     if len(parts) == 1 and name[:1].isalpha() and name[1:].isdigit():
         n = int(name[1:])
         prefix = {"g": "goal", "r": "room", "l": "landmark", "w": "waypoint"}.get(name[0], name[0])
-        return rng.choice([name, name, f"{prefix} {n}", f"{prefix} {_NUM.get(n, n)}"])
+        return rng.choice([name, name, f"{prefix} {n}", f"{prefix} {WORD_OF_NUMBER.get(n, n)}"])
     if len(parts) == 2 and parts[1].isdigit():
         n = int(parts[1])
         return rng.choice(
-            [f"{parts[0]} {n}", f"{parts[0]} {_NUM.get(n, n)}", f"the {_ORD.get(n, n)} {parts[0]}"]
+            [f"{parts[0]} {n}", f"{parts[0]} {WORD_OF_NUMBER.get(n, n)}", f"the {WORD_OF_ORDINAL.get(n, n)} {parts[0]}"]
         )
     words = " ".join(parts)
     return rng.choice([f"the {words}", f"the {words}", words])
