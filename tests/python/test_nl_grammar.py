@@ -441,6 +441,10 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("fly up to g1 and then fly back to base", "F(g1 & F dock)"),
         ("go to the garden and come home", "F(garden & F dock)"),
         ("land back at the dock", "F dock"),
+        ("go to g1, then g2, then walk back", "F(g1 & F(g2 & F dock))"),
+        ("you are not allowed in the garden", "G !garden"),
+        ("go to the office but the robot is not permitted into the hall", "F office & G !hall"),
+        ("go to the lobby, you can pass through the hall if you need to", "F lobby"),
     ],
     "when: a condition, like if": [
         ("when you visit the kitchen, go to the office", "G(kitchen -> F office)"),
