@@ -388,6 +388,76 @@ CASES: dict[str, list[tuple[str, str]]] = {
         ("go straight to the hall right after you visit g1", "F(g1 & X hall)"),
         ("make sure not to visit the lobby until you have been to the hall", "(!lobby U hall) & F lobby"),
     ],
+    "robot registers: task verbs, drone verbs, fillers": [
+        # a task on a place is a visit of it
+        ("clean the kitchen then return to the dock", "F(kitchen & F dock)"),
+        ("vacuum the hall, mop the kitchen and then go to the garden", "F(hall & F(kitchen & F garden))"),
+        ("inspect g1 and after that inspect g2", "F(g1 & F g2)"),
+        ("keep checking the lobby and the office over and over", "G F lobby & G F office"),
+        ("stay out of the garden until you have cleaned the office", "!garden U office"),
+        ("whenever you sweep the hall, go to the lobby afterwards", "G(hall -> F lobby)"),
+        ("the office must be cleaned", "F office"),
+        ("take a picture of g3", "F g3"),
+        # a task on a thing is done at the place its preposition names
+        ("pick up the box in the kitchen", "F kitchen"),
+        ("grab the keys from the office and bring them to the garden", "F(office & F garden)"),
+        ("fetch the mail from the lobby and deliver it to g2", "F(lobby & F g2)"),
+        ("bring the tray from the kitchen to the hall", "F(kitchen & F hall)"),
+        ("take the parcel to the lobby", "F lobby"),
+        ("get the broom from the hall and drop it off at the garden", "F(hall & F garden)"),
+        ("go to the hall and bring the chair back", "F(hall & F dock)"),
+        # ... and without a place, where the robot is: it adds no place
+        ("go to the kitchen, pick up a cup, go to the office and then go to the hall",
+         "F(kitchen & F(office & F hall))"),
+        ("go to the lobby and grab a coffee then go to g1", "F(lobby & F g1)"),
+        ("go to the garden, collect the apples and come back", "F(garden & F dock)"),
+        # drone verbs
+        ("hover over g2", "F g2"),
+        ("fly past the hall and go on to the office", "F(hall & F office)"),
+        ("head on to the garden", "F garden"),
+        ("take off and fly to the lobby", "F lobby"),
+        ("the drone should make its way to g1", "F g1"),
+        # fillers and sequencing words
+        ("hey go to the office thank you", "F office"),
+        ("so basically just go to the lobby", "F lobby"),
+        ("first go to g1 second go to g2 and third go to g3", "F(g1 & F(g2 & F g3))"),
+        ("go to the hall then the lobby then back to the office", "F(hall & F(lobby & F office))"),
+        ("when you are done in the kitchen, go to the garden", "F(kitchen & F garden)"),
+        ("go to the office and come back here", "F(office & F dock)"),
+        # "and also" joins tasks in any order
+        ("go to the office and also go to the lobby", "F office & F lobby"),
+        # the subject after a fronted clause without a comma
+        ("after the robot has been in the hall it must avoid the lobby", "G(hall -> G !lobby)"),
+        ("once you reach g1 it should go to g2", "F(g1 & F g2)"),
+        # "go" before the verb of a task: the task says the motion
+        ("go clean the lobby and then come back", "F(lobby & F dock)"),
+        ("go and get the mail from the office", "F office"),
+        ("please fly over to the garden", "F garden"),
+        ("deliver this to the hall and do not enter g3", "F hall & G !g3"),
+        # a relative clause that only describes the place
+        ("go to the kitchen where the fridge is", "F kitchen"),
+        ("go to the office where the printers are and then go to the lobby", "F(office & F lobby)"),
+        # "home" / "base" is the start region
+        ("fly up to g1 and then fly back to base", "F(g1 & F dock)"),
+        ("go to the garden and come home", "F(garden & F dock)"),
+        ("land back at the dock", "F dock"),
+        ("go to g1, then g2, then walk back", "F(g1 & F(g2 & F dock))"),
+        ("you are not allowed in the garden", "G !garden"),
+        ("go to the office but the robot is not permitted into the hall", "F office & G !hall"),
+        ("go to the lobby, you can pass through the hall if you need to", "F lobby"),
+    ],
+    "when: a condition, like if": [
+        ("when you visit the kitchen, go to the office", "G(kitchen -> F office)"),
+        ("go to the hall when you reach g1", "G(g1 -> F hall)"),
+        ("when you reach g2 go to g3 right away", "G(g2 -> X g3)"),
+        ("when you are in the lobby, do not leave", "G(lobby -> G lobby)"),
+        ("when you have been to the garden, keep away from the hall for good", "G(garden -> G !hall)"),
+        # ... but an arrival at the place just named, and "when you are done with A", are
+        # that one occasion
+        ("go to g1 and when you arrive, go to g2", "F(g1 & F g2)"),
+        ("when you are done with the hall, go to the office", "F(hall & F office)"),
+        ("visit the garden and when you get there head to the lobby", "F(garden & F lobby)"),
+    ],
 }
 
 ALL = [(c, t, f) for c, lst in CASES.items() for t, f in lst]
@@ -503,7 +573,9 @@ def test_every_lexicon_terminal_is_a_grammar_terminal() -> None:
             declared.update(line.split()[1:])
     used = {t for terms in lexicon().phrases.values() for t in terms}
     # THERE and THEM (anaphors) and NUMn become REG (lists of REG) and NUM before parsing
-    assert {t for t in used if not t.startswith("NUM")} - {"THERE", "THEM"} <= declared
+    # TASK, FETCH and DELIVER (verbs of tasks) become VISIT / GO or are refused; REL
+    # (a relative clause describing a place) is dropped with its clause or refused
+    assert {t for t in used if not t.startswith("NUM")} - {"THERE", "THEM", "TASK", "FETCH", "DELIVER", "REL"} <= declared
 
 
 # -- the derivation cache (fast) against parsing every time (slow oracle) --------------
@@ -585,3 +657,38 @@ def test_translation_records_whether_embeddings_took_part(monkeypatch) -> None:
 def test_crowd_phrasings_outside_the_grammar_are_refused(text: str) -> None:
     with pytest.raises(TranslationError):
         translate(text, REGIONS, embeddings=False)
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "do not clean the kitchen",  # not cleaning it is not staying out of it
+        "never pick up the cup in the kitchen",
+        "go to the office without cleaning the hall",
+        "the office must not be cleaned",
+        "pick up the cup",  # no place
+        "deliver the box",
+        "bring the box over there",  # "there" with no place named before
+        "take the bread to",  # no object place
+        "go to the kitchen where you must not touch the oven",  # a clause with a negation
+        "go to the kitchen which is next to the office",  # a clause with a place
+        "go to where the fridge is",  # no place to describe
+    ],
+)
+def test_tasks_on_things_and_negated_tasks_are_refused(text: str) -> None:
+    with pytest.raises((TranslationError, UnknownReferenceError)):
+        translate(text, REGIONS, embeddings=False)
+
+
+def test_task_verbs_are_rewritten_to_visits_before_parsing() -> None:
+    idx = region_index(REGIONS)
+    for text, kinds in [
+        ("pick up the box in the kitchen", ["VISIT", "REG"]),
+        ("bring the tray from the kitchen to the hall", ["GO", "FROM", "REG", "TO", "REG"]),
+        ("go to the hall, grab a cup, go to g1", ["GO", "TO", "REG", "COMMA", "GO", "TO", "REG"]),
+        ("never clean the office", ["NEVER", "TASK", "REG"]),
+        ("go clean the hall", ["VISIT", "REG"]),
+        ("go to the kitchen where the fridge is", ["GO", "TO", "REG"]),
+    ]:
+        toks = tokenize(text)
+        assert [t.kind for t in prepare(terminals(toks, idx.find_mentions(toks)))] == kinds, text
