@@ -138,12 +138,18 @@ Dfa dfaFromJson(const nlohmann::json& j) {
   if (!jt.is_array()) fail("dfa.transitions", "must be an array of rows");
   std::vector<std::vector<int>> rows;
   for (std::size_t i = 0; i < jt.size(); ++i) rows.push_back(ints(jt[i], "dfa.transitions[" + std::to_string(i) + "]"));
-  int trap = -2;
-  if (j.contains("trap")) trap = j.at("trap").is_null() ? -1 : json_util::getInt(j.at("trap"), "dfa.trap");
+  // Absent or null: found (null promises there is none, which is checked); else checked.
+  const bool trap_null = j.contains("trap") && j.at("trap").is_null();
+  const int trap = j.contains("trap") && !trap_null ? json_util::getInt(j.at("trap"), "dfa.trap") : -2;
   std::vector<std::string> formulas;
   if (j.contains("state_formulas")) formulas = strings(j.at("state_formulas"), "dfa.state_formulas");
-  return Dfa(std::move(props), std::move(letters), n, initial, std::move(accepting), std::move(rows), trap,
-             std::move(formulas));
+  Dfa dfa(std::move(props), std::move(letters), n, initial, std::move(accepting), std::move(rows), trap,
+          std::move(formulas));
+  if (trap_null && dfa.trap() >= 0) {
+    fail("dfa.trap", "is null, but state " + std::to_string(dfa.trap()) +
+                         " is a non-accepting sink (give its index, or leave the field out)");
+  }
+  return dfa;
 }
 
 Dfa Dfa::fromJsonText(const std::string& text) { return dfaFromJson(parseJson(text, "dfa")); }

@@ -1,6 +1,7 @@
 #include "ltlplan/hoa.hpp"
 
 #include <algorithm>
+#include <climits>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -14,7 +15,8 @@ namespace ltlplan {
 namespace {
 
 constexpr int kMaxAllSubsetsProps = 16;
-constexpr int kMaxAps = 30;  // valuations are bitmasks of AP indices
+constexpr int kMaxAps = 64;  // valuations are 64-bit masks of AP indices
+constexpr int kMaxImplicitAps = 20;  // implicit labels: 2^AP edges per state
 
 [[noreturn]] void failAt(int line, int col, const std::string& msg) {
   throw HoaError("HOA line " + std::to_string(line) + ", column " + std::to_string(col) + ": " + msg);
@@ -30,8 +32,14 @@ struct Token {
   std::string text;  // as written (strings: unescaped value)
   int line = 0;
   int col = 0;
-  long long value = 0;  // Int
+  std::uint64_t value = 0;  // Int (up to 2^64 - 1: ltlplan-letters masks over 64 propositions)
 };
+
+/// A number used as a state, a mark or a count: at most INT_MAX.
+int smallInt(const Token& t) {
+  if (t.value > static_cast<std::uint64_t>(INT_MAX)) failAt(t.line, t.col, "number " + t.text + " is too large");
+  return static_cast<int>(t.value);
+}
 
 bool identStart(char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '_'; }
 bool identChar(char c) { return identStart(c) || (c >= '0' && c <= '9') || c == '-'; }
@@ -133,8 +141,11 @@ std::vector<Token> tokenize(const std::string& s) {
       while (j < n && digit(s[j])) ++j;
       t.kind = Tk::Int;
       t.text = s.substr(i, j - i);
-      if (t.text.size() > 9) failAt(t.line, t.col, "number " + t.text + " is too large");
-      t.value = std::stoll(t.text);
+      for (const char d : t.text) {
+        const auto dv = static_cast<std::uint64_t>(d - '0');
+        if (t.value > (UINT64_MAX - dv) / 10) failAt(t.line, t.col, "number " + t.text + " is too large");
+        t.value = t.value * 10 + dv;
+      }
       out.push_back(t);
       i = j;
       continue;
@@ -173,11 +184,11 @@ struct Label {
   enum Op { True, False, Ap, Not, And, Or } op = True;
   int ap = 0;
   std::shared_ptr<const Label> a, b;
-  bool eval(std::uint32_t mask) const {
+  bool eval(std::uint64_t mask) const {
     switch (op) {
       case True: return true;
       case False: return false;
-      case Ap: return ((mask >> ap) & 1U) != 0;
+      case Ap: return ((mask >> ap) & 1U) != 0;  // ap < kMaxAps
       case Not: return !a->eval(mask);
       case And: return a->eval(mask) && b->eval(mask);
       case Or: return a->eval(mask) || b->eval(mask);
@@ -216,7 +227,7 @@ struct Automaton {
   std::optional<std::vector<std::string>> ap;
   int acceptance_line = -1;  // -1: no Acceptance: header
   std::vector<Token> acceptance_values;
-  std::optional<std::vector<long long>> letters;
+  std::optional<std::vector<std::uint64_t>> letters;
   std::map<int, State> body;
 };
 
@@ -246,12 +257,12 @@ class Parser {
       if (name == "AP") {
         const auto vals = headerValues();
         if (vals.empty() || vals[0].kind != Tk::Int) err("'AP:' must start with the number of propositions", h);
-        const long long count = vals[0].value;
+        const std::uint64_t count = vals[0].value;
         std::vector<std::string> names;
         for (std::size_t i = 1; i < vals.size(); ++i) {
           if (vals[i].kind == Tk::Str) names.push_back(vals[i].text);
         }
-        if (names.size() != vals.size() - 1 || static_cast<long long>(names.size()) != count) {
+        if (names.size() != vals.size() - 1 || static_cast<std::uint64_t>(names.size()) != count) {
           err("'AP: " + std::to_string(count) + "' must be followed by exactly " + std::to_string(count) +
                   " quoted names",
               h);
@@ -260,7 +271,7 @@ class Parser {
           err("'AP:' lists the same proposition twice", h);
         }
         if (a.ap) err("'AP:' given twice", h);
-        if (count > kMaxAps) err("'AP: " + std::to_string(count) + "': at most " + std::to_string(kMaxAps) + " propositions are supported", h);
+        if (count > static_cast<std::uint64_t>(kMaxAps)) err("'AP: " + std::to_string(count) + "': at most " + std::to_string(kMaxAps) + " propositions are supported", h);
         a.ap = names;
         num_ap_ = static_cast<int>(count);
         continue;
@@ -268,7 +279,7 @@ class Parser {
       const auto vals = headerValues();
       if (name == "States") {
         if (vals.size() != 1 || vals[0].kind != Tk::Int) err("'States:' expects one integer", h);
-        a.states = static_cast<int>(vals[0].value);
+        a.states = smallInt(vals[0]);
       } else if (name == "Start") {
         if (vals.size() != 1 || vals[0].kind != Tk::Int) {
           for (const Token& v : vals) {
@@ -276,12 +287,12 @@ class Parser {
           }
           err("'Start:' expects one state number", h);
         }
-        a.start.push_back(static_cast<int>(vals[0].value));
+        a.start.push_back(smallInt(vals[0]));
       } else if (name == "Acceptance") {
         a.acceptance_line = h.line;
         a.acceptance_values = vals;
       } else if (name == "ltlplan-letters") {
-        std::vector<long long> masks;
+        std::vector<std::uint64_t> masks;
         for (const Token& v : vals) {
           if (v.kind != Tk::Int) err("'ltlplan-letters:' expects bitmask integers", h);
           masks.push_back(v.value);
@@ -344,7 +355,7 @@ class Parser {
     const Token& t = peek();
     if (t.kind != Tk::Int) err("expected " + what + " (an integer), got " + describe(t));
     take();
-    return static_cast<int>(t.value);
+    return smallInt(t);
   }
 
   std::vector<Token> headerValues() {
@@ -393,7 +404,7 @@ class Parser {
     }
     if (t.kind == Tk::Int) {
       take();
-      if (num_ap_ < 0 || t.value >= num_ap_) {
+      if (num_ap_ < 0 || t.value >= static_cast<std::uint64_t>(num_ap_)) {
         const int declared = std::max(num_ap_, 0);
         err("label uses AP index " + t.text + ", but the header declares " + std::to_string(declared) +
                 " atomic proposition(s) (AP: " + std::to_string(declared) + " ...)",
@@ -420,7 +431,7 @@ class Parser {
     std::set<int> out;
     if (!isPunct("{")) return out;
     take();
-    while (peek().kind == Tk::Int) out.insert(static_cast<int>(take().value));
+    while (peek().kind == Tk::Int) out.insert(smallInt(take()));
     if (!isPunct("}")) err("expected '}' to close the acceptance marks");
     take();
     return out;
@@ -441,7 +452,7 @@ std::pair<Acc, int> acceptanceOf(const Automaton& a) {
   if (vals.empty() || vals[0].kind != Tk::Int) {
     throw HoaError("HOA line " + std::to_string(line) + ": 'Acceptance:' must start with the number of sets");
   }
-  const long long count = vals[0].value;
+  const std::uint64_t count = vals[0].value;
   std::string cond;
   for (std::size_t i = 1; i < vals.size(); ++i) cond += vals[i].text;
   if (cond == "t") return {Acc::All, -1};
@@ -449,7 +460,7 @@ std::pair<Acc, int> acceptanceOf(const Automaton& a) {
   // Inf(k): tokens Ident "Inf", "(", Int k, ")"
   if (vals.size() == 5 && vals[1].kind == Tk::Ident && vals[1].text == "Inf" && vals[2].text == "(" &&
       vals[3].kind == Tk::Int && vals[4].text == ")" && vals[3].value < count) {
-    return {Acc::Inf, static_cast<int>(vals[3].value)};
+    return {Acc::Inf, smallInt(vals[3])};
   }
   throw HoaError("HOA line " + std::to_string(line) + ": unsupported acceptance condition 'Acceptance: " +
                  std::to_string(count) + " " + cond +
@@ -511,6 +522,13 @@ Dfa dfaFromHoa(const std::string& text, const HoaOptions& options) {
     throw HoaError("HOA: Start: " + std::to_string(start) + " is out of range (States: " + std::to_string(n) + ")");
   }
   const auto [kind, acc_set] = acceptanceOf(a);
+  // The states the text mentions (States: may declare more; those have no edges and are never
+  // reached): the tables below are as large as the input, not as the declared count.
+  int used = start + 1;
+  for (const auto& [q, st] : a.body) {
+    used = std::max(used, q + 1);
+    for (const Edge& e : st.edges) used = std::max(used, e.dest + 1);
+  }
 
   std::string alive;
   if (options.alive == "auto") {
@@ -546,8 +564,8 @@ Dfa dfaFromHoa(const std::string& text, const HoaOptions& options) {
     alphabet = sortedLetters(std::move(s));
   } else if (a.letters) {
     std::set<Letter> s;
-    for (long long m : *a.letters) {
-      if (m < 0 || (m >> aps.size()) != 0) {
+    for (const std::uint64_t m : *a.letters) {
+      if (aps.size() < 64 && (m >> aps.size()) != 0) {
         throw HoaError("HOA: 'ltlplan-letters:' mask " + std::to_string(m) + " uses AP indices beyond AP: " +
                        std::to_string(aps.size()));
       }
@@ -561,7 +579,9 @@ Dfa dfaFromHoa(const std::string& text, const HoaOptions& options) {
   } else {
     if (static_cast<int>(props.size()) > kMaxAllSubsetsProps) {
       throw HoaError("the automaton has " + std::to_string(props.size()) + " propositions; all 2^" +
-                     std::to_string(props.size()) + " letters is too many, pass HoaOptions::letters");
+                     std::to_string(props.size()) +
+                     " letters is too many; pass the letters that can occur (HoaOptions::letters, in Python "
+                     "letters=[...])");
     }
     std::set<Letter> s;
     for (std::uint32_t m = 0; m < (1U << props.size()); ++m) {
@@ -573,37 +593,42 @@ Dfa dfaFromHoa(const std::string& text, const HoaOptions& options) {
     }
     alphabet = sortedLetters(std::move(s));
   }
-  const std::uint32_t alive_bit = alive.empty() ? 0U : (1U << ap_index.at(alive));
-  std::vector<std::uint32_t> masks;
+  const std::uint64_t alive_bit = alive.empty() ? 0U : (std::uint64_t{1} << ap_index.at(alive));
+  std::vector<std::uint64_t> masks;
   for (const Letter& l : alphabet) {
-    std::uint32_t m = alive_bit;
-    for (const auto& p : l) m |= 1U << ap_index.at(p);
+    std::uint64_t m = alive_bit;
+    for (const auto& p : l) m |= std::uint64_t{1} << ap_index.at(p);
     masks.push_back(m);
   }
 
   // The edges of each state with their guards: (label or implicit valuation, edge).
   struct Guarded {
     LabelPtr label;
-    long long valuation = -1;  // implicit labels
+    std::uint64_t valuation = 0;  // implicit labels
     const Edge* edge = nullptr;
-    bool matches(std::uint32_t mask) const { return label ? label->eval(mask) : valuation == static_cast<long long>(mask); }
+    bool matches(std::uint64_t mask) const { return label ? label->eval(mask) : valuation == mask; }
   };
-  std::vector<std::vector<Guarded>> guarded(static_cast<std::size_t>(n));
+  std::vector<std::vector<Guarded>> guarded(static_cast<std::size_t>(used));
   for (const auto& [q, st] : a.body) {
     auto& out = guarded[static_cast<std::size_t>(q)];
     if (st.label) {
-      for (const Edge& e : st.edges) out.push_back({st.label, -1, &e});
+      for (const Edge& e : st.edges) out.push_back({st.label, 0, &e});
       continue;
     }
     std::size_t labelled = 0;
     for (const Edge& e : st.edges) labelled += e.label ? 1 : 0;
     if (labelled == st.edges.size()) {
-      for (const Edge& e : st.edges) out.push_back({e.label, -1, &e});
+      for (const Edge& e : st.edges) out.push_back({e.label, 0, &e});
       continue;
     }
     if (labelled > 0) {
       throw HoaError("HOA line " + std::to_string(st.line) + ": state " + std::to_string(q) +
                      " mixes labelled and unlabelled edges");
+    }
+    if (aps.size() > static_cast<std::size_t>(kMaxImplicitAps)) {
+      throw HoaError("HOA line " + std::to_string(st.line) + ": state " + std::to_string(q) +
+                     " uses implicit labels over " + std::to_string(aps.size()) + " propositions; at most " +
+                     std::to_string(kMaxImplicitAps) + " (2^AP edges per state), write explicit labels");
     }
     const std::size_t expected = std::size_t{1} << aps.size();
     if (st.edges.size() != expected) {
@@ -611,7 +636,7 @@ Dfa dfaFromHoa(const std::string& text, const HoaOptions& options) {
                      " uses implicit labels with " + std::to_string(st.edges.size()) + " edges; expected 2^" +
                      std::to_string(aps.size()) + " = " + std::to_string(expected));
     }
-    for (std::size_t i = 0; i < st.edges.size(); ++i) out.push_back({nullptr, static_cast<long long>(i), &st.edges[i]});
+    for (std::size_t i = 0; i < st.edges.size(); ++i) out.push_back({nullptr, static_cast<std::uint64_t>(i), &st.edges[i]});
   }
   // C++17 lambdas cannot capture structured bindings (clang refuses it): copy them first.
   const auto acc_kind = kind;
@@ -623,15 +648,19 @@ Dfa dfaFromHoa(const std::string& text, const HoaOptions& options) {
     return it != a.body.end() && it->second.marks.count(acc_mark) != 0;
   };
 
-  // Successor of each state on each letter: (dest, marked transition) or dest -1.
-  std::vector<std::vector<std::pair<int, bool>>> succ(static_cast<std::size_t>(n));
-  for (int q = 0; q < n; ++q) {
+  // Successor of a state on each letter: (dest, marked transition) or dest -1. Computed for the
+  // states the DFA reaches only (nondeterminism elsewhere does not matter).
+  std::vector<std::vector<std::pair<int, bool>>> succ(static_cast<std::size_t>(used));
+  std::vector<bool> succ_done(static_cast<std::size_t>(used), false);
+  auto successors = [&](int q) -> const std::vector<std::pair<int, bool>>& {
     auto& row = succ[static_cast<std::size_t>(q)];
+    if (succ_done[static_cast<std::size_t>(q)]) return row;
+    succ_done[static_cast<std::size_t>(q)] = true;
     row.assign(masks.size(), {-1, false});
     for (std::size_t l = 0; l < masks.size(); ++l) {
       for (const Guarded& g : guarded[static_cast<std::size_t>(q)]) {
         if (!g.matches(masks[l])) continue;
-        const std::pair<int, bool> cand{g.edge->dest, kind == Acc::Inf && g.edge->marks.count(acc_set) != 0};
+        const std::pair<int, bool> cand{g.edge->dest, acc_kind == Acc::Inf && g.edge->marks.count(acc_mark) != 0};
         if (row[l].first >= 0 && row[l] != cand) {
           throw HoaError("HOA: state " + std::to_string(q) + " is nondeterministic: letter " + letterText(alphabet[l]) +
                          " leads to " + std::to_string(row[l].first) + " and to " + std::to_string(cand.first) +
@@ -641,7 +670,8 @@ Dfa dfaFromHoa(const std::string& text, const HoaOptions& options) {
         row[l] = cand;
       }
     }
-  }
+    return row;
+  };
   bool transition_based = false;
   if (kind == Acc::Inf) {
     for (const auto& [q, st] : a.body) {
@@ -651,11 +681,13 @@ Dfa dfaFromHoa(const std::string& text, const HoaOptions& options) {
 
   // Alive encoding: a state is final iff the infinite !alive continuation from it (the other
   // propositions false, as in from_ltlf formulas) is accepted: it can reach a cycle of the
-  // !alive graph through an accepting edge.
+  // !alive graph through an accepting edge, that is an accepting edge inside a strongly
+  // connected component (Tarjan's algorithm, iterative; linear in the graph).
   std::vector<bool> final_state;
   if (!alive.empty()) {
-    std::vector<std::vector<std::pair<int, bool>>> graph(static_cast<std::size_t>(n));
-    for (int q = 0; q < n; ++q) {
+    const auto nu = static_cast<std::size_t>(used);
+    std::vector<std::vector<std::pair<int, bool>>> graph(nu);
+    for (int q = 0; q < used; ++q) {
       for (const Guarded& g : guarded[static_cast<std::size_t>(q)]) {
         if (!g.matches(0U)) continue;
         const bool marked =
@@ -663,31 +695,77 @@ Dfa dfaFromHoa(const std::string& text, const HoaOptions& options) {
         graph[static_cast<std::size_t>(q)].push_back({g.edge->dest, marked});
       }
     }
-    auto reach = [&](int from) {
-      std::vector<bool> seen(static_cast<std::size_t>(n), false);
-      std::vector<int> todo{from};
-      seen[static_cast<std::size_t>(from)] = true;
-      while (!todo.empty()) {
-        const int q = todo.back();
-        todo.pop_back();
-        for (const auto& [d, m] : graph[static_cast<std::size_t>(q)]) {
-          if (!seen[static_cast<std::size_t>(d)]) {
-            seen[static_cast<std::size_t>(d)] = true;
-            todo.push_back(d);
+    std::vector<int> order_of(nu, -1), low(nu, 0), comp(nu, -1), stack;
+    std::vector<bool> on_stack(nu, false);
+    int counter = 0;
+    int ncomp = 0;
+    for (int root = 0; root < used; ++root) {
+      if (order_of[static_cast<std::size_t>(root)] >= 0) continue;
+      std::vector<std::pair<int, std::size_t>> work{{root, 0}};
+      while (!work.empty()) {
+        auto& [v, i] = work.back();
+        const auto vu = static_cast<std::size_t>(v);
+        if (i == 0 && order_of[vu] < 0) {
+          order_of[vu] = low[vu] = counter++;
+          stack.push_back(v);
+          on_stack[vu] = true;
+        }
+        bool descended = false;
+        while (i < graph[vu].size()) {
+          const auto w = static_cast<std::size_t>(graph[vu][i].first);
+          ++i;
+          if (order_of[w] < 0) {
+            work.push_back({static_cast<int>(w), 0});
+            descended = true;
+            break;
           }
+          if (on_stack[w]) low[vu] = std::min(low[vu], order_of[w]);
+        }
+        if (descended) continue;
+        if (low[vu] == order_of[vu]) {
+          while (true) {
+            const int w = stack.back();
+            stack.pop_back();
+            on_stack[static_cast<std::size_t>(w)] = false;
+            comp[static_cast<std::size_t>(w)] = ncomp;
+            if (w == v) break;
+          }
+          ++ncomp;
+        }
+        const int done = v;
+        work.pop_back();
+        if (!work.empty()) {
+          const auto u = static_cast<std::size_t>(work.back().first);
+          low[u] = std::min(low[u], low[static_cast<std::size_t>(done)]);
         }
       }
-      return seen;
-    };
-    std::vector<std::vector<bool>> reachable(static_cast<std::size_t>(n));
-    for (int q = 0; q < n; ++q) reachable[static_cast<std::size_t>(q)] = reach(q);
-    final_state.assign(static_cast<std::size_t>(n), false);
-    for (int u = 0; u < n; ++u) {
-      for (const auto& [v, marked] : graph[static_cast<std::size_t>(u)]) {
-        if (!marked || !reachable[static_cast<std::size_t>(v)][static_cast<std::size_t>(u)]) continue;
-        // u -> v lies on a cycle and is accepting: every state reaching u is final.
-        for (int q = 0; q < n; ++q) {
-          if (reachable[static_cast<std::size_t>(q)][static_cast<std::size_t>(u)]) final_state[static_cast<std::size_t>(q)] = true;
+    }
+    std::vector<bool> good(static_cast<std::size_t>(ncomp), false);
+    std::vector<std::vector<int>> rev(nu);
+    for (int q = 0; q < used; ++q) {
+      for (const auto& [d, marked] : graph[static_cast<std::size_t>(q)]) {
+        if (marked && comp[static_cast<std::size_t>(d)] == comp[static_cast<std::size_t>(q)]) {
+          good[static_cast<std::size_t>(comp[static_cast<std::size_t>(q)])] = true;
+        }
+        rev[static_cast<std::size_t>(d)].push_back(q);
+      }
+    }
+    // Final: the states that reach a component with an accepting cycle.
+    final_state.assign(nu, false);
+    std::vector<int> todo;
+    for (int q = 0; q < used; ++q) {
+      if (good[static_cast<std::size_t>(comp[static_cast<std::size_t>(q)])]) {
+        final_state[static_cast<std::size_t>(q)] = true;
+        todo.push_back(q);
+      }
+    }
+    while (!todo.empty()) {
+      const int q = todo.back();
+      todo.pop_back();
+      for (const int p : rev[static_cast<std::size_t>(q)]) {
+        if (!final_state[static_cast<std::size_t>(p)]) {
+          final_state[static_cast<std::size_t>(p)] = true;
+          todo.push_back(p);
         }
       }
     }
@@ -718,7 +796,7 @@ Dfa dfaFromHoa(const std::string& text, const HoaOptions& options) {
     }
     std::vector<int> row;
     row.reserve(masks.size());
-    for (const auto& [dest, marked] : succ[static_cast<std::size_t>(q)]) {
+    for (const auto& [dest, marked] : successors(q)) {
       if (dest < 0) {
         if (trap < 0) trap = node({-1, false});
         row.push_back(trap);

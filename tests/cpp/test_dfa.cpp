@@ -54,6 +54,26 @@ TEST(Dfa, RejectsInconsistentTables) {
   EXPECT_THROW(Dfa::fromJsonText("{\"propositions\": [}"), std::invalid_argument);
 }
 
+TEST(Dfa, JsonTrapNullMeansThereIsNoSink) {
+  const std::string doc = R"({"propositions": ["a"], "letters": [[], ["a"]], "num_states": 3, "initial": 0,
+                              "accepting": [1], "transitions": [[0, 1], [2, 1], [2, 2]], "trap": TRAP})";
+  auto withTrap = [&](const std::string& t) { return doc.substr(0, doc.find("TRAP")) + t + "}"; };
+  EXPECT_EQ(Dfa::fromJsonText(withTrap("2")).trap(), 2);
+  EXPECT_EQ(Dfa::fromJsonText(doc.substr(0, doc.find(", \"trap\"")) + "}").trap(), 2);  // left out: found
+  try {
+    Dfa::fromJsonText(withTrap("null"));
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("dfa.trap: is null, but state 2 is a non-accepting sink"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(Dfa::fromJsonText(withTrap("0")), std::invalid_argument);  // not a sink
+  // No sink: null is right.
+  const Dfa none = Dfa::fromJsonText(R"({"propositions": ["a"], "letters": [[], ["a"]], "num_states": 1,
+                                         "initial": 0, "accepting": [0], "transitions": [[0, 0]], "trap": null})");
+  EXPECT_EQ(none.trap(), -1);
+}
+
 TEST(Dfa, EmptyLanguage) {
   const Dfa d({"a"}, {{}, {"a"}}, 2, 0, {}, {{0, 1}, {1, 1}}, -2);
   EXPECT_TRUE(d.isEmpty());

@@ -1,6 +1,7 @@
-// The HOA reader: against the Python reader's output on the same files (tests/data/hoa/*.hoa and
-// their *.dfa.json, written by ltlplan.ltl.from_hoa), against languages stated independently
-// (a predicate on traces, checked on every trace up to a length), and on malformed input.
+// The HOA reader (the only one: ltlplan.ltl.from_hoa calls it): against the expected DFAs of the
+// same files (tests/data/hoa/*.hoa and their *.dfa.json; tests/python/test_hoa_fixtures.py reads
+// the same files through Python), against languages stated independently (a predicate on traces,
+// checked on every trace up to a length), and on malformed input.
 
 #include <gtest/gtest.h>
 
@@ -86,7 +87,7 @@ bool has(const Letter& l, const std::string& p) { return std::find(l.begin(), l.
 const std::vector<Letter> kA = {{}, {"a"}};
 const std::vector<Letter> kAB = {{}, {"a"}, {"b"}, {"a", "b"}};
 
-TEST(Hoa, AgreesWithThePythonReaderOnEveryFixture) {
+TEST(Hoa, ReadsEveryFixtureAsItsExpectedDfa) {
   const std::vector<std::string> names = {"implicit_aliases",         "spot_ltlf_alive_sequence",
                                           "spot_monitor_never_a",     "spot_state_based_fa",
                                           "spot_transition_based_gfa", "spot_transition_based_response"};
@@ -249,6 +250,61 @@ TEST(Hoa, ErrorsGiveTheLineAndAreBadInput) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("HOA line 12, column 2"), std::string::npos) << e.what();
   }
+}
+
+/// The HoaError message dfaFromHoa gives for `text`, or "" when it reads it.
+std::string hoaError(const std::string& text) {
+  try {
+    dfaFromHoa(text);
+  } catch (const HoaError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Hoa, ManyPropositionsWithExplicitLabelsAndWideLetterMasks) {
+  // 40 propositions p00..p39, "visit p39": masks of the ltlplan-letters header need 40 bits.
+  std::string aps;
+  for (int i = 0; i < 40; ++i) aps += std::string(" \"p") + (i < 10 ? "0" : "") + std::to_string(i) + "\"";
+  const std::uint64_t top = std::uint64_t{1} << 39;
+  const std::string text = "HOA: v1\nStates: 2\nStart: 0\nAP: 40" + aps +
+                           "\nltlplan-letters: 0 1 " + std::to_string(top) + " " + std::to_string(top | 1U) +
+                           "\nAcceptance: 1 Inf(0)\n--BODY--\nState: 0\n[!39] 0\n[39] 1\nState: 1 {0}\n[t] 1\n--END--\n";
+  const Dfa d = dfaFromHoa(text);
+  EXPECT_EQ(d.propositions().size(), 40u);
+  EXPECT_EQ(d.numLetters(), 4);
+  EXPECT_TRUE(d.accepts({{}, {"p39"}}));
+  EXPECT_TRUE(d.accepts({{"p00"}, {"p00", "p39"}, {}}));
+  EXPECT_FALSE(d.accepts({{"p00"}, {}}));
+  // Implicit labels over that many propositions would need 2^40 edges per state: refused.
+  EXPECT_THROW(dfaFromHoa(replaced(replaced(text, "[!39] 0\n[39] 1", "0 1"), "[t] 1", "1")), HoaError);
+  // A mask wider than the propositions is refused; a number past 2^64 - 1 is too large.
+  EXPECT_THROW(dfaFromHoa(replaced(text, "ltlplan-letters: 0", "ltlplan-letters: " + std::to_string(top << 1))), HoaError);
+  const std::string e1 = hoaError(replaced(text, "ltlplan-letters: 0", "ltlplan-letters: 18446744073709551616"));
+  EXPECT_NE(e1.find("number 18446744073709551616 is too large"), std::string::npos) << e1;
+}
+
+TEST(Hoa, StateNumbersPastIntAreTooLargeAndDeclaredStatesCostNothing) {
+  const std::string g = goodText();
+  const std::string e2 = hoaError(replaced(g, "Start: 0", "Start: 4294967296"));
+  EXPECT_NE(e2.find("number 4294967296 is too large"), std::string::npos) << e2;
+  // States: may declare far more states than the text has; the tables follow the text.
+  const std::string many = "HOA: v1\nStates: 2000000000\nStart: 0\nAP: 1 \"a\"\nAcceptance: 1 Inf(0)\n--BODY--\n"
+                           "State: 0\n[!0] 0\n[0] 1\nState: 1 {0}\n[t] 1\n--END--\n";
+  const Dfa d = dfaFromHoa(many);
+  EXPECT_EQ(d.numStates(), 2);
+  EXPECT_TRUE(d.accepts({{}, {"a"}}));
+  EXPECT_FALSE(d.accepts({{}}));
+}
+
+TEST(Hoa, NondeterminismOnlyMattersWhereTheDfaGoes) {
+  // State 2 is nondeterministic on "a" but unreachable: the automaton is read; made reachable,
+  // it is refused.
+  const std::string text = "HOA: v1\nStates: 3\nStart: 0\nAP: 1 \"a\"\nAcceptance: 1 Inf(0)\n--BODY--\n"
+                           "State: 0\n[!0] 0\n[0] 1\nState: 1 {0}\n[t] 1\nState: 2\n[0] 0\n[0] 1\n--END--\n";
+  EXPECT_TRUE(dfaFromHoa(text).accepts({{"a"}}));
+  const std::string e3 = hoaError(replaced(text, "State: 1 {0}\n[t] 1", "State: 1 {0}\n[t] 2"));
+  EXPECT_NE(e3.find("state 2 is nondeterministic"), std::string::npos) << e3;
 }
 
 TEST(Hoa, MissingFileIsAnIoError) {
