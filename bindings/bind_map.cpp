@@ -125,17 +125,17 @@ void bindMap(py::module_& m) {
       .def_property_readonly("rect", [](const Region& r) { return rectTuple(r.rect); })
       .def_readonly("description", &Region::description)
       .def_readonly("aliases", &Region::aliases)
-      .def_property_readonly("target", [](const Region& r) -> py::object {
-        if (!r.target) return py::none();
-        return py::make_tuple(r.target->x(), r.target->y());
-      })
+      .def_property_readonly("target", [](const Region& r) -> std::optional<std::pair<double, double>> {
+        if (!r.target) return std::nullopt;
+        return std::make_pair(r.target->x(), r.target->y());
+      }, "The point the robot must reach to visit the region (x, y), else None.")
       .def_readonly("target_tolerance", &Region::target_tolerance)
       .def_readonly("target_heading", &Region::target_heading)
       .def_readonly("heading_tolerance", &Region::heading_tolerance)
       .def_readonly("kind", &Region::kind)
-      .def_property_readonly("polygon", [](const Region& r) -> py::object {
-        if (r.polygon.empty()) return py::none();
-        return py::cast(pointTuples(r.polygon));
+      .def_property_readonly("polygon", [](const Region& r) -> std::optional<std::vector<std::pair<double, double>>> {
+        if (r.polygon.empty()) return std::nullopt;
+        return pointTuples(r.polygon);
       }, "A polygon region's vertices (counter-clockwise), else None; rect is then its bounding box.")
       .def_property_readonly("pieces", [](const Region& r) { return rectTuples(r.cover()); },
                              "The rectangles (disjoint interiors) whose union is the region.");
@@ -160,7 +160,7 @@ void bindMap(py::module_& m) {
   py::class_<Map, std::shared_ptr<Map>>(m, "Map")
       .def_static("from_json_text", [](const std::string& text) { return std::make_shared<Map>(Map::fromJsonText(text)); },
                   py::arg("text"), "Parse and validate a map from JSON text (raises ValueError).")
-      .def_static("from_dict", [](const py::dict& d, const std::string& base_dir) {
+      .def_static("from_dict", [](const py::typing::Dict<py::str, py::object>& d, const std::string& base_dir) {
         // One reader: the dict becomes a JSON document, read by the core's map reader.
         return std::make_shared<Map>(mapFromJson(toJson(d, "map"), base_dir));
       }, py::arg("data"), py::arg("base_dir") = "",
@@ -294,7 +294,7 @@ void bindMap(py::module_& m) {
       .def("visit_label_names", &Decomposition::visitLabelNames, py::arg("cell"),
            "Regions visited in the cell, then those it is in without visiting them, each with a trailing '?'.")
       .def("first_collision", [](const Decomposition& d, const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
-                                 double margin) -> py::object {
+                                 double margin) -> std::optional<std::pair<int, int>> {
         const auto pts = arrayToPoints(a, "points");
         int seg = -1;
         int obstacle = -1;
@@ -311,8 +311,8 @@ void bindMap(py::module_& m) {
             }
           }
         }
-        if (seg < 0) return py::none();
-        return py::make_tuple(seg, obstacle);
+        if (seg < 0) return std::nullopt;
+        return std::make_pair(seg, obstacle);
       }, py::arg("points"), py::arg("margin") = 0.0,
       "First segment i (points[i] -> points[i+1]) where the robot touches an obstacle or leaves the "
       "workspace, as (i, obstacle index or -1 for the boundary); None when the polyline is free.")
@@ -328,7 +328,8 @@ void bindMap(py::module_& m) {
   py::register_exception<IoError>(m, "IoError", PyExc_OSError);
   m.attr("DEFAULT_MAX_CELLS") = DecompositionOptions::kDefaultMaxCells;
   m.def("decompose", [](const std::shared_ptr<Map>& map, bool merge, double timeout_s, std::size_t max_cells,
-                        const py::object& progress, const py::object& visit_depth) {
+                        const py::typing::Optional<py::typing::Callable<py::object(double)>>& progress,  // its return is ignored
+                        const py::typing::Optional<double>& visit_depth) {
     DecompositionOptions o;
     o.merge = merge;
     if (!visit_depth.is_none()) {
@@ -340,9 +341,9 @@ void bindMap(py::module_& m) {
     o.max_cells = max_cells;
     if (!progress.is_none()) {
       if (!PyCallable_Check(progress.ptr())) throw std::invalid_argument("progress: must be callable (share done, 0 to 1)");
-      o.progress = [progress](double share) {
+      o.progress = [callback = py::object(progress)](double share) {
         py::gil_scoped_acquire gil;
-        progress(share);
+        callback(share);
       };
     }
     if (!(timeout_s >= 0.0) || !std::isfinite(timeout_s)) throw std::invalid_argument("timeout_s: must be a finite number >= 0 (seconds; 0 = none)");
@@ -362,7 +363,8 @@ void bindMap(py::module_& m) {
 
   m.def("shortest_path", [](const std::vector<std::tuple<double, double, double, double>>& obstacles,
                             const std::tuple<double, double, double, double>& bounds, const std::pair<double, double>& start,
-                            const std::tuple<double, double, double, double>& goal) -> py::object {
+                            const std::tuple<double, double, double, double>& goal)
+                -> std::optional<std::pair<double, py::array_t<double>>> {
     std::vector<Rect> obs;
     for (const auto& o : obstacles) obs.push_back(toRect(o));
     ShortestPath r;
@@ -370,8 +372,8 @@ void bindMap(py::module_& m) {
       py::gil_scoped_release release;
       r = shortestPathAmongRectangles(obs, toRect(bounds), toPoint(start), toRect(goal));
     }
-    if (!r.found) return py::none();
-    return py::make_tuple(r.length, pointsToArray(r.path));
+    if (!r.found) return std::nullopt;
+    return std::make_pair(r.length, pointsToArray(r.path));
   }, py::arg("obstacles"), py::arg("bounds"), py::arg("start"), py::arg("goal"),
      "Exact shortest path for a point from start into the goal rectangle among rectangles (visibility graph): "
      "(length, path) or None.");

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "common.hpp"
+#include "ltlplan/hoa.hpp"
 #include "ltlplan/json_io.hpp"
 #include "ltlplan/planner.hpp"
 #include "ltlplan/product.hpp"
@@ -127,10 +128,30 @@ class SigintToFlag {
 
 }  // namespace
 
+/// The transition table as a (num_states, num_letters) int32 array.
+py::array_t<std::int32_t> transitionArray(const Dfa& d) {
+  py::array_t<std::int32_t> a({static_cast<py::ssize_t>(d.numStates()), static_cast<py::ssize_t>(d.numLetters())});
+  auto w = a.mutable_unchecked<2>();
+  for (int q = 0; q < d.numStates(); ++q) {
+    for (int l = 0; l < d.numLetters(); ++l) w(q, l) = d.step(q, l);
+  }
+  return a;
+}
+
+// What the Dfa constructor takes for the states and the table: integer arrays or sequences of
+// ints (a set or frozenset for the accepting states), checked by stateList / stateTable.
+using StateList = py::typing::Union<py::array_t<std::int64_t>, py::typing::Iterable<int>>;
+using StateTable = py::typing::Union<py::array_t<std::int64_t>, py::typing::Iterable<py::typing::Iterable<int>>>;
+using OptionalState = py::typing::Optional<int>;
+// A JSON object given as a dict (plan options, a DFA document): converted once by toJson.
+using JsonObject = py::typing::Dict<py::str, py::object>;
+
 void bindPlanning(py::module_& m) {
+  py::register_exception<HoaError>(m, "HoaError", PyExc_ValueError);
+
   py::class_<Dfa, std::shared_ptr<Dfa>>(m, "Dfa")
       .def(py::init([](std::vector<std::string> propositions, std::vector<std::vector<std::string>> letters, int num_states,
-                       int initial, const py::object& accepting, const py::object& transitions, const py::object& trap,
+                       int initial, const StateList& accepting, const StateTable& transitions, const OptionalState& trap,
                        std::vector<std::string> state_formulas) {
              return std::make_shared<Dfa>(std::move(propositions), std::move(letters), num_states, initial,
                                           stateList(accepting, "dfa.accepting"),
@@ -143,9 +164,12 @@ void bindPlanning(py::module_& m) {
            "array or rows of ints; accepting as integers; letters are lists of proposition names; trap: the "
            "non-accepting sink or None (none); state_formulas: one text per state or none. Raises ValueError naming "
            "the field.")
-      .def_static("from_json_text", [](const std::string& text) { return std::make_shared<Dfa>(Dfa::fromJsonText(text)); },
+      .def_static("from_json_text", [](const std::string& text) {
+             py::gil_scoped_release release;
+             return std::make_shared<Dfa>(Dfa::fromJsonText(text));
+           },
                   py::arg("text"), "Read the \"ltlplan.dfa\" JSON format (raises ValueError naming the field).")
-      .def_static("from_dict", [](const py::dict& d) { return std::make_shared<Dfa>(dfaFromJson(toJson(d, "dfa"))); },
+      .def_static("from_dict", [](const JsonObject& d) { return std::make_shared<Dfa>(dfaFromJson(toJson(d, "dfa"))); },
                   py::arg("data"),
                   "Read an \"ltlplan.dfa\" document given as a dict: converted once into a JSON document and read "
                   "by the same reader as from_json_text (raises ValueError naming the field).")
@@ -153,10 +177,12 @@ void bindPlanning(py::module_& m) {
       .def_property_readonly("num_states", &Dfa::numStates)
       .def_property_readonly("num_letters", &Dfa::numLetters)
       .def_property_readonly("initial", &Dfa::initial)
-      .def_property_readonly("trap", [](const Dfa& d) -> py::object {
-        if (d.trap() < 0) return py::none();
-        return py::int_(d.trap());
-      })
+      .def_property_readonly("trap", [](const Dfa& d) -> std::optional<int> {
+        if (d.trap() < 0) return std::nullopt;
+        return d.trap();
+      }, "The non-accepting sink, or None.")
+      .def_property_readonly("transitions", &transitionArray,
+                             "transitions[state][letter]: a (num_states, num_letters) int32 array (a copy).")
       .def_property_readonly("accepting", [](const Dfa& d) {
         const auto a = d.accepting();
         return std::set<int>(a.begin(), a.end());
@@ -173,6 +199,21 @@ void bindPlanning(py::module_& m) {
       }, py::arg("state"), py::arg("letter"))
       .def("accepts", &Dfa::accepts, py::arg("trace"))
       .def("is_empty", &Dfa::isEmpty);
+
+  m.def("dfa_from_hoa", [](const std::string& text, std::optional<std::vector<std::vector<std::string>>> letters,
+                           std::optional<std::string> alive, bool minimize) {
+    HoaOptions o;
+    o.letters = std::move(letters);
+    o.alive = alive ? *alive : std::string();
+    o.minimize = minimize;
+    py::gil_scoped_release release;
+    return std::make_shared<Dfa>(dfaFromHoa(text, o));
+  }, py::arg("text"), py::arg("letters") = py::none(), py::arg("alive") = "auto", py::arg("minimize") = true,
+     "Read one deterministic HOA v1 automaton as a DFA over finite traces (the C++ reader dfaFromHoa). letters: "
+     "the letters that can occur (each projected onto the automaton's propositions, the empty letter added); "
+     "None: an ltlplan-letters header's, else every subset. alive: the proposition of Spot's LTLf encoding, "
+     "\"auto\" (\"alive\" when there is one) or None (read the automaton as it is). Raises HoaError (a "
+     "ValueError) for malformed or unsupported input.");
 
   py::class_<Stage>(m, "Stage")
       .def_readonly("dfa_state", &Stage::dfa_state)

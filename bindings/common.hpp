@@ -4,9 +4,11 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <pybind11/typing.h>
 
 #include <nlohmann/json.hpp>
 
+#include <optional>
 #include <string>
 #include <tuple>
 #include <vector>

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Cell', 'CellEdge', 'DEFAULT_MAX_CELLS', 'DeadlineExceeded', 'Decomposition', 'Dfa', 'GoalSchedule', 'IoError', 'Map', 'Obstacle', 'ObstacleOutline', 'OneWayZone', 'PlanResult', 'Region', 'Route', 'ScheduledLeg', 'Stage', 'StageResult', 'builtin_planner_names', 'cell_letters', 'decompose', 'default_plan_options_json', 'goal_schedule', 'has_ompl', 'high_level_names', 'plan', 'plan_option_keys', 'planner_names', 'run_config_file', 'search_product', 'segment_rect_distance', 'shortest_path', 'task_optimum', 'timeout_result', 'visit_dfa']
+__all__: list[str] = ['Cell', 'CellEdge', 'DEFAULT_MAX_CELLS', 'DeadlineExceeded', 'Decomposition', 'Dfa', 'GoalSchedule', 'HoaError', 'IoError', 'Map', 'Obstacle', 'ObstacleOutline', 'OneWayZone', 'PlanResult', 'Region', 'Route', 'ScheduledLeg', 'Stage', 'StageResult', 'builtin_planner_names', 'cell_letters', 'decompose', 'default_plan_options_json', 'dfa_from_hoa', 'goal_schedule', 'has_ompl', 'high_level_names', 'plan', 'plan_option_keys', 'planner_names', 'run_config_file', 'search_product', 'segment_rect_distance', 'shortest_path', 'task_optimum', 'timeout_result', 'visit_dfa']
 class Region:
     @property
     def aliases(self) -> list[str]:
@@ -29,7 +29,7 @@ class Region:
         The rectangles (disjoint interiors) whose union is the region.
         """
     @property
-    def polygon(self) -> typing.Any:
+    def polygon(self) -> list[tuple[float, float]] | None:
         """
         A polygon region's vertices (counter-clockwise), else None; rect is then its bounding box.
         """
@@ -37,8 +37,10 @@ class Region:
     def rect(self) -> tuple[float, float, float, float]:
         ...
     @property
-    def target(self) -> typing.Any:
-        ...
+    def target(self) -> tuple[float, float] | None:
+        """
+        The point the robot must reach to visit the region (x, y), else None.
+        """
     @property
     def target_heading(self) -> float | None:
         ...
@@ -82,7 +84,7 @@ class OneWayZone:
         ...
 class Map:
     @staticmethod
-    def from_dict(data: dict, base_dir: str = '') -> Map:
+    def from_dict(data: dict[str, typing.Any], base_dir: str = '') -> Map:
         """
         Parse and validate a map from a dict with the JSON format's keys (raises ValueError naming the field). base_dir: where a relative "grid" path is read from.
         """
@@ -180,7 +182,7 @@ class Decomposition:
         ...
     def cells_intersecting(self, rect: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]) -> list[int]:
         ...
-    def first_collision(self, points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], margin: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Any:
+    def first_collision(self, points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], margin: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple[int, int] | None:
         """
         First segment i (points[i] -> points[i+1]) where the robot touches an obstacle or leaves the workspace, as (i, obstacle index or -1 for the boundary); None when the polyline is free.
         """
@@ -277,9 +279,11 @@ class DeadlineExceeded(TimeoutError):
     pass
 class IoError(OSError):
     pass
+class HoaError(ValueError):
+    pass
 class Dfa:
     @staticmethod
-    def from_dict(data: dict) -> Dfa:
+    def from_dict(data: dict[str, typing.Any]) -> Dfa:
         """
         Read an "ltlplan.dfa" document given as a dict: converted once into a JSON document and read by the same reader as from_json_text (raises ValueError naming the field).
         """
@@ -288,7 +292,7 @@ class Dfa:
         """
         Read the "ltlplan.dfa" JSON format (raises ValueError naming the field).
         """
-    def __init__(self, propositions: collections.abc.Sequence[str], letters: collections.abc.Sequence[collections.abc.Sequence[str]], num_states: typing.SupportsInt | typing.SupportsIndex, initial: typing.SupportsInt | typing.SupportsIndex, accepting: typing.Any, transitions: typing.Any, trap: typing.Any = None, state_formulas: collections.abc.Sequence[str] = []) -> None:
+    def __init__(self, propositions: collections.abc.Sequence[str], letters: collections.abc.Sequence[collections.abc.Sequence[str]], num_states: typing.SupportsInt | typing.SupportsIndex, initial: typing.SupportsInt | typing.SupportsIndex, accepting: typing.Annotated[numpy.typing.ArrayLike, numpy.int64] | collections.abc.Iterable[typing.SupportsInt | typing.SupportsIndex], transitions: typing.Annotated[numpy.typing.ArrayLike, numpy.int64] | collections.abc.Iterable[collections.abc.Iterable[typing.SupportsInt | typing.SupportsIndex]], trap: typing.SupportsInt | typing.SupportsIndex | None = None, state_formulas: collections.abc.Sequence[str] = []) -> None:
         """
         A DFA table, built directly (no JSON): transitions[state][letter] as a (num_states, num_letters) integer array or rows of ints; accepting as integers; letters are lists of proposition names; trap: the non-accepting sink or None (none); state_formulas: one text per state or none. Raises ValueError naming the field.
         """
@@ -324,8 +328,15 @@ class Dfa:
     def state_formulas(self) -> list[str]:
         ...
     @property
-    def trap(self) -> typing.Any:
-        ...
+    def transitions(self) -> numpy.typing.NDArray[numpy.int32]:
+        """
+        transitions[state][letter]: a (num_states, num_letters) int32 array (a copy).
+        """
+    @property
+    def trap(self) -> int | None:
+        """
+        The non-accepting sink, or None.
+        """
 class Stage:
     def __repr__(self) -> str:
         ...
@@ -526,12 +537,16 @@ def cell_letters(decomposition: Decomposition, dfa: Dfa) -> list[int]:
     """
     Index of each cell's letter in the DFA's alphabet.
     """
-def decompose(map: Map, merge: bool = True, timeout_s: typing.SupportsFloat | typing.SupportsIndex = 0.0, max_cells: typing.SupportsInt | typing.SupportsIndex = 4000000, progress: typing.Any = None, visit_depth: typing.Any = None) -> Decomposition:
+def decompose(map: Map, merge: bool = True, timeout_s: typing.SupportsFloat | typing.SupportsIndex = 0.0, max_cells: typing.SupportsInt | typing.SupportsIndex = 4000000, progress: collections.abc.Callable[[float], typing.Any] | None = None, visit_depth: typing.SupportsFloat | typing.SupportsIndex | None = None) -> Decomposition:
     """
     Rectangular cell decomposition of the map's free space. timeout_s > 0: raise DeadlineExceeded (a TimeoutError) when it takes longer; more than max_cells cells (0 = no limit): ValueError with the numbers. progress: called with the share done (0 to 1) now and then. visit_depth: how far (m) inside a region the robot's centre must get to visit it (None: the robot's radius); cells are split at the visit areas.
     """
 def default_plan_options_json() -> str:
     ...
+def dfa_from_hoa(text: str, letters: collections.abc.Sequence[collections.abc.Sequence[str]] | None = None, alive: str | None = 'auto', minimize: bool = True) -> Dfa:
+    """
+    Read one deterministic HOA v1 automaton as a DFA over finite traces (the C++ reader dfaFromHoa). letters: the letters that can occur (each projected onto the automaton's propositions, the empty letter added); None: an ltlplan-letters header's, else every subset. alive: the proposition of Spot's LTLf encoding, "auto" ("alive" when there is one) or None (read the automaton as it is). Raises HoaError (a ValueError) for malformed or unsupported input.
+    """
 def goal_schedule(decomposition: Decomposition, dfa: Dfa) -> GoalSchedule:
     """
     The goal-scheduling baseline's legs, read off the DFA.
@@ -566,7 +581,7 @@ def search_product(decomposition: Decomposition, dfa: Dfa, algorithm: str = 'dij
     """
 def segment_rect_distance(a: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], b: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], rect: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]) -> float:
     ...
-def shortest_path(obstacles: collections.abc.Sequence[tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]], bounds: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], start: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], goal: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]) -> typing.Any:
+def shortest_path(obstacles: collections.abc.Sequence[tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]], bounds: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], start: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex], goal: tuple[typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]) -> tuple[float, numpy.typing.NDArray[numpy.float64]] | None:
     """
     Exact shortest path for a point from start into the goal rectangle among rectangles (visibility graph): (length, path) or None.
     """

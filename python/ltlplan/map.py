@@ -245,12 +245,12 @@ class Map:
                 tuple(r.rect),  # type: ignore[arg-type]
                 r.description,
                 tuple(r.aliases),
-                None if r.target is None else tuple(r.target),
+                r.target,
                 float(r.target_tolerance),
                 r.target_heading,
                 float(r.heading_tolerance),
                 r.kind,
-                None if r.polygon is None else tuple(tuple(p) for p in r.polygon),
+                None if r.polygon is None else tuple(r.polygon),
                 tuple(tuple(p) for p in r.pieces),  # type: ignore[misc]
             )
             for r in self._core.regions

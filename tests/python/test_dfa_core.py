@@ -1,7 +1,9 @@
-"""The task's DFA crosses from Python to the core as arrays (``ltlplan.automaton.core_dfa``,
-``_core.Dfa(...)``), not as JSON text. Its oracle is the JSON path (``ltl.Dfa.to_json`` read by
-``_core.Dfa.from_json_text``), which stays the format of DFA files: on many random tables and
-on DFAs of random formulas both give the same automaton."""
+"""The task's DFA crosses between Python and the core as arrays (``ltlplan.automaton.core_dfa``
+= ``ltl.Dfa.to_core``, ``_core.Dfa(...)``; back: ``ltl.Dfa.from_core``), not as JSON text. Its
+oracle is the JSON path: a document written here from the table's public attributes (not by
+the project's writer, which itself goes through ``to_core``), read by
+``_core.Dfa.from_json_text``: on many random tables and on DFAs of random formulas both give
+the same automaton."""
 
 from __future__ import annotations
 
@@ -36,6 +38,24 @@ def random_table(rng: random.Random) -> ltl.Dfa:
     return ltl.Dfa(props, letters, rows, rng.randrange(n), accepting, formulas)
 
 
+def json_of(table: ltl.Dfa) -> str:
+    """The ``ltlplan.dfa`` document of ``table``, written from its public attributes."""
+    return json.dumps(
+        {
+            "format": "ltlplan.dfa",
+            "version": 1,
+            "propositions": list(table.propositions),
+            "letters": [sorted(x) for x in table.letters],
+            "num_states": table.num_states,
+            "initial": table.initial,
+            "accepting": sorted(table.accepting),
+            "trap": table.trap,
+            "transitions": [list(r) for r in table.transitions],
+            "state_formulas": table.state_formulas(),
+        }
+    )
+
+
 def same_automaton(x: _core.Dfa, y: _core.Dfa) -> None:
     assert x.to_json_text() == y.to_json_text()
     assert (x.num_states, x.num_letters, x.initial, x.trap, x.accepting) == (
@@ -55,7 +75,7 @@ def test_random_tables_cross_as_arrays_as_through_json():
     for _ in range(600):
         table = random_table(rng)
         arrays = core_dfa(table)
-        same_automaton(arrays, _core.Dfa.from_json_text(table.to_json()))
+        same_automaton(arrays, _core.Dfa.from_json_text(json_of(table)))
         # The table itself, read back cell by cell (an independent check of the columns' order).
         for q in range(table.num_states):
             for k, letter in enumerate(table.letters):
@@ -64,6 +84,30 @@ def test_random_tables_cross_as_arrays_as_through_json():
         with_trap += table.trap is not None
         without_trap += table.trap is None
     assert with_trap > 100 and without_trap > 100
+
+
+def test_random_tables_come_back_from_the_core_as_they_went():
+    rng = random.Random(16)
+    for _ in range(300):
+        table = random_table(rng)
+        core = core_dfa(table)
+        assert core.transitions.dtype == np.int32
+        assert core.transitions.shape == (table.num_states, len(table.letters))
+        back = ltl.Dfa.from_core(core)
+        assert back == table
+        assert back.trap == table.trap and back.state_formulas() == table.state_formulas()
+        # the writer is the core's: the document is the oracle's, key for key
+        assert json.loads(table.to_json()) == json.loads(json_of(table))
+        assert ltl.Dfa.from_json(table.to_json()) == table
+
+
+def test_from_core_keeps_the_cores_trap_among_several_sinks():
+    # states 1 and 2 are both non-accepting sinks; the document names 2
+    doc = {"propositions": ["a"], "letters": [[], ["a"]], "num_states": 3, "initial": 0,
+           "accepting": [], "transitions": [[1, 2], [1, 1], [2, 2]], "trap": 2}
+    back = ltl.Dfa.from_dict(doc)
+    assert back.trap == 2
+    assert ltl.Dfa.from_json(back.to_json()).trap == 2
 
 
 def test_random_formulas_cross_as_arrays_as_through_json():
@@ -83,7 +127,7 @@ def test_random_formulas_cross_as_arrays_as_through_json():
     for _ in range(120):
         table = ltl.to_dfa(ltl.parse(formula(3)), letters=letters, warn=False)
         arrays = core_dfa(table)
-        same_automaton(arrays, _core.Dfa.from_json_text(table.to_json()))
+        same_automaton(arrays, _core.Dfa.from_json_text(json_of(table)))
         for trace_len in (1, 2, 3):
             for _ in range(5):
                 trace = [sorted(rng.choice(letters)) for _ in range(trace_len)]

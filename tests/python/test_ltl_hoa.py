@@ -275,3 +275,40 @@ def test_explicit_letters_restrict_the_alphabet() -> None:
     dfa = from_hoa(SPOT_FINITE_FA, letters=[{"a", "zz"}])
     assert dfa.letters == [frozenset(), frozenset({"a"})]
     assert dfa == to_dfa("F a")
+
+
+# ---------------------------------------------------------------------------
+# one reader: the core's
+# ---------------------------------------------------------------------------
+def test_hoa_error_is_the_cores_and_a_value_error() -> None:
+    from ltlplan import _core
+
+    assert HoaError is _core.HoaError and issubclass(HoaError, ValueError)
+    with pytest.raises(HoaError, match="missing header"):
+        _core.dfa_from_hoa("States: 1\n")
+    with pytest.raises(TypeError):
+        from_hoa(b"HOA: v1")  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="got a string"):
+        from_hoa(SPOT_FINITE_FA, letters="a")
+    with pytest.raises(ValueError, match=re.escape("letters[0] must be a set")):
+        from_hoa(SPOT_FINITE_FA, letters=["a"])
+
+
+def test_forty_propositions_round_trip_through_wide_letter_masks() -> None:
+    # The writer's ltlplan-letters masks need 40 bits here; the reader restores the alphabet.
+    names = [f"p{i:02d}" for i in range(40)]
+    avoid = " | ".join(names[1:-1])
+    letters = [set()] + [{p} for p in names] + [{names[0], names[-1]}]
+    dfa = to_dfa(f"F({names[0]} & F {names[-1]}) & G !({avoid})", letters)
+    assert len(dfa.propositions) == 40
+    text = dfa.to_hoa()
+    assert "ltlplan-letters:" in text and str(1 << 39) in text
+    back = from_hoa(text)
+    assert back == dfa
+    for trace in (
+        [{names[0]}, {names[-1]}],
+        [{names[0], names[-1]}],
+        [{names[-1]}, {names[0]}],
+        [{names[0]}, {names[5]}, {names[-1]}],
+    ):
+        assert back.accepts(trace) == holds(f"F({names[0]} & F {names[-1]}) & G !({avoid})", trace), trace

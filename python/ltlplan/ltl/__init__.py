@@ -1,7 +1,10 @@
 """LTLf tasks: parsing, finite-trace semantics, DFA construction, checks.
 
-Pure Python (standard library; numpy only speeds up minimisation) and
-independent of the compiled core, so it can be imported on its own::
+Pure Python (standard library; numpy only speeds up minimisation) but for the
+interchange formats, which have one reader each, the compiled core's (the DFA
+JSON reader and writer, the HOA reader: :meth:`Dfa.from_json`, :meth:`Dfa.to_json`,
+:func:`from_hoa`; the table crosses as arrays, :meth:`Dfa.to_core` /
+:meth:`Dfa.from_core`)::
 
     >>> from ltlplan.ltl import parse, to_dfa, to_english
     >>> f = parse("F(g1 & F g2) & G !us")
@@ -15,7 +18,7 @@ Modules, lowest first: ``formula`` (hash-consed formulas, printer), ``parser``,
 ``normal`` (normal forms), ``semantics`` (the direct evaluator), ``letters``
 (alphabets), ``minimize`` (table minimisation), ``export`` (HOA / DOT writers),
 ``dfa`` (the :class:`Dfa` type), ``patterns`` (syntactic warnings),
-``construct`` (:func:`to_dfa`), ``hoa`` (the HOA reader), ``lint``, ``checks``,
+``construct`` (:func:`to_dfa`), ``hoa`` (:func:`from_hoa`, the core's HOA reader), ``lint``, ``checks``,
 ``english``.  Each imports only modules before it.
 
 Semantics: LTLf over finite non-empty traces; ``X`` is strong next, ``N``

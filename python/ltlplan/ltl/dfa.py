@@ -1,7 +1,8 @@
 """The :class:`Dfa` type: a complete deterministic automaton over an explicit alphabet.
 
-Data and queries only (runs, acceptance, emptiness, shortest accepted trace,
-JSON), plus :meth:`Dfa.minimize` (:mod:`ltlplan.ltl.minimize`) and the text
+Data and queries only (runs, acceptance, emptiness, shortest accepted trace),
+the crossing to and from the core as arrays (:meth:`Dfa.to_core`, :meth:`Dfa.from_core`;
+the ``ltlplan.dfa`` JSON is read and written there, by the core), plus :meth:`Dfa.minimize` (:mod:`ltlplan.ltl.minimize`) and the text
 writers :meth:`Dfa.to_hoa` / :meth:`Dfa.to_dot` (:mod:`ltlplan.ltl.export`).
 Construction from a formula is :func:`ltlplan.ltl.to_dfa`
 (:mod:`ltlplan.ltl.construct`); reading HOA is :func:`ltlplan.ltl.from_hoa`
@@ -15,6 +16,9 @@ from collections import deque
 from collections.abc import Iterable, Sequence
 from typing import Any
 
+import numpy as np
+
+from .. import _core
 from .export import dfa_to_dot, dfa_to_hoa
 from .formula import Formula, to_string
 from .letters import MAX_ALL_SUBSETS_PROPS, as_letter, make_letters
@@ -346,140 +350,84 @@ class Dfa:
         )
 
     # -- interchange -----------------------------------------------------------
-    def to_dict(self) -> dict[str, Any]:
-        """The ``ltlplan.dfa`` v1 document as a dict (see :meth:`to_json`)."""
-        return {
-            "format": "ltlplan.dfa",
-            "version": 1,
-            "propositions": list(self._props),
-            "letters": [sorted(x) for x in self._letters],
-            "num_states": len(self._trans),
-            "initial": self._initial,
-            "accepting": sorted(self._accepting),
-            "trap": self._trap,
-            "transitions": [list(r) for r in self._trans],
-            "state_formulas": self.state_formulas(),
-        }
-
-    def to_json(self, indent: int | None = None) -> str:
-        """JSON text read by the C++ core (format ``ltlplan.dfa``, version 1).
-
-        Keys: ``format``, ``version``, ``propositions`` (sorted), ``letters``
-        (each a sorted list, distinct), ``num_states``, ``initial``,
-        ``accepting``, ``trap`` (``null`` when none), ``transitions``
-        (``[state][letter_index]``) and ``state_formulas``.
-        """
-        return json.dumps(self.to_dict(), indent=indent)
+    # The "ltlplan.dfa" JSON format has one reader and one writer, the core's (dfaFromJson and
+    # dfaToJson in cpp/src/dfa.cpp); the table crosses to and from the core as arrays.
+    def to_core(self) -> _core.Dfa:
+        """The core's DFA of this table (``_core.Dfa``): the same propositions, letters (in
+        column order), transitions (a ``(num_states, num_letters)`` int32 array), initial
+        state, accepting states, trap and state formulas; no text in between."""
+        return _core.Dfa(
+            list(self._props),
+            [sorted(letter) for letter in self._letters],
+            len(self._trans),
+            self._initial,
+            np.fromiter(sorted(self._accepting), dtype=np.int32, count=len(self._accepting)),
+            np.array(self._trans, dtype=np.int32).reshape(len(self._trans), len(self._letters)),
+            self._trap,
+            self.state_formulas(),
+        )
 
     @classmethod
-    def from_dict(cls, data: Any) -> Dfa:
-        """Validate and load an ``ltlplan.dfa`` v1 document given as a dict."""
-        if not isinstance(data, dict):
-            raise ValueError(f"a DFA document must be a JSON object, got {type(data).__name__}")
-        required = (
-            "format",
-            "version",
-            "propositions",
-            "letters",
-            "num_states",
-            "initial",
-            "accepting",
-            "trap",
-            "transitions",
+    def from_core(cls, core: _core.Dfa) -> Dfa:
+        """The table of a core DFA (``_core.Dfa``, e.g. read by the core from JSON or HOA),
+        read as arrays: the same letters in the same column order, states and trap."""
+        n = core.num_states
+        formulas: list[str | Formula] = list(core.state_formulas) or [""] * n
+        dfa = cls._trusted(  # the core has checked the table
+            tuple(sorted(core.propositions)),
+            [frozenset(letter) for letter in core.letters],
+            core.transitions.tolist(),
+            core.initial,
+            frozenset(core.accepting),
+            formulas,
         )
-        for key in required:
-            if key not in data:
-                raise ValueError(f"DFA document: missing field {key!r}")
-        if data["format"] != "ltlplan.dfa":
-            raise ValueError(f"DFA document: field 'format' must be 'ltlplan.dfa', got {data['format']!r}")
-        if data["version"] != 1 or type(data["version"]) is not int:
-            raise ValueError(f"DFA document: field 'version' must be 1, got {data['version']!r}")
-        props = data["propositions"]
-        if not isinstance(props, list) or not all(isinstance(p, str) and p for p in props):
-            raise ValueError("DFA document: field 'propositions' must be a list of non-empty strings")
-        if props != sorted(set(props)):
-            raise ValueError("DFA document: field 'propositions' must be sorted and without duplicates")
-        letters = data["letters"]
-        if not isinstance(letters, list) or not letters:
-            raise ValueError("DFA document: field 'letters' must be a non-empty list of lists")
-        for k, x in enumerate(letters):
-            if not isinstance(x, list) or not all(isinstance(p, str) for p in x):
-                raise ValueError(f"DFA document: field 'letters[{k}]' must be a list of strings")
-            if x != sorted(set(x)):
-                raise ValueError(f"DFA document: field 'letters[{k}]' must be sorted and without duplicates")
-            unknown = set(x) - set(props)
-            if unknown:
-                raise ValueError(
-                    f"DFA document: field 'letters[{k}]' uses {sorted(unknown)}, not in 'propositions'"
-                )
-        if len({tuple(x) for x in letters}) != len(letters):
-            raise ValueError("DFA document: field 'letters' has duplicate letters")
-        n = data["num_states"]
-        if type(n) is not int or n < 1:
-            raise ValueError(f"DFA document: field 'num_states' must be a positive integer, got {n!r}")
-        trans = data["transitions"]
-        if not isinstance(trans, list) or len(trans) != n:
-            raise ValueError(f"DFA document: field 'transitions' must be a list of {n} rows (num_states)")
-        for q, row in enumerate(trans):
-            if not isinstance(row, list) or len(row) != len(letters):
-                raise ValueError(
-                    f"DFA document: field 'transitions[{q}]' must be a list of {len(letters)} "
-                    "state indices (one per letter)"
-                )
-            for t in row:
-                if type(t) is not int or not 0 <= t < n:
-                    raise ValueError(
-                        f"DFA document: field 'transitions[{q}]' has {t!r}, expected a state in 0..{n - 1}"
-                    )
-        init = data["initial"]
-        if type(init) is not int or not 0 <= init < n:
-            raise ValueError(f"DFA document: field 'initial' must be a state in 0..{n - 1}, got {init!r}")
-        acc = data["accepting"]
-        if not isinstance(acc, list) or not all(type(q) is int and 0 <= q < n for q in acc):
-            raise ValueError(f"DFA document: field 'accepting' must be a list of states in 0..{n - 1}")
-        if len(set(acc)) != len(acc):
-            raise ValueError("DFA document: field 'accepting' has duplicates")
-        formulas = data.get("state_formulas")
-        if formulas is None:
-            formulas = [""] * n
-        if (
-            not isinstance(formulas, list)
-            or len(formulas) != n
-            or not all(isinstance(s, str) for s in formulas)
-        ):
-            raise ValueError(f"DFA document: field 'state_formulas' must be a list of {n} strings")
-        dfa = cls(props, letters, trans, init, acc, formulas)
-        trap = data["trap"]
-        if trap is not None:
-            if type(trap) is not int or not 0 <= trap < n:
-                raise ValueError(
-                    f"DFA document: field 'trap' must be null or a state in 0..{n - 1}, got {trap!r}"
-                )
-            if trap in dfa._accepting or any(t != trap for t in dfa._trans[trap]):
-                raise ValueError(
-                    f"DFA document: field 'trap' is {trap}, but state {trap} is not a non-accepting sink"
-                )
-            dfa._trap = trap
-        elif dfa._trap is not None:
-            raise ValueError(
-                f"DFA document: field 'trap' is null, but state {dfa._trap} is a non-accepting sink"
-            )
+        dfa._trap = core.trap  # a non-accepting sink (the core checked it), or None
         return dfa
 
+    def to_dict(self) -> dict[str, Any]:
+        """The ``ltlplan.dfa`` v1 document as a dict (see :meth:`to_json`)."""
+        doc: dict[str, Any] = json.loads(self.to_core().to_json_text())
+        return doc
+
+    def to_json(self, indent: int | None = None) -> str:
+        """JSON text read by the C++ core (format ``ltlplan.dfa``, version 1), written by the
+        core's writer.
+
+        Keys: ``format``, ``version``, ``propositions``, ``letters`` (each a sorted list,
+        distinct), ``num_states``, ``initial``, ``accepting``, ``trap`` (``null`` when none),
+        ``transitions`` (``[state][letter_index]``) and ``state_formulas``.
+        ``indent``: pretty-print with this indent (the document is the same).
+        """
+        text = self.to_core().to_json_text()
+        return text if indent is None else json.dumps(json.loads(text), indent=indent)
+
     @classmethod
-    def from_json(cls, text: str | bytes) -> Dfa:
-        """Validate and load the text written by :meth:`to_json`.
+    def from_dict(cls, data: dict[str, Any]) -> Dfa:
+        """Validate and load an ``ltlplan.dfa`` v1 document given as a dict (the core's reader,
+        ``_core.Dfa.from_dict``).
 
         Raises
         ------
         ValueError
-            Naming the offending field.
+            Naming the offending field (``dfa.transitions[1][0]: state 9 does not exist``).
         """
-        try:
-            data = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise ValueError(f"DFA document is not valid JSON: {exc}") from None
-        return cls.from_dict(data)
+        if not isinstance(data, dict):
+            raise ValueError(f"dfa: must be a JSON object in the \"ltlplan.dfa\" format, got {type(data).__name__}")
+        return cls.from_core(_core.Dfa.from_dict(data))
+
+    @classmethod
+    def from_json(cls, text: str | bytes) -> Dfa:
+        """Validate and load the text written by :meth:`to_json` (the core's reader,
+        ``_core.Dfa.from_json_text``).
+
+        Raises
+        ------
+        ValueError
+            Naming the offending field, or where the text is not JSON.
+        """
+        if isinstance(text, bytes):
+            text = text.decode("utf-8")
+        return cls.from_core(_core.Dfa.from_json_text(text))
 
     def to_hoa(self) -> str:
         """Hanoi Omega-Automata v1 text (see :func:`ltlplan.ltl.export.dfa_to_hoa`)."""

@@ -3,7 +3,7 @@
 A letter is a ``frozenset`` of proposition names; an alphabet is a list of
 distinct letters sorted by size, then by sorted names, with the empty letter
 first (:func:`make_letters`).  Shared by DFA construction, the :class:`Dfa`
-type and the HOA reader.
+type and :func:`~ltlplan.ltl.from_hoa` (the letters it hands the core's HOA reader).
 """
 
 from __future__ import annotations
