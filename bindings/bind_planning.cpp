@@ -355,11 +355,9 @@ void bindPlanning(py::module_& m) {
         return d;
       });
 
-  m.def("plan", [](const Decomposition& d, const Dfa& dfa, const py::object& options, bool handle_sigint, double elapsed_s) {
-    // Options as a dict (converted without going through text) or as JSON text.
-    PlanOptions o = planOptionsFromJson(py::isinstance<py::str>(options)
-                                              ? parseJson(options.cast<std::string>(), "options")
-                                              : toJson(options, "options"));
+  m.def("plan", [](const Decomposition& d, const Dfa& dfa, const JsonObject& options, bool handle_sigint, double elapsed_s) {
+    // The options dict is converted once into a JSON document (no text) and read by the one reader.
+    PlanOptions o = planOptionsFromJson(toJson(options, "options"));
     std::atomic<bool> cancel{false};  // outlives the plan call below
     o.cancel = &cancel;
     // Ctrl-C while the GIL is released: a C-level SIGINT handler raises the cancel flag, the
@@ -371,23 +369,22 @@ void bindPlanning(py::module_& m) {
     return plan(d, dfa, o, start);
   }, py::arg("decomposition"), py::arg("dfa"), py::arg("options") = py::dict(), py::arg("handle_sigint") = false,
      py::arg("elapsed_s") = 0.0,
-     "Plan with options given as a dict or JSON text (keys as in the JSON config). With handle_sigint (main "
+     "Plan with options given as a dict (keys: plan_option_keys(), as in the JSON config). With handle_sigint (main "
      "thread only), Ctrl-C stops planning and the result has status \"cancelled\". elapsed_s: time the caller "
      "already spent (decomposition, DFA); timeout_s counts it.");
 
-  m.def("timeout_result", [](const py::object& options, const std::string& message, double decomposition_s, double total_s) {
+  m.def("timeout_result", [](const JsonObject& options, const std::string& message, double decomposition_s, double total_s) {
     // The result of a call whose budget ran out before planning could begin (in the
     // decomposition or the DFA construction): no route, no path, the options validated.
     PlanResult r;
     r.status = PlanStatus::Timeout;
     r.message = message;
-    r.options = planOptionsFromJson(py::isinstance<py::str>(options) ? parseJson(options.cast<std::string>(), "options")
-                                                                       : toJson(options, "options"));
+    r.options = planOptionsFromJson(toJson(options, "options"));
     r.timings.decomposition_s = decomposition_s;
     r.timings.total_s = total_s;
     return r;
   }, py::arg("options"), py::arg("message"), py::arg("decomposition_s") = 0.0, py::arg("total_s") = 0.0,
-     "A result with status \"timeout\", no route and no path (options given as for plan, validated).");
+     "A result with status \"timeout\", no route and no path (options given as a dict, as for plan, validated).");
 
   m.def("task_optimum", [](const Map& map, const Dfa& dfa, double spacing, int corner_steps, double timeout_s) {
     TaskOptimumOptions o;

@@ -559,9 +559,9 @@ def high_level_names() -> list[str]:
     """
     The values of the high_level option (the one list; the default first).
     """
-def plan(decomposition: Decomposition, dfa: Dfa, options: typing.Any = {}, handle_sigint: bool = False, elapsed_s: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> PlanResult:
+def plan(decomposition: Decomposition, dfa: Dfa, options: dict[str, typing.Any] = {}, handle_sigint: bool = False, elapsed_s: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> PlanResult:
     """
-    Plan with options given as a dict or JSON text (keys as in the JSON config). With handle_sigint (main thread only), Ctrl-C stops planning and the result has status "cancelled". elapsed_s: time the caller already spent (decomposition, DFA); timeout_s counts it.
+    Plan with options given as a dict (keys: plan_option_keys(), as in the JSON config). With handle_sigint (main thread only), Ctrl-C stops planning and the result has status "cancelled". elapsed_s: time the caller already spent (decomposition, DFA); timeout_s counts it.
     """
 def plan_option_keys() -> list[str]:
     """
@@ -589,9 +589,9 @@ def task_optimum(map: Map, dfa: Dfa, spacing: typing.SupportsFloat | typing.Supp
     """
     The whole task's optimum on a rectangle map as a certified interval (visibility graph x DFA): a dict with found, lower, upper (lower <= optimum <= upper), path (of length upper), spacing, events, vertices, expanded, time_s, timed_out, lower_certified, message.
     """
-def timeout_result(options: typing.Any, message: str, decomposition_s: typing.SupportsFloat | typing.SupportsIndex = 0.0, total_s: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> PlanResult:
+def timeout_result(options: dict[str, typing.Any], message: str, decomposition_s: typing.SupportsFloat | typing.SupportsIndex = 0.0, total_s: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> PlanResult:
     """
-    A result with status "timeout", no route and no path (options given as for plan, validated).
+    A result with status "timeout", no route and no path (options given as a dict, as for plan, validated).
     """
 def visit_dfa(decomposition: Decomposition, dfa: Dfa) -> Dfa:
     """

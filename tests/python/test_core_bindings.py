@@ -199,7 +199,7 @@ def test_plans_run_in_parallel_threads(paper_map):
     results: dict[int, object] = {}
 
     def work(seed: int) -> None:
-        results[seed] = _core.plan(d, dfa, json.dumps({"seed": seed, "planner": "prm"}))
+        results[seed] = _core.plan(d, dfa, {"seed": seed, "planner": "prm"})
 
     threads = [threading.Thread(target=work, args=(s,)) for s in range(4)]
     for t in threads:
@@ -207,8 +207,21 @@ def test_plans_run_in_parallel_threads(paper_map):
     for t in threads:
         t.join()
     assert all(results[s].status == "solved" for s in range(4))
-    serial = _core.plan(d, dfa, json.dumps({"seed": 2, "planner": "prm"}))
+    serial = _core.plan(d, dfa, {"seed": 2, "planner": "prm"})
     np.testing.assert_array_equal(serial.path, results[2].path)
+
+
+def test_plan_takes_its_options_as_a_dict_only(paper_map):
+    # One way in: a dict, converted once into the JSON document the core's reader reads.
+    d = paper_map.decompose()
+    dfa = _core.Dfa.from_json_text(json.dumps(SEQUENTIAL_DFA))
+    with pytest.raises(TypeError):
+        _core.plan(d, dfa, json.dumps({"seed": 2}))  # type: ignore[arg-type]
+    with pytest.raises(TypeError):
+        _core.timeout_result(json.dumps({"seed": 2}), "")  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="options.*seeed"):
+        _core.plan(d, dfa, {"seeed": 2})
+    assert _core.timeout_result({"seed": 2}, "late").status == "timeout"
 
 
 def test_default_options_are_documented_keys():
