@@ -1,6 +1,11 @@
 """The flags several subcommands share: planner options (one flag per key of
 :func:`ltlplan.plan.default_options`, the library's spelling), ``KEY=VALUE`` lists (``--tracking``)
-and the translator's flags."""
+and the translator's flags.
+
+The planning flags (the argument group :data:`PLANNING_GROUP`) are one flag per plan option
+(``_core.plan_option_keys()``: ``--KEY``, with ``--dashed-key`` as an alias) and the flags of
+:data:`CLI_ONLY_FLAGS`, which set no plan option; ``tests/python/test_cli_options.py`` checks
+that the two agree."""
 
 from __future__ import annotations
 
@@ -37,7 +42,15 @@ PLANNER_FLAGS: dict[str, tuple[Any, str]] = {
         "how far inside a region the robot's centre must get to visit it (m; default: robot radius)",
     ),
 }
-_NOT_FLAGS = ("planner", "high_level", "seed")
+_NOT_FLAGS = ("planner", "high_level", "seed")  # plan options with flags of their own below
+
+PLANNING_GROUP = "planning"
+# The planning flags that are no plan option (dest: what they set instead).
+CLI_ONLY_FLAGS: dict[str, str] = {
+    "merge": "--no-merge: plan(merge=False), the decomposition's unmerged grid",
+    "max_cells": "--max_cells: plan(max_cells=...), the decomposition's size guard",
+    "tracking": "--tracking KEY=VALUE: the tracker's options for --verify (plan(tracking=...))",
+}
 
 
 def planner_keys() -> list[str]:
@@ -70,7 +83,10 @@ def parse_assignments(items: Sequence[str] | None, what: str) -> dict[str, Any]:
     return out
 
 
-def add_planner_flags(p: argparse.ArgumentParser) -> None:
+def add_planner_flags(parser: argparse.ArgumentParser) -> None:
+    p = parser.add_argument_group(
+        PLANNING_GROUP, "plan options (the library's keys; --dashed-names are aliases) and the decomposition"
+    )
     flag(
         p,
         "planner",
