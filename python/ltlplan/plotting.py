@@ -36,6 +36,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .ltl.export import dot_node, dot_string
 from .map import Map
 
 if TYPE_CHECKING:
@@ -342,7 +343,7 @@ def _as_ltl_dfa(dfa: Any) -> LtlDfa:
     if isinstance(dfa, Dfa):
         return dfa
     if isinstance(dfa, _core.Dfa):
-        return Dfa.from_json(dfa.to_json_text())
+        return Dfa.from_core(dfa)
     if isinstance(dfa, dict):
         return Dfa.from_dict(dfa)
     raise TypeError(
@@ -375,10 +376,6 @@ def dfa_edge_labels(dfa: Any) -> dict[tuple[int, int], str]:
     return out
 
 
-def _dot_string(text: str) -> str:
-    return '"' + text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
-
-
 def dfa_figure_dot(dfa: Any) -> str:
     """Graphviz text for a DFA figure: small numbered states (accepting: double circles, the
     trap grey and labelled "trap"), edges labelled by :func:`dfa_edge_labels`. (The states'
@@ -393,18 +390,10 @@ def dfa_figure_dot(dfa: Any) -> str:
         f"  __start -> {d.initial};",
     ]
     for q in range(d.num_states):
-        attrs = [f"label={_dot_string(str(q))}"]
-        if q == d.trap:
-            attrs.append('xlabel="trap"')
-        if d.is_accepting(q):
-            attrs.append("shape=doublecircle")
-        if q == d.trap:
-            attrs.append("style=filled")
-            attrs.append("fillcolor=lightgray")
-        lines.append(f"  {q} [{', '.join(attrs)}];")
+        lines.append(dot_node(d, q, str(q), *(['xlabel="trap"'] if q == d.trap else [])))
     for (p, q), label in sorted(dfa_edge_labels(d).items()):
         text = "\n".join(textwrap.wrap(label, 24))
-        lines.append(f"  {p} -> {q} [label={_dot_string(text)}];")
+        lines.append(f"  {p} -> {q} [label={dot_string(text)}];")
     lines.append("}")
     return "\n".join(lines) + "\n"
 

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import json
 import re
+import sys
 import warnings
+from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -12,6 +14,9 @@ from hypothesis import strategies as st
 from test_ltl_support import MAP_LETTERS, boolean_of_temporal, formula_and_props, ltl, traces
 
 from ltlplan.ltl import Dfa, LtlfSemanticsWarning, holds, make_letters, parse, to_dfa
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
+from ltl_bench import coverage, sequencing  # noqa: E402  (the task families the benchmark times)
 
 SEQUENTIAL = "F(g1 & F(g2 & F(g3 & F g4))) & G(g1 -> G !us)"
 CHOICE = "F((g1 | g2) & F(g3 & F g4))"
@@ -21,17 +26,6 @@ def quiet_dfa(f: object, letters: object = None, **kw: object) -> Dfa:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", LtlfSemanticsWarning)
         return to_dfa(f, letters, **kw)  # type: ignore[arg-type]
-
-
-def sequencing(n: int) -> str:
-    text = f"F g{n}"
-    for i in range(n - 1, 0, -1):
-        text = f"F(g{i} & {text})"
-    return text
-
-
-def coverage(n: int) -> str:
-    return " & ".join(f"F g{i}" for i in range(1, n + 1))
 
 
 def map_letters(n: int, extra: tuple[str, ...] = ()) -> list[set[str]]:

@@ -67,6 +67,29 @@ __all__ = ["to_dfa"]
 # ---------------------------------------------------------------------------
 # progression
 # ---------------------------------------------------------------------------
+def _prog_operands(
+    f: Formula, sigma: frozenset[str], cache: dict[Formula, Formula], zero: Formula, unit: Formula
+) -> tuple[list[Formula] | None, bool, bool]:
+    """The progressions of the operands of the conjunction or disjunction ``f``, ``unit`` left
+    out; ``None`` when one is ``zero`` (it decides ``f``). Also: whether one changed other than
+    by dropping out, and whether one is a disjunction."""
+    out = []
+    changed = False
+    has_or = False
+    for c in f.args:
+        pc = _prog(c, sigma, cache)
+        if pc is zero:
+            return None, False, False
+        if pc is unit:
+            continue
+        if pc is not c:
+            changed = True
+        if pc.op == OP_OR:
+            has_or = True
+        out.append(pc)
+    return out, changed, has_or
+
+
 def _prog(f: Formula, sigma: frozenset[str], cache: dict[Formula, Formula]) -> Formula:
     r = cache.get(f)
     if r is not None:
@@ -77,42 +100,20 @@ def _prog(f: Formula, sigma: frozenset[str], cache: dict[Formula, Formula]) -> F
     elif op == OP_NOT:
         r = FALSE if f.args[0].name in sigma else TRUE
     elif op == OP_AND:
-        out = []
-        changed = False
-        distribute = False
-        for c in f.args:
-            pc = _prog(c, sigma, cache)
-            if pc is FALSE:
-                r = FALSE
-                break
-            if pc is TRUE:
-                continue
-            if pc is not c:
-                changed = True
-            if pc.op == OP_OR:
-                distribute = True
-            out.append(pc)
+        out, changed, distribute = _prog_operands(f, sigma, cache, FALSE, TRUE)
+        if out is None:
+            r = FALSE
+        elif distribute:
+            r = dnf_and(out)
+        elif changed:
+            r = mk_and(out)
         else:
-            if distribute:
-                r = dnf_and(out)
-            elif changed:
-                r = mk_and(out)
-            else:
-                # Only removals: a subset of a canonical conjunction is canonical.
-                r = _and_sorted(out)
+            # Only removals: a subset of a canonical conjunction is canonical.
+            r = _and_sorted(out)
     elif op == OP_OR:
-        out = []
-        changed = False
-        for c in f.args:
-            pc = _prog(c, sigma, cache)
-            if pc is TRUE:
-                r = TRUE
-                break
-            if pc is FALSE:
-                continue
-            if pc is not c:
-                changed = True
-            out.append(pc)
+        out, changed, _ = _prog_operands(f, sigma, cache, TRUE, FALSE)
+        if out is None:
+            r = TRUE
         else:
             r = mk_or(out) if changed else _or_sorted(out)
     elif op == OP_F:

@@ -14,8 +14,10 @@ optional header ``ltlplan-letters:`` (one bitmask per letter, bit ``i`` for
 AP ``i``) so that :func:`from_hoa` restores the alphabet.
 
 :func:`dfa_to_dot` writes Graphviz text (one edge per state pair, labelled with
-the letters' guards).  Both read only the public attributes of a
-:class:`~ltlplan.ltl.Dfa`; the reader is :func:`ltlplan.ltl.from_hoa`.
+the letters' guards; :func:`dot_node` writes one state, also for the figures of
+:mod:`ltlplan.plotting`).  Both read only the public attributes of a
+:class:`~ltlplan.ltl.Dfa`; the reader is :func:`ltlplan.ltl.from_hoa` (the core's
+HOA reader), the only one.
 """
 
 from __future__ import annotations
@@ -25,7 +27,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from .dfa import Dfa
 
-__all__ = ["dfa_to_dot", "dfa_to_hoa"]
+__all__ = ["dfa_to_dot", "dfa_to_hoa", "dot_node", "dot_string"]
 
 
 # ---------------------------------------------------------------------------
@@ -135,8 +137,21 @@ def dfa_to_hoa(dfa: Dfa) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _dot_string(s: str) -> str:
+def dot_string(s: str) -> str:
+    """``s`` as a quoted DOT string."""
     return '"' + s.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
+
+
+def dot_node(dfa: Dfa, q: int, label: str, *extra: str) -> str:
+    """The DOT line of state ``q``: its label, the ``extra`` attributes, a double circle when
+    accepting, filled grey when the trap."""
+    attrs = [f"label={dot_string(label)}", *extra]
+    if dfa.is_accepting(q):
+        attrs.append("shape=doublecircle")
+    if q == dfa.trap:
+        attrs.append("style=filled")
+        attrs.append("fillcolor=lightgray")
+    return f"  {q} [{', '.join(attrs)}];"
 
 
 def letter_text(x: frozenset[str]) -> str:
@@ -169,13 +184,7 @@ def dfa_to_dot(dfa: Dfa) -> str:
         formula = dfa.state_formula(q)
         if formula:
             text += "\n" + formula
-        attrs = [f"label={_dot_string(text)}"]
-        if dfa.is_accepting(q):
-            attrs.append("shape=doublecircle")
-        if q == dfa.trap:
-            attrs.append("style=filled")
-            attrs.append("fillcolor=lightgray")
-        lines.append(f"  {q} [{', '.join(attrs)}];")
+        lines.append(dot_node(dfa, q, text))
     for q in range(dfa.num_states):
         by_target: dict[int, list[int]] = {}
         for a, t in enumerate(dfa.transitions[q]):
@@ -190,6 +199,6 @@ def dfa_to_dot(dfa: Dfa) -> str:
                 label = "else"
             else:
                 label = ", ".join(letter_text(letters[a]) for a in group)
-            lines.append(f"  {q} -> {t} [label={_dot_string(label)}];")
+            lines.append(f"  {q} -> {t} [label={dot_string(label)}];")
     lines.append("}")
     return "\n".join(lines) + "\n"

@@ -109,9 +109,12 @@ class _Drops:
         self.keepers.add(by)
 
 
-def _collect(
+def _operands(
     items: list[Formula] | tuple[Formula, ...], op_self: int, unit: Formula, zero: Formula
-) -> tuple[list[Formula] | None, set[Formula]]:
+) -> Formula | tuple[list[Formula], set[Formula]]:
+    """The distinct operands of an ``op_self`` over ``items`` (nested ones flattened, ``unit``
+    dropped) and their set; or the result where that already decides it: ``zero`` when an item
+    is ``zero``, ``unit`` when no operand is left, the operand when one is."""
     flat: list[Formula] = []
     seen: set[Formula] = set()
     for x in items:
@@ -120,13 +123,15 @@ def _collect(
         elif x is unit:
             continue
         elif x is zero:
-            return None, seen
+            return zero
         else:
             sub = (x,)
         for y in sub:
             if y not in seen:
                 seen.add(y)
                 flat.append(y)
+    if len(flat) < 2:
+        return flat[0] if flat else unit
     return flat, seen
 
 
@@ -151,13 +156,10 @@ def mk_and(items: list[Formula] | tuple[Formula, ...]) -> Formula:
     ``G(a | G b) & G b = G b``, ``G(a | b) & G b = G b``, ``p & F p = p``,
     ``p & F true = p`` -- and sorts by the structural key.
     """
-    flat, seen = _collect(items, OP_AND, TRUE, FALSE)
-    if flat is None:
-        return FALSE
-    if not flat:
-        return TRUE
-    if len(flat) == 1:
-        return flat[0]
+    got = _operands(items, OP_AND, TRUE, FALSE)
+    if isinstance(got, Formula):
+        return got
+    flat, seen = got
     if END in seen:
         # "the trace has ended" and-ed with anything: only the end counts.
         return END if all(y.acc for y in flat) else FALSE
@@ -250,13 +252,10 @@ def mk_or(items: list[Formula] | tuple[Formula, ...]) -> Formula:
     one.  A complementary pair ``p | !p`` becomes ``F true`` (true at every
     position, false at the end of the trace).
     """
-    flat, seen = _collect(items, OP_OR, FALSE, TRUE)
-    if flat is None:
-        return TRUE
-    if not flat:
-        return FALSE
-    if len(flat) == 1:
-        return flat[0]
+    got = _operands(items, OP_OR, FALSE, TRUE)
+    if isinstance(got, Formula):
+        return got
+    flat, seen = got
     if ALIVE in seen:
         # "the trace goes on" or-ed with anything: only the end matters.
         return TRUE if any(y.acc for y in flat) else ALIVE

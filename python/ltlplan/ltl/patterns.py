@@ -60,6 +60,16 @@ _OPERAND_FLAGS: dict[int, tuple[tuple[bool | None, bool | None], ...]] = {
 }
 
 
+def _last_step_only(f: Formula, pattern: str, body: Formula) -> str:
+    """The warning for ``G F body`` and ``F G body``: on finite traces both only require
+    ``body`` at the last step."""
+    meaning = " does not mean 'infinitely often'; it" if pattern == "G F" else ""
+    return (
+        f"'{to_string(f)}': on finite traces '{pattern}'{meaning} only requires "
+        f"'{to_string(body)}' at the last step (the trace must end there)"
+    )
+
+
 def _step(f: Formula, universal: bool, existential: bool, out: list[str]) -> list[tuple[Formula, bool, bool]]:
     """Append the warnings about the node ``f`` itself; return its children to visit, in order.
 
@@ -71,15 +81,10 @@ def _step(f: Formula, universal: bool, existential: bool, out: list[str]) -> lis
     kids: list[tuple[Formula, bool, bool]] = []
     op = f.op
     a = f.args
-    text = None
     if op == OP_G:
         inner = a[0]
         if inner.op == OP_F:
-            text = to_string(f)
-            out.append(
-                f"'{text}': on finite traces 'G F' does not mean 'infinitely often'; it only requires "
-                f"'{to_string(inner.args[0])}' at the last step (the trace must end there)"
-            )
+            out.append(_last_step_only(f, "G F", inner.args[0]))
         elif (
             inner.op == OP_AND
             and any(c.op == OP_AP for c in inner.args)
@@ -95,10 +100,7 @@ def _step(f: Formula, universal: bool, existential: bool, out: list[str]) -> lis
     if op == OP_F:
         inner = a[0]
         if inner.op == OP_G:
-            out.append(
-                f"'{to_string(f)}': on finite traces 'F G' only requires "
-                f"'{to_string(inner.args[0])}' at the last step (the trace must end there)"
-            )
+            out.append(_last_step_only(f, "F G", inner.args[0]))
         elif inner.op == OP_N:
             out.append(
                 f"'{to_string(f)}' is always true on finite traces: the weak next 'N' holds at the last step"
