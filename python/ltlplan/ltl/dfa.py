@@ -2,7 +2,8 @@
 
 Data and queries only (runs, acceptance, emptiness, shortest accepted trace),
 the crossing to and from the core as arrays (:meth:`Dfa.to_core`, :meth:`Dfa.from_core`;
-the ``ltlplan.dfa`` JSON is read and written there, by the core), plus :meth:`Dfa.minimize` (:mod:`ltlplan.ltl.minimize`) and the text
+the ``ltlplan.dfa`` JSON is read and written there, by the core), plus
+:meth:`Dfa.minimize` (:mod:`ltlplan.ltl.minimize`) and the text
 writers :meth:`Dfa.to_hoa` / :meth:`Dfa.to_dot` (:mod:`ltlplan.ltl.export`).
 Construction from a formula is :func:`ltlplan.ltl.to_dfa`
 (:mod:`ltlplan.ltl.construct`); reading HOA is :func:`ltlplan.ltl.from_hoa`
@@ -412,7 +413,9 @@ class Dfa:
             Naming the offending field (``dfa.transitions[1][0]: state 9 does not exist``).
         """
         if not isinstance(data, dict):
-            raise ValueError(f"dfa: must be a JSON object in the \"ltlplan.dfa\" format, got {type(data).__name__}")
+            raise ValueError(
+                f'dfa: must be a JSON object in the "ltlplan.dfa" format, got {type(data).__name__}'
+            )
         return cls.from_core(_core.Dfa.from_dict(data))
 
     @classmethod

@@ -78,5 +78,7 @@ def from_hoa(
         raise TypeError(f"from_hoa() expects HOA text, got {type(text).__name__}")
     if isinstance(letters, (str, bytes)):
         raise ValueError("letters must be a list of sets of proposition names, got a string")
-    names = None if letters is None else [sorted(as_letter(x, f"letters[{k}]")) for k, x in enumerate(letters)]
+    names = None
+    if letters is not None:
+        names = [sorted(as_letter(x, f"letters[{k}]")) for k, x in enumerate(letters)]
     return Dfa.from_core(_core.dfa_from_hoa(text, names, alive, minimize))
