@@ -175,6 +175,9 @@ void Decomposition::computePolygonVisitArea(const Region& r, double depth, const
                                             const std::vector<Rect>& grown) {
   // A rectangle region's entries above are pushed in order; catch up first.
   for (std::size_t i = visit_pieces_.size(); i < visit_rects_.size(); ++i) visit_pieces_.push_back({visit_rects_[i]});
+  // A visit is measured in the polygon's exact cover, or in the inner cover of a polygon with
+  // slanted edges (it lies in the polygon, so a visit there is a visit of the polygon).
+  const std::vector<Rect> base = r.visitBase();
   std::vector<Rect> area;
   double got = 0.0;
   std::string why;
@@ -182,17 +185,17 @@ void Decomposition::computePolygonVisitArea(const Region& r, double depth, const
     const double h = r.target_tolerance / std::sqrt(2.0);
     const Vec2& t = *r.target;
     const Rect square(t.x() - h, t.y() - h, t.x() + h, t.y() + h);
-    for (const Rect& p : r.pieces) {
+    for (const Rect& p : base) {
       if (p.overlapsInterior(square)) area.push_back(p.intersection(square));
     }
     got = -1.0;
   } else if (depth == 0.0) {
-    area = r.pieces;
+    area = base;
   } else {
     // The polygon eroded by the square of half-side depth: inside its erosion by the disc, so a
     // visit keeps the robot's disc of radius depth inside the region (conservative near the
     // polygon's reflex corners).
-    area = erodeRects(r.pieces, depth);
+    area = erodeRects(base, depth);
     got = depth;
     char buf[200];
     if (area.empty()) {
@@ -212,7 +215,7 @@ void Decomposition::computePolygonVisitArea(const Region& r, double depth, const
       }
     }
     if (!why.empty()) {
-      area = r.pieces;
+      area = base;
       got = 0.0;
       visit_notes_.push_back("region '" + r.name + "': " + why + "; a visit is the robot's centre inside it");
     }

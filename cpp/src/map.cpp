@@ -89,6 +89,13 @@ nlohmann::json parseJson(const std::string& text, const std::string& what) {
 
 namespace {
 
+/// A number as %g writes it.
+std::string gstr(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
 /// A proposition name: [a-z_][a-z0-9_]*.
 bool isIdentifier(const std::string& s) {
   if (s.empty() || !((s[0] >= 'a' && s[0] <= 'z') || s[0] == '_')) return false;
@@ -104,7 +111,7 @@ const std::set<std::string> kWorkspaceKeys = {"rect"};
 const std::set<std::string> kMapKeys = {"schema_version", "name", "note", "description",
                                         "workspace", "start", "regions", "obstacles",
                                         "robot_radius", "one_way", "tasks", "grid",
-                                        "unknown_is_free", "frame_id"};
+                                        "unknown_is_free", "frame_id", "polygon_resolution"};
 
 }  // namespace
 
@@ -150,20 +157,21 @@ std::vector<Vec2> readPolygon(const nlohmann::json& v, const std::string& field)
 }  // namespace
 
 void Map::addPolygonObstacle(const std::string& obstacle_name, const std::vector<Vec2>& vertices, std::size_t index) {
-  RectilinearPolygon p = rectilinearPolygon(vertices, "obstacles[" + std::to_string(index) + "].polygon");
+  PolygonCover p = polygonCover(vertices, polygon_resolution, "obstacles[" + std::to_string(index) + "].polygon");
   ObstacleOutline outline;
   outline.name = obstacle_name;
   outline.vertices = std::move(p.vertices);
   outline.index = index;
   outline.reversed = p.reversed;
+  outline.slanted = p.slanted;
   const int id = static_cast<int>(obstacle_outlines.size());
   obstacle_outlines.push_back(std::move(outline));
-  obstacles.reserve(obstacles.size() + p.pieces.size());
-  for (std::size_t k = 0; k < p.pieces.size(); ++k) {
+  obstacles.reserve(obstacles.size() + p.outer.size());
+  for (std::size_t k = 0; k < p.outer.size(); ++k) {
     Obstacle ob;
     ob.name = obstacle_name;
     ob.shape = ObstacleShape::PolygonPiece;
-    ob.rect = p.pieces[k];
+    ob.rect = p.outer[k];
     ob.outline = id;
     ob.part = static_cast<int>(k);
     obstacles.push_back(std::move(ob));
@@ -233,6 +241,14 @@ Map readMap(const nlohmann::json& j, const std::string& base_dir, const Occupanc
   m.start = json_util::getPoint(j.at("start"), "start");
   if (j.contains("robot_radius")) {
     m.robot_radius = json_util::getDouble(j.at("robot_radius"), "robot_radius");
+  }
+  if (j.contains("polygon_resolution")) {
+    m.polygon_resolution = json_util::getDouble(j.at("polygon_resolution"), "polygon_resolution");
+    if (!std::isfinite(m.polygon_resolution) || !(m.polygon_resolution > 0.0)) {
+      fail("polygon_resolution", "must be a finite number > 0 (metres; how far the rectangle covers of a polygon "
+                                 "with slanted edges may stray from it; default " +
+                                     gstr(kDefaultPolygonResolution) + ")");
+    }
   }
   if (j.contains("regions")) {
     const auto& rs = j.at("regions");
@@ -385,6 +401,7 @@ nlohmann::json mapToJson(const Map& map) {
   j["start"] = json::array({map.start.x(), map.start.y()});
   if (map.robot_radius != 0.0) j["robot_radius"] = map.robot_radius;
   if (map.frame_id != "map") j["frame_id"] = map.frame_id;
+  if (map.polygon_resolution != kDefaultPolygonResolution) j["polygon_resolution"] = map.polygon_resolution;
   j["regions"] = json::array();
   auto polygon = [](const std::vector<Vec2>& vs) {
     json a = json::array();
@@ -439,6 +456,9 @@ void Map::validate() {
   if (!std::isfinite(robot_radius) || robot_radius < 0.0) {
     fail("robot_radius", "must be a finite number >= 0 (metres)");
   }
+  if (!std::isfinite(polygon_resolution) || !(polygon_resolution > 0.0)) {
+    fail("polygon_resolution", "must be a finite number > 0 (metres)");
+  }
   if (2.0 * robot_radius >= std::min(workspace.width(), workspace.height())) {
     fail("robot_radius", "is too large for the workspace: the robot does not fit");
   }
@@ -465,13 +485,28 @@ void Map::validate() {
     }
     if (i == region_dup) fail(where() + ".name", "duplicate region name '" + r.name + "'");
     if (!r.polygon.empty()) {
-      RectilinearPolygon p = rectilinearPolygon(r.polygon, where() + ".polygon");
+      PolygonCover p = polygonCover(r.polygon, polygon_resolution, where() + ".polygon");
       r.polygon = std::move(p.vertices);
       r.rect = p.bounds;
-      r.pieces = p.pieces.size() > 1 ? std::move(p.pieces) : std::vector<Rect>{};
+      r.slanted = p.slanted;
       r.polygon_reversed = r.polygon_reversed || p.reversed;
+      if (p.slanted) {
+        if (p.inner.empty()) {
+          fail(where() + ".polygon", "region '" + r.name + "' is too thin for polygon_resolution " +
+                                         gstr(polygon_resolution) +
+                                         " m: its inner cover (the rectangles surely inside it, where a visit is "
+                                         "measured) is empty; use a finer polygon_resolution");
+        }
+        r.pieces = std::move(p.outer);
+        r.inner_pieces = std::move(p.inner);
+      } else {
+        r.pieces = p.outer.size() > 1 ? std::move(p.outer) : std::vector<Rect>{};
+        r.inner_pieces.clear();
+      }
     } else {
       r.pieces.clear();
+      r.inner_pieces.clear();
+      r.slanted = false;
     }
     if (!r.rect.isValid()) fail(where() + ".rect", "must be finite with xmin < xmax and ymin < ymax");
     if (!workspace.containsRect(r.rect)) {
@@ -547,11 +582,16 @@ void Map::validate() {
     char at[96];
     std::snprintf(at, sizeof at, "(%g, %g)", t.x(), t.y());
     if (!std::isfinite(t.x()) || !std::isfinite(t.y())) fail(where() + ".target", "must be finite");
-    const std::vector<Rect> cover = r.cover();
+    const std::vector<Rect> cover = r.visitBase();
     if (std::none_of(cover.begin(), cover.end(), [&](const Rect& p) { return p.contains(t); })) {
-      fail(where() + ".target", std::string(at) + " is outside the region '" + r.name + "' " +
-                                    (r.polygon.empty() ? r.rect.str() : std::string("(a polygon)")) +
-                                    "; put the target inside its region");
+      fail(where() + ".target",
+           std::string(at) + " is outside the region '" + r.name + "' " +
+               (r.polygon.empty() ? r.rect.str()
+                : r.slanted       ? std::string("(a polygon with slanted edges: the target must lie in its inner "
+                                                "cover, at most polygon_resolution inside its edges; move it inwards "
+                                                "or use a finer polygon_resolution)")
+                                  : std::string("(a polygon)")) +
+               "; put the target inside its region");
     }
     if (!configurationBounds().contains(t)) {
       fail(where() + ".target", std::string(at) + " is closer than robot_radius to the workspace boundary: the " +

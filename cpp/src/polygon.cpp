@@ -89,20 +89,9 @@ bool contact(const Edge& e, const Edge& f, Vec2* at) {
   return true;
 }
 
-}  // namespace
-
-double shoelaceArea(const std::vector<Vec2>& v) {
-  double twice = 0.0;
-  const std::size_t n = v.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec2& a = v[i];
-    const Vec2& b = v[(i + 1) % n];
-    twice += a.x() * b.y() - b.x() * a.y();
-  }
-  return 0.5 * twice;
-}
-
-RectilinearPolygon rectilinearPolygon(const std::vector<Vec2>& given, const std::string& field) {
+/// The checks every polygon passes before its shape is looked at: at least 3 vertices, finite,
+/// an explicit closing vertex dropped, at most kMaxPolygonVertices, no zero-length edge.
+std::vector<Vec2> normalisedVertices(const std::vector<Vec2>& given, const std::string& field) {
   std::vector<Vec2> v = given;
   if (v.size() < 3) {
     fail(field, "needs at least 3 vertices [[x, y], ...], got " + std::to_string(v.size()));
@@ -121,18 +110,39 @@ RectilinearPolygon rectilinearPolygon(const std::vector<Vec2>& given, const std:
                     " are supported (split the polygon into several)");
   }
   const std::size_t n = v.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    if (v[k] == v[(k + 1) % n]) {
+      fail(field, "vertices " + std::to_string(k) + " and " + std::to_string((k + 1) % n) + " are the same point " +
+                      pointStr(v[k]) + " (a zero-length edge); remove one");
+    }
+  }
+  return v;
+}
+
+}  // namespace
+
+double shoelaceArea(const std::vector<Vec2>& v) {
+  double twice = 0.0;
+  const std::size_t n = v.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2& a = v[i];
+    const Vec2& b = v[(i + 1) % n];
+    twice += a.x() * b.y() - b.x() * a.y();
+  }
+  return 0.5 * twice;
+}
+
+RectilinearPolygon rectilinearPolygon(const std::vector<Vec2>& given, const std::string& field) {
+  std::vector<Vec2> v = normalisedVertices(given, field);
+  const std::size_t n = v.size();
   auto edgeName = [n](std::size_t k) { return std::to_string(k % n); };
   for (std::size_t k = 0; k < n; ++k) {
     const Vec2& a = v[k];
     const Vec2& b = v[(k + 1) % n];
-    if (a == b) {
-      fail(field, "vertices " + std::to_string(k) + " and " + std::to_string((k + 1) % n) + " are the same point " +
-                      pointStr(a) + " (a zero-length edge); remove one");
-    }
     if (a.x() != b.x() && a.y() != b.y()) {
       fail(field, "edge " + edgeName(k) + " from " + pointStr(a) + " to " + pointStr(b) +
-                      " is slanted; only polygons whose edges are all horizontal or vertical (axis-aligned) "
-                      "are supported so far: describe a slanted wall as a staircase of axis-aligned edges");
+                      " is slanted; rectilinearPolygon takes only polygons whose edges are all horizontal or "
+                      "vertical (polygonCover takes slanted edges)");
     }
   }
   // Merge straight runs (a vertex in the middle of a straight edge) into one edge each.
@@ -390,6 +400,237 @@ bool insidePieces(const std::vector<Rect>& pieces, const Vec2& p) {
     if (r.contains(p) && ++closed >= 2) return true;
   }
   return false;
+}
+
+namespace {
+
+/// Twice the signed area of the triangle a, b, c (positive when counter-clockwise).
+double orient(const Vec2& a, const Vec2& b, const Vec2& c) {
+  return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+}
+
+/// c lies in the bounding box of a, b (for a c collinear with them: on the segment).
+bool inBox(const Vec2& a, const Vec2& b, const Vec2& c) {
+  return c.x() >= std::min(a.x(), b.x()) && c.x() <= std::max(a.x(), b.x()) && c.y() >= std::min(a.y(), b.y()) &&
+         c.y() <= std::max(a.y(), b.y());
+}
+
+/// Whether the closed segments ab and cd meet; *at gets a common point (approximate for a
+/// proper crossing).
+bool segmentsMeet(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d, Vec2* at) {
+  const double o1 = orient(a, b, c);
+  const double o2 = orient(a, b, d);
+  const double o3 = orient(c, d, a);
+  const double o4 = orient(c, d, b);
+  if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0))) {
+    const double t = o3 / (o3 - o4);
+    *at = a + t * (b - a);
+    return true;
+  }
+  if (o1 == 0 && inBox(a, b, c)) return *at = c, true;
+  if (o2 == 0 && inBox(a, b, d)) return *at = d, true;
+  if (o3 == 0 && inBox(c, d, a)) return *at = a, true;
+  if (o4 == 0 && inBox(c, d, b)) return *at = b, true;
+  return false;
+}
+
+/// Refuse an outline (slanted edges allowed) that crosses, touches or overlaps itself: the
+/// edges sorted by their smallest x, each tested against the later ones whose x range overlaps.
+void checkSimple(const std::vector<Vec2>& v, const std::string& field) {
+  const std::size_t n = v.size();
+  std::vector<std::size_t> order(n);
+  for (std::size_t k = 0; k < n; ++k) order[k] = k;
+  auto x0 = [&](std::size_t k) { return std::min(v[k].x(), v[(k + 1) % n].x()); };
+  auto x1 = [&](std::size_t k) { return std::max(v[k].x(), v[(k + 1) % n].x()); };
+  auto y0 = [&](std::size_t k) { return std::min(v[k].y(), v[(k + 1) % n].y()); };
+  auto y1 = [&](std::size_t k) { return std::max(v[k].y(), v[(k + 1) % n].y()); };
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return x0(a) < x0(b); });
+  for (std::size_t p = 0; p < n; ++p) {
+    const std::size_t i = order[p];
+    const double reach = x1(i);
+    for (std::size_t q = p + 1; q < n && x0(order[q]) <= reach; ++q) {
+      const std::size_t j = order[q];
+      if (y0(i) > y1(j) || y0(j) > y1(i)) continue;
+      const std::size_t lo = std::min(i, j);
+      const std::size_t hi = std::max(i, j);
+      const bool neighbours = hi == lo + 1 || (lo == 0 && hi == n - 1);
+      if (neighbours && n > 3) {
+        // They share one vertex; they meet elsewhere only when the outline turns back there.
+        const std::size_t first = (hi == lo + 1) ? lo : hi;  // the edge that ends at the shared vertex
+        const Vec2& a = v[first];
+        const Vec2& b = v[(first + 1) % n];
+        const Vec2& c = v[(first + 2) % n];
+        if (orient(a, b, c) == 0 && (b - a).dot(c - b) < 0) {
+          fail(field, "edges " + std::to_string(first) + " and " + std::to_string((first + 1) % n) + " overlap at " +
+                          pointStr(b) + ": the outline turns back along itself");
+        }
+        continue;
+      }
+      if (neighbours) continue;  // a triangle: its edges meet at their common vertices only (checked by the area)
+      Vec2 at;
+      if (segmentsMeet(v[lo], v[(lo + 1) % n], v[hi], v[(hi + 1) % n], &at)) {
+        fail(field, "edges " + std::to_string(lo) + " and " + std::to_string(hi) + " cross or touch at " + pointStr(at) +
+                        ": the outline of a polygon must not cross or touch itself");
+      }
+    }
+  }
+}
+
+/// y of the non-vertical edge a-b at x (exact at its ends).
+double edgeY(const Vec2& a, const Vec2& b, double x) {
+  if (x == a.x()) return a.y();
+  if (x == b.x()) return b.y();
+  return a.y() + (b.y() - a.y()) * ((x - a.x()) / (b.x() - a.x()));
+}
+
+}  // namespace
+
+PolygonCover polygonCover(const std::vector<Vec2>& given, double resolution, const std::string& field) {
+  if (!std::isfinite(resolution) || !(resolution > 0.0)) {
+    fail("polygon_resolution", "must be a finite number > 0 (metres; how far the rectangle covers of a polygon "
+                               "with slanted edges may stray from it)");
+  }
+  std::vector<Vec2> v = normalisedVertices(given, field);
+  const std::size_t n = v.size();
+  bool slanted = false;
+  for (std::size_t k = 0; k < n && !slanted; ++k) {
+    slanted = v[k].x() != v[(k + 1) % n].x() && v[k].y() != v[(k + 1) % n].y();
+  }
+  PolygonCover out;
+  if (!slanted) {
+    RectilinearPolygon r = rectilinearPolygon(given, field);
+    out.vertices = std::move(r.vertices);
+    out.outer = r.pieces;
+    out.inner = std::move(r.pieces);
+    out.reversed = r.reversed;
+    out.bounds = r.bounds;
+    return out;
+  }
+  out.slanted = true;
+  checkSimple(v, field);
+  long double twice = 0.0L;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2& a = v[k];
+    const Vec2& b = v[(k + 1) % n];
+    twice += static_cast<long double>(a.x()) * b.y() - static_cast<long double>(b.x()) * a.y();
+  }
+  if (!(twice != 0.0L) || !std::isfinite(static_cast<double>(twice))) {
+    fail(field, "has no area (its vertices lie on one line, or the coordinates are too large)");
+  }
+  if (twice < 0.0L) {
+    std::reverse(v.begin(), v.end());
+    out.reversed = true;
+  }
+  double bx0 = v[0].x(), bx1 = v[0].x(), by0 = v[0].y(), by1 = v[0].y();
+  for (const Vec2& p : v) {
+    bx0 = std::min(bx0, p.x());
+    bx1 = std::max(bx1, p.x());
+    by0 = std::min(by0, p.y());
+    by1 = std::max(by1, p.y());
+  }
+  out.bounds = Rect(bx0, by0, bx1, by1);
+
+  // Non-vertical edges, left end first, sorted by it; vertical edges lie on slab boundaries.
+  struct SEdge {
+    Vec2 a;
+    Vec2 b;
+    double slope;
+  };
+  std::vector<SEdge> edges;
+  std::vector<double> xs;
+  xs.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    Vec2 a = v[k];
+    Vec2 b = v[(k + 1) % n];
+    xs.push_back(a.x());
+    if (a.x() == b.x()) continue;
+    if (b.x() < a.x()) std::swap(a, b);
+    edges.push_back({a, b, std::abs((b.y() - a.y()) / (b.x() - a.x()))});
+  }
+  std::sort(xs.begin(), xs.end());
+  xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
+  std::sort(edges.begin(), edges.end(), [](const SEdge& p, const SEdge& q) { return p.a.x() < q.a.x(); });
+
+  // First pass: the number of sub-slabs of each slab, and the guard on the work.
+  std::vector<std::size_t> subs(xs.size(), 1);
+  {
+    std::vector<std::size_t> active;
+    std::size_t next = 0;
+    std::size_t work = 0;
+    for (std::size_t k = 0; k + 1 < xs.size(); ++k) {
+      const double xa = xs[k];
+      const double xb = xs[k + 1];
+      active.erase(std::remove_if(active.begin(), active.end(), [&](std::size_t e) { return edges[e].b.x() <= xa; }),
+                   active.end());
+      while (next < edges.size() && edges[next].a.x() <= xa) active.push_back(next++);
+      double steepest = 0.0;
+      for (std::size_t e : active) steepest = std::max(steepest, edges[e].slope);
+      const double want = std::ceil((xb - xa) * steepest / resolution);
+      if (!(want < 1e12)) {
+        fail(field, "at polygon_resolution " + std::to_string(resolution) +
+                        " m the cover of this polygon would be too large; use a coarser polygon_resolution");
+      }
+      subs[k] = std::max<std::size_t>(1, static_cast<std::size_t>(want));
+      work += subs[k] * std::max<std::size_t>(1, active.size() / 2);
+      if (work > kMaxCoverRects) {
+        fail(field, "at polygon_resolution " + std::to_string(resolution) + " m the covers of this polygon would take "
+                        "more than " + std::to_string(kMaxCoverRects) +
+                        " rectangles; use a coarser polygon_resolution (m) or fewer slanted edges");
+      }
+    }
+  }
+  // Second pass: the trapezoids of each sub-slab.
+  RunMerger outer(&out.outer);
+  RunMerger inner(&out.inner);
+  std::vector<std::size_t> active;
+  std::vector<std::pair<double, std::size_t>> sorted;
+  std::vector<std::pair<double, double>> oiv;
+  std::vector<std::pair<double, double>> iiv;
+  std::size_t next = 0;
+  for (std::size_t k = 0; k + 1 < xs.size(); ++k) {
+    const double xa = xs[k];
+    const double xb = xs[k + 1];
+    active.erase(std::remove_if(active.begin(), active.end(), [&](std::size_t e) { return edges[e].b.x() <= xa; }),
+                 active.end());
+    while (next < edges.size() && edges[next].a.x() <= xa) active.push_back(next++);
+    // No two edges cross inside the open slab: their order at its middle is their order throughout.
+    const double xm = 0.5 * (xa + xb);
+    sorted.clear();
+    for (std::size_t e : active) sorted.emplace_back(edgeY(edges[e].a, edges[e].b, xm), e);
+    std::sort(sorted.begin(), sorted.end());
+    if (sorted.size() % 2 != 0) throw std::logic_error(field + ": odd number of crossings in a slab");
+    const std::size_t m = subs[k];
+    for (std::size_t s = 0; s < m; ++s) {
+      const double sa = s == 0 ? xa : xa + (xb - xa) * (static_cast<double>(s) / static_cast<double>(m));
+      const double sb = s + 1 == m ? xb : xa + (xb - xa) * (static_cast<double>(s + 1) / static_cast<double>(m));
+      oiv.clear();
+      iiv.clear();
+      for (std::size_t i = 0; i < sorted.size(); i += 2) {
+        const SEdge& lo = edges[sorted[i].second];
+        const SEdge& hi = edges[sorted[i + 1].second];
+        const double l0 = edgeY(lo.a, lo.b, sa);
+        const double l1 = edgeY(lo.a, lo.b, sb);
+        const double h0 = edgeY(hi.a, hi.b, sa);
+        const double h1 = edgeY(hi.a, hi.b, sb);
+        const double olo = std::min(l0, l1);
+        const double ohi = std::max(h0, h1);
+        if (!oiv.empty() && olo <= oiv.back().second) {
+          oiv.back().second = std::max(oiv.back().second, ohi);
+        } else {
+          oiv.emplace_back(olo, ohi);
+        }
+        const double ilo = std::max(l0, l1);
+        const double ihi = std::min(h0, h1);
+        if (ilo < ihi) iiv.emplace_back(ilo, ihi);
+      }
+      outer.slab(sa, sb, oiv);
+      inner.slab(sa, sb, iiv);
+    }
+  }
+  outer.finish();
+  inner.finish();
+  out.vertices = std::move(v);
+  return out;
 }
 
 }  // namespace ltlplan

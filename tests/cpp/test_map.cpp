@@ -69,8 +69,8 @@ TEST(Map, ErrorsNameTheField) {
   EXPECT_NE(errorOf(j).find("workspace.rect[2]: must be a number, got string"), std::string::npos) << errorOf(j);
 
   j = baseMap();
-  j["obstacles"][0] = {{"polygon", {{0, 0}, {1, 0}, {0, 1}}}};
-  EXPECT_NE(errorOf(j).find("obstacles[0].polygon: edge 1 from (1, 0) to (0, 1) is slanted"), std::string::npos)
+  j["obstacles"][0] = {{"polygon", {{0, 0}, {1, 1}, {1, 0}, {0, 1}}}};
+  EXPECT_NE(errorOf(j).find("obstacles[0].polygon: edges 0 and 2 cross or touch at (0.5, 0.5)"), std::string::npos)
       << errorOf(j);
 
   j = baseMap();

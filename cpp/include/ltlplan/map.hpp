@@ -7,6 +7,7 @@
 
 #include "ltlplan/geometry.hpp"
 #include "ltlplan/grid.hpp"
+#include "ltlplan/polygon.hpp"
 
 namespace ltlplan {
 
@@ -33,26 +34,38 @@ struct Region {
   /// given. Figures style regions by kind; planning does not read it.
   std::string kind;
   /// A polygon region's vertices, counter-clockwise (validate() checks them, drops a repeated
-  /// closing vertex and reverses clockwise ones); empty for a rectangle region. Only
-  /// rectilinear polygons (every edge horizontal or vertical) are supported so far.
+  /// closing vertex and reverses clockwise ones); empty for a rectangle region. Edges may be
+  /// slanted (see `slanted`).
   std::vector<Vec2> polygon;
-  /// A polygon region's exact cover by rectangles with disjoint interiors (filled by
-  /// validate()); empty for a rectangle region. Use cover().
+  /// A polygon region's cover by rectangles with disjoint interiors (filled by validate()):
+  /// exact for a rectilinear polygon; for one with slanted edges its outer cover at
+  /// Map::polygon_resolution (it holds the polygon; the labels use it, so the robot counts as
+  /// possibly in the region wherever it may be). Empty for a rectangle region. Use cover().
   std::vector<Rect> pieces;
+  /// For a polygon with slanted edges, its inner cover at Map::polygon_resolution (it lies in the
+  /// polygon; visits are measured in it); empty otherwise. Use visitBase().
+  std::vector<Rect> inner_pieces;
+  /// The polygon has a slanted edge: `pieces` and `inner_pieces` differ by a band of width at
+  /// most polygon_resolution along the slanted edges, where the region is three-valued.
+  bool slanted = false;
   /// The polygon was given clockwise and validate() reversed it (a warning).
   bool polygon_reversed = false;
   /// The rectangles whose union is the region: `pieces`, or `rect` alone.
   std::vector<Rect> cover() const { return pieces.empty() ? std::vector<Rect>{rect} : pieces; }
+  /// Where a visit is measured: the inner cover of a slanted polygon, else cover().
+  std::vector<Rect> visitBase() const { return slanted ? inner_pieces : cover(); }
   /// A polygon that is not a single rectangle (a rectangle given as 4 vertices is one).
-  bool isPolygon() const { return pieces.size() > 1; }
+  bool isPolygon() const { return pieces.size() > 1 || slanted; }
 };
 
 /// Obstacle shapes: a rectangle, or a rectangle of a polygon obstacle's cover.
 enum class ObstacleShape { Rectangle, PolygonPiece };
 
 /// One rectangle of obstacle. A polygon obstacle of the map file becomes the rectangles of its
-/// exact cover (`shape` PolygonPiece, all with the polygon's name, `outline` its index in
-/// Map::obstacle_outlines), so every check against obstacles stays a disc-vs-rectangle check.
+/// cover (`shape` PolygonPiece, all with the polygon's name, `outline` its index in
+/// Map::obstacle_outlines), so every check against obstacles stays a disc-vs-rectangle check:
+/// the exact cover of a rectilinear polygon, the outer cover (which holds the polygon, within
+/// Map::polygon_resolution of it) of one with slanted edges.
 struct Obstacle {
   std::string name;
   ObstacleShape shape = ObstacleShape::Rectangle;
@@ -72,6 +85,8 @@ struct ObstacleOutline {
   std::size_t index = 0;
   /// The vertices were given clockwise and have been reversed (a warning).
   bool reversed = false;
+  /// Some edge is slanted: the pieces are the outer cover at Map::polygon_resolution.
+  bool slanted = false;
 };
 
 /// Direction of travel allowed inside a one-way zone.
@@ -97,6 +112,10 @@ struct Map {
   Rect workspace;
   Vec2 start = Vec2::Zero();
   double robot_radius = 0.0;
+  /// Resolution (m) of the rectangle covers of polygons with slanted edges (polygonCover): the
+  /// outer cover of an obstacle or region strays at most this far outside the polygon, the inner
+  /// cover of a region at most this far inside. Rectilinear polygons are covered exactly.
+  double polygon_resolution = kDefaultPolygonResolution;
   std::vector<Region> regions;
   std::vector<Obstacle> obstacles;
   /// The polygon obstacles' outlines (for figures and toJson); their pieces are in `obstacles`.
@@ -127,7 +146,7 @@ struct Map {
   /// polygon regions.
   void validate();
   /// Append a polygon obstacle, number `index` of the map file's obstacles: validates
-  /// `vertices` (rectilinearPolygon; messages name obstacles[index].polygon), records its
+  /// `vertices` (polygonCover at polygon_resolution; messages name obstacles[index].polygon), records its
   /// outline and appends its pieces to `obstacles`. Call validate() after.
   void addPolygonObstacle(const std::string& obstacle_name, const std::vector<Vec2>& vertices, std::size_t index);
 

@@ -1,6 +1,7 @@
 #pragma once
-// Simple polygons in the map format: validation, orientation, and the exact cover of a
-// rectilinear polygon (every edge horizontal or vertical) by disjoint rectangles.
+// Simple polygons in the map format: validation, orientation, the exact cover of a rectilinear
+// polygon (every edge horizontal or vertical) by disjoint rectangles, and the outer and inner
+// covers of a polygon with slanted edges at a resolution.
 
 #include <cstddef>
 #include <string>
@@ -35,6 +36,42 @@ constexpr std::size_t kMaxPolygonVertices = 20000;
 /// Vertices in the middle of a straight run are kept in `vertices` but do not cut the pieces.
 /// Clockwise vertices are reversed (`reversed` is then true).
 RectilinearPolygon rectilinearPolygon(const std::vector<Vec2>& vertices, const std::string& field);
+
+/// The default resolution (m) of the rectangle covers of polygons with slanted edges.
+constexpr double kDefaultPolygonResolution = 0.05;
+
+/// The most rectangles (before merging) the covers of one polygon with slanted edges may take.
+constexpr std::size_t kMaxCoverRects = 10000000;
+
+/// A validated simple polygon, slanted edges allowed, and two covers by rectangles with disjoint
+/// interiors: `outer` holds the polygon and `inner` lies in it. With h = `resolution`:
+///   erosion(P, h) ⊆ inner ⊆ P ⊆ outer ⊆ dilation(P, h)
+/// (erosion / dilation by the disc of radius h). For a rectilinear polygon both are its exact
+/// cover (rectilinearPolygon's pieces) and `slanted` is false.
+struct PolygonCover {
+  std::vector<Vec2> vertices;
+  std::vector<Rect> outer;
+  std::vector<Rect> inner;
+  bool reversed = false;
+  bool slanted = false;
+  Rect bounds;
+};
+
+/// Validate `vertices` as a simple polygon (slanted edges allowed) and cover it. Rules as for
+/// rectilinearPolygon (which a polygon without slanted edges goes through unchanged), except that
+/// edges may be slanted; the simplicity test of a polygon with slanted edges uses floating-point
+/// orientation tests on a bucket grid of the edges (typically O(n), quadratic when all edges
+/// crowd into a few buckets); its orientation is the sign of the shoelace area (a zero area is
+/// refused). The covers: the polygon is cut into vertical slabs at its vertices' x and each slab
+/// into equal sub-slabs no wider than h / |slope| of its steepest edge, so no edge rises more
+/// than h across a sub-slab; a trapezoid between a lower edge L and an upper edge U of a
+/// sub-slab gives the outer rectangle [min L, max U] and the inner one [max L, min U] (when not
+/// empty); equal intervals of neighbouring sub-slabs are merged. Coordinates computed on slanted
+/// edges are rounded to the nearest double (the containments hold up to that rounding). A
+/// `resolution` that is not a finite number > 0 is refused naming polygon_resolution; a cover
+/// that would take more than kMaxCoverRects rectangles before merging is refused (asking for a
+/// coarser polygon_resolution).
+PolygonCover polygonCover(const std::vector<Vec2>& vertices, double resolution, const std::string& field);
 
 /// Signed area by the shoelace formula (positive for counter-clockwise vertices).
 double shoelaceArea(const std::vector<Vec2>& vertices);
