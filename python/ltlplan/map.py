@@ -177,9 +177,17 @@ class Map:
         )
 
     @classmethod
-    def from_json(cls, path: str | os.PathLike[str], *, unknown_is_free: bool | None = None) -> Map:
+    def from_json(
+        cls,
+        path: str | os.PathLike[str],
+        *,
+        unknown_is_free: bool | None = None,
+        polygon_resolution: float | None = None,
+    ) -> Map:
         """Load and validate a map file. ``unknown_is_free``: for a grid map, overrides the
-        file's ``"unknown_is_free"`` (unknown pixels free instead of obstacles)."""
+        file's ``"unknown_is_free"`` (unknown pixels free instead of obstacles).
+        ``polygon_resolution`` (m): overrides the file's ``"polygon_resolution"``, how far the
+        rectangle covers of polygons with slanted edges may stray from them."""
         p = Path(path)
         try:
             text = p.read_text(encoding="utf-8")
@@ -191,6 +199,8 @@ class Map:
             raise ValueError(f"{p}: invalid JSON at line {e.lineno}, column {e.colno} ({e.msg})") from None
         if unknown_is_free is not None and isinstance(data, dict):
             data["unknown_is_free"] = bool(unknown_is_free)
+        if polygon_resolution is not None and isinstance(data, dict):
+            data["polygon_resolution"] = polygon_resolution
         try:
             return cls.from_dict(data, source=str(p), base_dir=p.parent)
         except ValueError as e:

@@ -74,13 +74,13 @@ def test_dict_path_reaches_the_core_reader_and_agrees_with_the_text_path():
         ),
         (
             "obstacles",
-            [[1, 1], [2, 1], [1.5, 2]],
-            "obstacles[0].polygon: edge 1 from (2, 1) to (1.5, 2) is slanted",
+            [[1, 1], [3, 3], [3, 1], [1, 3]],
+            "obstacles[0].polygon: edges 0 and 2 cross or touch at (2, 2)",
         ),
         (
             "regions",
-            [[1, 1], [2, 1], [1.5, 2]],
-            "regions[0].polygon: edge 1 from (2, 1) to (1.5, 2) is slanted",
+            [[1, 1], [2, 2], [3, 3]],
+            "regions[0].polygon: has no area",
         ),
         (
             "regions",
@@ -260,8 +260,10 @@ DOCUMENTED = (
     "needs at least 3 distinct vertices",
     "must be finite",
     "are the same point",
-    "is slanted; only polygons whose edges are all horizontal or vertical",
     "cross at",
+    "cross or touch at",
+    "has no area",
+    "is too thin for polygon_resolution",
     "overlap",
     "is outside the workspace",
 )
@@ -288,6 +290,45 @@ def simple_by_brute_force(v: list[tuple[float, float]]) -> bool:
                 continue
             a, b = box(edges[i]), box(edges[j])
             if a[0] <= b[2] and b[0] <= a[2] and a[1] <= b[3] and b[1] <= a[3]:
+                return False
+    return True
+
+
+def _orient(a, b, c) -> float:
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+
+
+def simple_slanted_by_brute_force(v: list[tuple[float, float]]) -> bool:
+    """Whether a polygon (slanted edges allowed, no zero-length edge) is simple, testing every
+    pair of edges (with the same orientation predicate as the core): neighbours only meet at
+    their common vertex (no turning back along a line), other edges share no point."""
+    n = len(v)
+    edges = [(v[i], v[(i + 1) % n]) for i in range(n)]
+
+    def on(a, b, c) -> bool:
+        return min(a[0], b[0]) <= c[0] <= max(a[0], b[0]) and min(a[1], b[1]) <= c[1] <= max(a[1], b[1])
+
+    def meet(a, b, c, d) -> bool:
+        o1, o2, o3, o4 = _orient(a, b, c), _orient(a, b, d), _orient(c, d, a), _orient(c, d, b)
+        if o1 * o2 < 0 and o3 * o4 < 0:
+            return True
+        return (
+            (o1 == 0 and on(a, b, c))
+            or (o2 == 0 and on(a, b, d))
+            or (o3 == 0 and on(c, d, a))
+            or (o4 == 0 and on(c, d, b))
+        )
+
+    for i in range(n):
+        a, b = edges[i]
+        c = edges[(i + 1) % n][1]
+        if n > 3 and _orient(a, b, c) == 0 and (b[0] - a[0]) * (c[0] - b[0]) + (b[1] - a[1]) * (c[1] - b[1]) < 0:
+            return False
+    for i in range(n):
+        for j in range(i + 1, n):
+            if j == i + 1 or (i == 0 and j == n - 1):
+                continue
+            if meet(*edges[i], *edges[j]):
                 return False
     return True
 
@@ -342,6 +383,7 @@ def test_fuzz_validator_gives_only_documented_errors_and_exact_covers(
     base = {"schema_version": 1, "workspace": {"rect": [-200, -200, 200, 200]}, "start": [199, 199]}
     for where in ("regions", "obstacles"):
         data = dict(base, **{where: [{"name": "p", "polygon": copy.deepcopy(given_v)}]})
+        msg = ""
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", ltlplan.MapWarning)
@@ -360,14 +402,28 @@ def test_fuzz_validator_gives_only_documented_errors_and_exact_covers(
         n = len(w)
         zero = any(w[i] == w[(i + 1) % n] for i in range(n))
         slanted = any(w[i][0] != w[(i + 1) % n][0] and w[i][1] != w[(i + 1) % n][1] for i in range(n))
-        expect = n >= 3 and not zero and not slanted and simple_by_brute_force(w)
+        xs, ys = np.array(w).T if n else (np.zeros(0), np.zeros(0))
+        shoelace = abs(0.5 * float(np.sum(xs * np.roll(ys, -1) - np.roll(xs, -1) * ys)))
+        if slanted:
+            expect = n >= 3 and not zero and simple_slanted_by_brute_force(w) and shoelace > 0
+        else:
+            expect = n >= 3 and not zero and simple_by_brute_force(w)
+        if slanted and not accepted and "is too thin for polygon_resolution" in msg:
+            continue  # a region thinner than the resolution everywhere: refused, documented
         assert accepted == expect, (where, w)
         if not accepted:
             continue
         pieces = m.region("p").pieces if where == "regions" else tuple(o.rect for o in m.obstacles)
-        xs, ys = np.array(w).T
-        shoelace = abs(0.5 * float(np.sum(xs * np.roll(ys, -1) - np.roll(xs, -1) * ys)))
         area = sum((p[2] - p[0]) * (p[3] - p[1]) for p in pieces)
+        if slanted:  # the outer cover holds the polygon
+            assert area >= shoelace * (1 - 1e-12) - 1e-12
+            rng = random.Random(len(w))
+            x0, x1, y0, y1 = xs.min(), xs.max(), ys.min(), ys.max()
+            for _ in range(50):
+                p = (rng.uniform(x0, x1), rng.uniform(y0, y1))
+                if ray_inside(w, p):
+                    assert any(q[0] <= p[0] <= q[2] and q[1] <= p[1] <= q[3] for q in pieces), (w, p)
+            continue
         assert area == pytest.approx(shoelace, rel=1e-12, abs=1e-12)
         for i, a in enumerate(pieces):
             for b in pieces[i + 1 :]:
@@ -435,3 +491,157 @@ def test_cells_match_the_polygons_with_and_without_merging(merge):
             assert (name in d.label_names(c.id)) == path.contains_point(centre), (merge, name, c.rect)
     free = sum(c.area for c in d.cells)
     assert free == pytest.approx(m.decompose(not merge, visit_depth=0.0).free_area)
+
+
+# --- slanted edges: outer covers for obstacles, three-valued bands for regions --------------------
+
+SLANTED = ROOT / "examples" / "slanted" / "slanted.json"
+
+
+def _seg_point(p, a, b) -> float:
+    p, a, b = (np.asarray(v, dtype=float) for v in (p, a, b))
+    d = b - a
+    t = 0.0 if not d.any() else float(np.clip(np.dot(p - a, d) / np.dot(d, d), 0.0, 1.0))
+    return float(np.linalg.norm(p - (a + t * d)))
+
+
+def _seg_seg(a, b, c, d) -> float:
+    """Exact distance between two segments (0 when they cross)."""
+    o1, o2, o3, o4 = _orient(a, b, c), _orient(a, b, d), _orient(c, d, a), _orient(c, d, b)
+    if o1 * o2 < 0 and o3 * o4 < 0:
+        return 0.0
+    return min(_seg_point(a, c, d), _seg_point(b, c, d), _seg_point(c, a, b), _seg_point(d, a, b))
+
+
+def seg_polygon_distance(a, b, v) -> float:
+    """Distance from the segment ab to the closed polygon v (0 when it enters it)."""
+    if ray_inside(v, a) or ray_inside(v, b):
+        return 0.0
+    return min(_seg_seg(a, b, v[i], v[(i + 1) % len(v)]) for i in range(len(v)))
+
+
+def boundary_distance(v, p) -> float:
+    return min(_seg_point(p, v[i], v[(i + 1) % len(v)]) for i in range(len(v)))
+
+
+def slanted_map(**extra) -> dict:
+    d = json.loads(SLANTED.read_text())
+    d.update(extra)
+    return d
+
+
+def test_slanted_covers_hold_the_polygons_and_visits_lie_in_them():
+    m = ltlplan.Map.from_dict(slanted_map())
+    h = 0.05
+    rng = random.Random(3)
+    for outline in m.obstacle_outlines:
+        pieces = [o.rect for o in m.obstacles if o.name == outline.name]
+        assert len(pieces) > 10
+        v = outline.polygon
+        xs, ys = np.array(v).T
+        for _ in range(2000):
+            p = (rng.uniform(xs.min() - 0.2, xs.max() + 0.2), rng.uniform(ys.min() - 0.2, ys.max() + 0.2))
+            inside = any(q[0] <= p[0] <= q[2] and q[1] <= p[1] <= q[3] for q in pieces)
+            if ray_inside(v, p):
+                assert inside, (outline.name, p)  # the outer cover holds the polygon
+            elif boundary_distance(v, p) > h + 1e-9:
+                assert not inside, (outline.name, p)  # and strays at most polygon_resolution
+    dec = m.decompose()
+    for i, r in enumerate(m.regions):
+        if r.polygon is None:
+            continue
+        v = r.polygon
+        depth = dec.visit_depths[i]
+        assert depth == pytest.approx(m.robot_radius)
+        for q in dec.visit_pieces[i]:  # every visit rectangle keeps the disc inside the polygon
+            for corner in ((q[0], q[1]), (q[2], q[1]), (q[2], q[3]), (q[0], q[3])):
+                assert ray_inside(v, corner) or boundary_distance(v, corner) < 1e-9
+                assert boundary_distance(v, corner) >= depth - 1e-9
+
+
+@pytest.mark.parametrize("planner", _core.builtin_planner_names())
+def test_slanted_example_with_every_planner_verified_and_clear_of_the_true_walls(planner):
+    m = ltlplan.Map.from_json(SLANTED)
+    res = ltlplan.plan(m, m.tasks["tour"]["ltl"], planner=planner, seed=2, verify=True)
+    assert res.solved, res.message
+    assert res.tracking is not None and res.tracking.passed, res.tracking
+    path = np.asarray(res.path)
+    walls = [o.polygon for o in m.obstacle_outlines]
+    wet = m.region("wet").polygon
+    hall = m.region("hall").polygon
+    for a, b in zip(path[:-1], path[1:]):
+        for w in walls:
+            assert seg_polygon_distance(a, b, w) >= m.robot_radius - 1e-9
+        assert seg_polygon_distance(a, b, wet) > 0.0  # the centre never enters the true wet floor
+    # the hall is visited with the robot's disc inside the true hexagon
+    assert any(ray_inside(hall, p) and boundary_distance(hall, p) >= m.robot_radius - 1e-9 for p in path)
+
+
+@pytest.mark.parametrize("planner", _core.builtin_planner_names())
+def test_slanted_corridor_a_few_radii_wide_is_planned_through(planner):
+    # A barrier across the map whose one way through is the slanted corridor (about four radii wide).
+    d = slanted_map(start=[2.0, 1.5], regions=[{"name": "top", "rect": [1, 9, 4, 11]}])
+    d["obstacles"] = [o for o in d["obstacles"] if o["name"].startswith("corridor")]
+    d["obstacles"] += [
+        {"name": "barrier_w", "rect": [0, 3.4, 12.7, 3.6]},
+        {"name": "barrier_e", "rect": [14.3, 3.4, 20, 3.6]},
+    ]
+    m = ltlplan.Map.from_dict(d)
+    res = ltlplan.plan(m, "F top", planner=planner, seed=1, verify=True)
+    assert res.solved, res.message
+    assert res.tracking is not None and res.tracking.passed
+    path = np.asarray(res.path)
+    for a, b in zip(path[:-1], path[1:]):
+        for o in m.obstacle_outlines:
+            assert seg_polygon_distance(a, b, o.polygon) >= m.robot_radius - 1e-9
+
+
+def test_slanted_region_bands_are_three_valued_and_shrink_with_the_resolution():
+    cells = []
+    bands = []
+    for h in (0.2, 0.05, 0.02):
+        m = ltlplan.Map.from_dict(slanted_map(polygon_resolution=h))
+        dec = m.decompose(visit_depth=0.0)
+        cells.append(dec.num_cells)
+        band = sum(c.area for c in dec.cells if any(n.endswith("?") for n in dec.visit_label_names(c.id)))
+        bands.append(band)
+        # the band lies within h of a slanted edge of its region
+        for c in dec.cells:
+            for n in dec.visit_label_names(c.id):
+                if n.endswith("?"):
+                    v = m.region(n[:-1]).polygon
+                    x0, y0, x1, y1 = c.rect
+                    centre = (0.5 * (x0 + x1), 0.5 * (y0 + y1))
+                    assert boundary_distance(v, centre) <= h + 1e-9
+    assert cells[0] < cells[1] < cells[2]
+    assert bands[0] > bands[1] > bands[2] > 0
+    # G !wet reads the band as wet: a start just outside the true wet floor, in its band, already
+    # breaks the task (conservative), one outside the band does not
+    m = ltlplan.Map.from_dict(slanted_map(robot_radius=0.0))
+    dec = m.decompose()
+    a, b = np.array([9.5, 0.8]), np.array([7.75, 3.2])  # a slanted edge of the triangle
+    out = np.array([2.4, 1.75]) / np.hypot(2.4, 1.75)
+    starts = [a + t * (b - a) + 0.003 * out for t in np.linspace(0.1, 0.9, 41)]
+    in_band = [p for p in starts if dec.visit_label_names(dec.locate(tuple(p))) == ["wet?"]]
+    assert in_band and not any(ray_inside(m.region("wet").polygon, p) for p in in_band)
+    start = [float(v) for v in in_band[0]]
+    res = ltlplan.plan(ltlplan.Map.from_dict(slanted_map(robot_radius=0.0, start=start)), "G !wet & F dock")
+    assert not res.solved
+    clear = [float(v) for v in a + 0.5 * (b - a) + 0.2 * out]
+    res = ltlplan.plan(ltlplan.Map.from_dict(slanted_map(robot_radius=0.0, start=clear)), "G !wet & F dock")
+    assert res.solved, res.message
+
+
+def test_polygon_resolution_has_one_spelling_and_is_checked():
+    m = ltlplan.Map.from_json(SLANTED, polygon_resolution=0.1)
+    assert json.loads(m.core.to_json_text())["polygon_resolution"] == 0.1
+    coarse = len(m.obstacles)
+    fine = len(ltlplan.Map.from_json(SLANTED).obstacles)
+    assert coarse < fine
+    assert "polygon_resolution: must be a finite number > 0" in error_of(slanted_map(polygon_resolution=0))
+    assert "polygon_resolution" in error_of(slanted_map(polygon_resolution="x"))
+    # rectilinear polygons do not depend on it
+    a = ltlplan.Map.from_json(FLOORPLAN)
+    b = ltlplan.Map.from_json(FLOORPLAN, polygon_resolution=0.7)
+    assert [o.rect for o in a.obstacles] == [o.rect for o in b.obstacles]
+    assert [r.pieces for r in a.regions] == [r.pieces for r in b.regions]

@@ -47,6 +47,12 @@ def add_parser(sub: Any) -> None:
     p.add_argument(
         "--unknown_is_free", action="store_true", help="grid maps: unknown pixels are free, not obstacles"
     )
+    p.add_argument(
+        "--polygon_resolution",
+        type=float,
+        metavar="M",
+        help="resolution (m) of the rectangle covers of polygons with slanted edges (default: the map's, 0.05)",
+    )
     p.add_argument("--export", metavar="FILE", help="write the path (CSV, JSON, nav_msgs/Path YAML)")
     p.add_argument("--export_format", choices=("csv", "json", "nav_path"), help="default: from FILE's suffix")
     p.add_argument(
@@ -94,7 +100,9 @@ def _print_result(res: PlanResult) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``ltlplan plan``; 1 when the task is not solved or the plan fails verification."""
-    m = Map.from_json(args.map, unknown_is_free=args.unknown_is_free or None)
+    m = Map.from_json(
+        args.map, unknown_is_free=args.unknown_is_free or None, polygon_resolution=args.polygon_resolution
+    )
     check_planner(args.planner)
     tracking = parse_assignments(args.tracking, "--tracking")
     if tracking and not args.verify:
