@@ -7,14 +7,23 @@ upper half; the robot (radius 0.05 m) plans "F r" from the lower-left corner.
 
     python benchmarks/polygon_bench.py --vertices 10 100 500 1000 2000 --seeds 3
     python benchmarks/polygon_bench.py --vertices 10 --seeds 1 --combs 500 2500 4999   # worst cases
+    python benchmarks/polygon_bench.py --vertices --slanted 10 100 1000 --resolutions 0.2 0.05 0.01
+
+Slanted polygons (``--slanted N ...``): a random star-shaped polygon of N vertices (every edge
+slanted) as the obstacle and another as the region, covered at each ``--resolutions`` value
+(``polygon_resolution``, m), and the slanted example map (examples/slanted) at each resolution
+with its task ``tour``.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import math
 import random
 import statistics
 import time
+from pathlib import Path
 
 import ltlplan
 
@@ -76,13 +85,91 @@ def comb(teeth: int, distinct: bool) -> list[list[float]]:
     return v
 
 
+def star(rng: random.Random, vertices: int, centre: tuple[float, float], radius: float) -> list[list[float]]:
+    """A random star-shaped polygon (simple: vertices sorted by angle around the centre)."""
+    out = []
+    for k in range(vertices):
+        a = 2 * math.pi * (k + 0.7 * rng.random()) / vertices
+        r = radius * (0.35 + 0.65 * rng.random())
+        out.append([centre[0] + r * math.cos(a), centre[1] + r * math.sin(a)])
+    return out
+
+
+def slanted_map(vertices: int, seed: int, resolution: float) -> dict:
+    rng = random.Random(seed)
+    return {
+        "schema_version": 1,
+        "workspace": {"rect": [0, 0, 100, 50]},
+        "start": [1, 1],
+        "robot_radius": 0.05,
+        "polygon_resolution": resolution,
+        "obstacles": [{"name": "wall", "polygon": star(rng, vertices, (30, 25), 20)}],
+        "regions": [{"name": "r", "polygon": star(rng, vertices, (75, 25), 20)}],
+    }
+
+
+Row = tuple[int, int, float, float, int, float, bool]
+
+
+def run_slanted(data: dict, task: str, planner: str, seed: int) -> Row:
+    """Read, decompose and plan one map: obstacle rectangles, rectangles of the first region,
+    read ms, decompose ms, cells, plan ms, solved."""
+    t = time.perf_counter()
+    m = ltlplan.Map.from_dict(data)
+    t1 = time.perf_counter()
+    d = m.decompose()
+    t2 = time.perf_counter()
+    res = ltlplan.plan(m, task, planner=planner, seed=seed)
+    t3 = time.perf_counter()
+    region = len(m.regions[0].pieces) if m.regions else 0
+    ms = (1e3 * (t1 - t), 1e3 * (t2 - t1), 1e3 * (t3 - t2))
+    return len(m.obstacles), region, ms[0], ms[1], d.num_cells, ms[2], bool(res.solved)
+
+
+def slanted(args: argparse.Namespace) -> None:
+    print()
+    print(
+        "| slanted star vertices | polygon_resolution m | obstacle rectangles | region rectangles (outer) "
+        "| read ms | decompose ms | cells | plan ms | solved |"
+    )
+    print("|---|---|---|---|---|---|---|---|---|")
+    med = statistics.median
+    for n in args.slanted:
+        for h in args.resolutions:
+            rows = [run_slanted(slanted_map(n, s, h), "F r", args.planner, s) for s in range(args.seeds)]
+            c = list(zip(*rows))
+            print(
+                f"| {n} | {h:g} | {int(med(c[0]))} | {int(med(c[1]))} | {med(c[2]):.2f} | {med(c[3]):.2f} "
+                f"| {int(med(c[4]))} | {med(c[5]):.1f} | {sum(c[6])}/{args.seeds} |"
+            )
+    example = Path(__file__).resolve().parents[1] / "examples" / "slanted" / "slanted.json"
+    base = json.loads(example.read_text())
+    print()
+    print(
+        "| examples/slanted, polygon_resolution m | obstacle rectangles | read ms | decompose ms | cells "
+        "| plan ms (tour) | solved |"
+    )
+    print("|---|---|---|---|---|---|---|")
+    for h in args.resolutions:
+        r = run_slanted(dict(base, polygon_resolution=h), base["tasks"]["tour"]["ltl"], args.planner, 1)
+        print(f"| {h:g} | {r[0]} | {r[2]:.2f} | {r[3]:.2f} | {r[4]} | {r[5]:.1f} | {int(r[6])}/1 |")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--vertices", type=int, nargs="+", default=[10, 50, 100, 500, 1000, 2000])
+    ap.add_argument("--vertices", type=int, nargs="*", default=[10, 50, 100, 500, 1000, 2000])
+    ap.add_argument("--slanted", type=int, nargs="*", default=[], help="star polygons of these many vertices")
+    ap.add_argument(
+        "--resolutions", type=float, nargs="+", default=[0.2, 0.05, 0.01], help="polygon_resolution (m)"
+    )
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--planner", default="rrtconnect")
     ap.add_argument("--combs", type=int, nargs="*", default=[], help="also read combs of these many teeth")
     args = ap.parse_args()
+    if args.slanted:
+        slanted(args)
+    if not args.vertices:
+        return
     print(
         "| vertices (obstacle, region) | obstacle rectangles | region rectangles | read ms | decompose ms "
         "| cells | plan ms | solved |"

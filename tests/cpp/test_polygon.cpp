@@ -530,6 +530,40 @@ TEST(SlantedPolygon, ExactForRectilinearAndRotatedShapes) {
   EXPECT_EQ(r.outer, d.outer);
 }
 
+TEST(SlantedPolygon, RectilinearFloorPlanTakesTheExactPathAtAnyResolution) {
+  // The floor plan example: its polygons are rectilinear, so the map holds exactly the pieces of
+  // rectilinearPolygon (the cover before slanted edges were supported), whatever the resolution.
+  const Map m = Map::fromFile(testing::sourcePath("examples/floorplan/floorplan.json"));
+  json j = mapToJson(m);
+  j["polygon_resolution"] = 0.7;
+  const Map coarse = mapFromJson(j);
+  std::size_t k = 0;
+  for (const ObstacleOutline& o : m.obstacle_outlines) {
+    EXPECT_FALSE(o.slanted);
+    const std::vector<Rect> exact = rectilinearPolygon(o.vertices, "p").pieces;
+    for (const Rect& r : exact) {
+      while (k < m.obstacles.size() && m.obstacles[k].outline != static_cast<int>(&o - m.obstacle_outlines.data())) ++k;
+      ASSERT_LT(k, m.obstacles.size());
+      EXPECT_EQ(m.obstacles[k].rect, r);
+      EXPECT_EQ(coarse.obstacles[k].rect, r);
+      ++k;
+    }
+  }
+  for (std::size_t i = 0; i < m.regions.size(); ++i) {
+    const Region& r = m.regions[i];
+    EXPECT_FALSE(r.slanted);
+    EXPECT_TRUE(r.inner_pieces.empty());
+    if (r.polygon.empty()) continue;
+    const std::vector<Rect> exact = rectilinearPolygon(r.polygon, "p").pieces;
+    EXPECT_EQ(r.cover(), exact);
+    EXPECT_EQ(coarse.regions[i].cover(), exact);
+  }
+  const auto a = Decomposition::build(std::make_shared<Map>(m));
+  const auto b = Decomposition::build(std::make_shared<Map>(coarse));
+  ASSERT_EQ(a->numCells(), b->numCells());
+  for (int c = 0; c < a->numCells(); ++c) EXPECT_EQ(a->cell(c).rect, b->cell(c).rect);
+}
+
 TEST(SlantedPolygon, EachRuleHasItsMessage) {
   auto err = [](const std::vector<std::pair<double, double>>& v, double h = 0.05) {
     try {

@@ -322,7 +322,8 @@ def simple_slanted_by_brute_force(v: list[tuple[float, float]]) -> bool:
     for i in range(n):
         a, b = edges[i]
         c = edges[(i + 1) % n][1]
-        if n > 3 and _orient(a, b, c) == 0 and (b[0] - a[0]) * (c[0] - b[0]) + (b[1] - a[1]) * (c[1] - b[1]) < 0:
+        back = (b[0] - a[0]) * (c[0] - b[0]) + (b[1] - a[1]) * (c[1] - b[1]) < 0
+        if n > 3 and _orient(a, b, c) == 0 and back:
             return False
     for i in range(n):
         for j in range(i + 1, n):

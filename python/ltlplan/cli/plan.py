@@ -51,7 +51,7 @@ def add_parser(sub: Any) -> None:
         "--polygon_resolution",
         type=float,
         metavar="M",
-        help="resolution (m) of the rectangle covers of polygons with slanted edges (default: the map's, 0.05)",
+        help="resolution (m) of the covers of polygons with slanted edges (default: the map's, 0.05)",
     )
     p.add_argument("--export", metavar="FILE", help="write the path (CSV, JSON, nav_msgs/Path YAML)")
     p.add_argument("--export_format", choices=("csv", "json", "nav_path"), help="default: from FILE's suffix")
