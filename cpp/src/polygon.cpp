@@ -21,6 +21,12 @@ std::string pointStr(const Vec2& p) {
   return buf;
 }
 
+std::string numStr(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
 /// Open runs of a slab sweep: y-intervals that continue into the next slab when unchanged.
 class RunMerger {
  public:
@@ -567,13 +573,13 @@ PolygonCover polygonCover(const std::vector<Vec2>& given, double resolution, con
       for (std::size_t e : active) steepest = std::max(steepest, edges[e].slope);
       const double want = std::ceil((xb - xa) * steepest / resolution);
       if (!(want < 1e12)) {
-        fail(field, "at polygon_resolution " + std::to_string(resolution) +
+        fail(field, "at polygon_resolution " + numStr(resolution) +
                         " m the cover of this polygon would be too large; use a coarser polygon_resolution");
       }
       subs[k] = std::max<std::size_t>(1, static_cast<std::size_t>(want));
       work += subs[k] * std::max<std::size_t>(1, active.size() / 2);
       if (work > kMaxCoverRects) {
-        fail(field, "at polygon_resolution " + std::to_string(resolution) + " m the covers of this polygon would take "
+        fail(field, "at polygon_resolution " + numStr(resolution) + " m the covers of this polygon would take "
                         "more than " + std::to_string(kMaxCoverRects) +
                         " rectangles; use a coarser polygon_resolution (m) or fewer slanted edges");
       }

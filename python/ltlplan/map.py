@@ -49,14 +49,16 @@ class RegionSpec:
     #: bounding box.
     polygon: tuple[tuple[float, float], ...] | None = None
     #: The rectangles (disjoint interiors) whose union is the region: ``(rect,)`` for a
-    #: rectangle region, the exact cover of a polygon region.
+    #: rectangle region, the exact cover of a rectilinear polygon region, the outer cover (at the
+    #: map's ``polygon_resolution``) of a polygon with slanted edges.
     pieces: tuple[Rect, ...] = ()
 
 
 @dataclass(frozen=True)
 class ObstacleSpec:
-    """One obstacle rectangle. A polygon obstacle is the rectangles of its exact cover, each
-    with the polygon's name and its outline in ``polygon`` (see :attr:`Map.obstacle_outlines`)."""
+    """One obstacle rectangle. A polygon obstacle is the rectangles of its cover (exact for a
+    rectilinear polygon, the outer cover at ``polygon_resolution`` for one with slanted edges),
+    each with the polygon's name and its outline in ``polygon`` (see :attr:`Map.obstacle_outlines`)."""
 
     name: str
     rect: Rect

@@ -646,3 +646,14 @@ def test_polygon_resolution_has_one_spelling_and_is_checked():
     b = ltlplan.Map.from_json(FLOORPLAN, polygon_resolution=0.7)
     assert [o.rect for o in a.obstacles] == [o.rect for o in b.obstacles]
     assert [r.pieces for r in a.regions] == [r.pieces for r in b.regions]
+
+
+def test_slanted_regions_are_refused_by_goal_scheduling_and_the_task_optimum():
+    from ltlplan.plan import resolve_task
+
+    m = ltlplan.Map.from_json(SLANTED)
+    none = ltlplan.plan(m, "F hall", high_level="none")
+    assert none.status == "unsupported_task" and "region 'hall' is a polygon" in none.message
+    dfa, _ = resolve_task("F hall", m, m.decompose())
+    with pytest.raises(ValueError, match="region 'rug' is a polygon"):
+        _core.task_optimum(m.core, dfa)
