@@ -657,3 +657,22 @@ def test_slanted_regions_are_refused_by_goal_scheduling_and_the_task_optimum():
     dfa, _ = resolve_task("F hall", m, m.decompose())
     with pytest.raises(ValueError, match="region 'rug' is a polygon"):
         _core.task_optimum(m.core, dfa)
+
+
+def test_cli_polygon_resolution_flag_reaches_the_map(tmp_path, capsys):
+    from ltlplan.cli import main
+
+    out = tmp_path / "r.json"
+    argv = ["plan", str(SLANTED), "--task_name", "corridor", "--verify", "--json", str(out)]
+    assert main([*argv, "--polygon_resolution", "0.2"]) == 0
+    coarse = json.loads(out.read_text())
+    assert main(argv) == 0
+    default = json.loads(out.read_text())
+    capsys.readouterr()
+    # both solved; the coarser cover is another map (its fingerprint) with fewer cells
+    assert coarse["status"] == default["status"] == "solved"
+    assert coarse["map"]["fingerprint"] != default["map"]["fingerprint"]
+    last = [max(max(s) for s in r["stage_cells"]) for r in (coarse, default)]
+    assert last[0] < last[1]
+    assert main([*argv, "--polygon_resolution", "-1"]) != 0
+    assert "polygon_resolution: must be a finite number > 0" in capsys.readouterr().err
