@@ -446,8 +446,9 @@ bool inAnyStrict(const std::vector<Rect>& rs, const Vec2& p) {
 }
 
 /// A random star-shaped polygon with slanted edges (simple: vertices sorted by angle around
-/// the centre), some of its edges made horizontal or vertical.
-std::vector<Vec2> randomStar(std::mt19937& rng, int n, const Vec2& c, double rmax) {
+/// the centre); with `mixed`, every third vertex is moved to the previous vertex's x or y (a
+/// vertical or horizontal edge), kept only where the polygon stays simple.
+std::vector<Vec2> randomStar(std::mt19937& rng, int n, const Vec2& c, double rmax, bool mixed = false) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<double> ang;
   for (int i = 0; i < n; ++i) ang.push_back(2 * M_PI * (i + 0.7 * u(rng)) / n);
@@ -456,19 +457,35 @@ std::vector<Vec2> randomStar(std::mt19937& rng, int n, const Vec2& c, double rma
     const double r = rmax * (0.3 + 0.7 * u(rng));
     v.push_back(c + r * Vec2(std::cos(a), std::sin(a)));
   }
+  if (mixed) {
+    for (std::size_t i = 2; i < v.size(); i += 3) {
+      const Vec2 keep = v[i];
+      if (u(rng) < 0.5) {
+        v[i].x() = v[i - 1].x();
+      } else {
+        v[i].y() = v[i - 1].y();
+      }
+      try {
+        polygonCover(v, 1.0, "p");
+      } catch (const std::invalid_argument&) {
+        v[i] = keep;
+      }
+    }
+  }
   return v;
 }
 
 TEST(SlantedPolygon, CoversHoldThePolygonWithinTheResolution) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (int trial = 0; trial < 40; ++trial) {
+  for (int trial = 0; trial < 80; ++trial) {
     const int n = 3 + static_cast<int>(u(rng) * 12);
-    const std::vector<Vec2> v = randomStar(rng, n, Vec2(5, 5), 4.0);
+    std::vector<Vec2> v = randomStar(rng, n, Vec2(5, 5), 4.0, trial % 2 == 1);
+    if (trial % 4 == 3) std::reverse(v.begin(), v.end());  // clockwise: reversed, same covers
     const double h = 0.02 + 0.4 * u(rng);
     const PolygonCover c = polygonCover(v, h, "p");
     ASSERT_TRUE(c.slanted);
-    ASSERT_FALSE(c.reversed);
+    ASSERT_EQ(c.reversed, shoelaceArea(v) < 0) << "trial " << trial;  // moving a vertex may turn a triangle over
     const double area = shoelaceArea(c.vertices);
     double ao = 0.0, ai = 0.0;
     for (const Rect& r : c.outer) ao += r.area();
