@@ -93,7 +93,7 @@ def plan_rows(args: argparse.Namespace) -> list[tuple[str, float, float, float]]
             lengths = []
 
             def run(i, o=opts, lengths=lengths):
-                r = _core.plan(d, dfa, json.dumps({**o, "seed": i}))
+                r = _core.plan(d, dfa, {**o, "seed": i})
                 if r.status == "solved":
                     lengths.append(r.path_length)
 
