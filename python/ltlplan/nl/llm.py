@@ -15,7 +15,7 @@ from __future__ import annotations
 import os
 from collections import OrderedDict
 from collections.abc import Sequence
-from typing import TYPE_CHECKING, Any, Protocol, cast
+from typing import TYPE_CHECKING, Any, cast
 
 from .grounding import coerce_regions, lru_get
 from .prompts import lift_names, render_prompt, run_model_pipeline, uses_special_tokens
@@ -29,21 +29,6 @@ __all__ = [
     "load_model",
     "translate_llm",
 ]
-
-
-class _Generator(Protocol):
-    """What :func:`translate_llm` asks of a model: :meth:`LocalModel.generate`'s signature."""
-
-    def generate(
-        self,
-        messages: Sequence[dict[str, str]],
-        n: int = 1,
-        *,
-        max_new_tokens: int = 64,
-        temperature: float = 0.7,
-        seed: int | None = 0,
-        constraint_names: Sequence[str] | None = None,
-    ) -> list[str]: ...
 
 
 class LocalModel:
@@ -245,7 +230,7 @@ def translate_llm(
             raise ValueError(
                 "model: give a local model directory (or set LTLPLAN_LLM_MODEL) for method='llm'"
             )
-    lm: _Generator
+    lm: LocalModel  # or any object with its generate() (``model`` is not checked further)
     if isinstance(model, LocalModel):
         lm = model
     elif isinstance(model, (str, os.PathLike)):
