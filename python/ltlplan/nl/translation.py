@@ -32,6 +32,11 @@ _DROP = frozenset({"the", "a", "an", "that", "this"})
 METHODS = ("rules", "llm", "api")
 
 
+class _NeedVectors(Exception):
+    """The first phrase of a command that needs the embedding model was met (see
+    :func:`_rules_batched`)."""
+
+
 class _PhraseResolver:
     """Resolves place phrases the region index does not know: fuzzy names, then
     sentence embeddings (when enabled), else an error with candidates."""
@@ -45,6 +50,9 @@ class _PhraseResolver:
         self.margin = margin
         self.notes = notes
         self.embedding_state = "off" if embeddings is False or embeddings is None else "not needed"
+        self.deferring = False  # raise _NeedVectors instead of asking the model
+        self.collect: list[str] | None = None  # the collecting pass: phrases the model would get
+        self.batched = False  # this command's phrases for the model were encoded together
 
     def __call__(self, prep: str, words: list[str], clause: Clause) -> Mention | None:
         phrase = " ".join(words)
@@ -63,6 +71,11 @@ class _PhraseResolver:
             return Mention(-1, -1, (fz[0][0],), phrase, round(fz[0][1], 3), "fuzzy")
         emb = self._embedder()
         if emb is not None:
+            if self.collect is not None:
+                self.collect.append(phrase)
+                return Mention(-1, -1, (self.index.names[0],), phrase, 0.0, "embedding")
+            if self.deferring:
+                raise _NeedVectors
             ranked = emb.rank(phrase, self.index.regions)
             if ranked:
                 best, score = ranked[0]
@@ -156,13 +169,43 @@ def _grammar(toks: list[str], index: RegionIndex, mentions: list[Mention]) -> Gr
         raise _unreadable(exc) from exc
 
 
+def _rules_batched(toks: list[str], index: RegionIndex, resolver: _PhraseResolver) -> RuleResult:
+    """:func:`translate_rules` with the phrases of the command that need the embedding
+    model encoded together: when the first one is met, a pass that only collects them
+    (each read as a placeholder place, its notes dropped) gathers the rest, they are
+    encoded in one batch, and the command is read again with their vectors cached."""
+    if resolver.batched:
+        return translate_rules(toks, index, resolver)
+    n0 = len(resolver.notes)
+    resolver.deferring = True
+    try:
+        return translate_rules(toks, index, resolver)
+    except _NeedVectors:
+        pass
+    finally:
+        resolver.deferring = False
+    resolver.collect = []
+    try:
+        translate_rules(toks, index, resolver)
+    except Exception:  # its outcome is dropped: the phrases met so far are collected, and
+        pass  # the real pass below reads the command (and reports its errors) as always
+    finally:
+        phrases, resolver.collect = resolver.collect, None
+        del resolver.notes[n0:]
+    resolver.batched = True
+    emb = resolver._embedder()
+    if emb is not None and len(set(phrases)) > 1:  # one phrase is encoded alone, as without this
+        emb.prefetch(phrases, index.regions)
+    return translate_rules(toks, index, resolver)
+
+
 def _resolved_phrases(
     toks: list[str], index: RegionIndex, resolver: _PhraseResolver, mentions: list[Mention]
 ) -> list[Mention]:
     """Mentions (with positions) of the phrases the resolver grounded by fuzzy match or
     embeddings while the clause rules read the command."""
     try:
-        res = translate_rules(toks, index, resolver)
+        res = _rules_batched(toks, index, resolver)
     except (GroundingError, TranslationError):
         raise
     except (ValueError, KeyError, IndexError, TypeError, AttributeError, RecursionError):
@@ -218,7 +261,7 @@ def _refuse(unknown: list[str], mentions: list[Mention], index: RegionIndex) -> 
 
 def _rules_fallback(toks: list[str], index: RegionIndex, resolver: _PhraseResolver) -> RuleResult:
     try:
-        return translate_rules(toks, index, resolver)
+        return _rules_batched(toks, index, resolver)
     except (GroundingError, TranslationError):
         raise
     except (ValueError, KeyError, IndexError, TypeError, AttributeError, RecursionError) as exc:
