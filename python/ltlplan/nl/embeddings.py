@@ -375,12 +375,14 @@ def _torch_threads(n: int | None) -> Iterator[None]:
 
 def _forward_one_batch(model: Any, texts: list[str]) -> Any:
     """What ``SentenceTransformer.encode`` computes for at most one batch of texts (the
-    same order by length, the same padding, the same forward pass), without its per-call
-    work for devices, batching and progress bars, which on a few short phrases costs as
-    much as the pass."""
+    same order by length, the same padding, the same forward pass in evaluation mode),
+    without its per-call work for devices, batching and progress bars (about 4 ms a call
+    on a busy machine)."""
     import numpy as np
     import torch
 
+    if model.training:  # encode() switches to evaluation mode too (no dropout)
+        model.eval()
     order = np.argsort([-len(t) for t in texts])  # the order encode() gives the batch
     with torch.inference_mode():
         features = model.preprocess([texts[i] for i in order])
