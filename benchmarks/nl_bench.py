@@ -19,8 +19,11 @@ included; with ``--embeddings`` the same with the sentence-embedding model, whos
 is timed apart.  Few challenge commands need the model, so ``--town --embeddings`` times
 commands over an invented town of about a hundred places whose place phrase only the
 model can ground ("the sushi place"), each with its phrase new to the cache (target:
-median under 30 ms once the model is loaded).  ``--threads`` sets torch's intra-op
-threads for this process (the library leaves that setting alone).
+median under 30 ms once the model is loaded), and again with every phrase seen before;
+``..._cpu`` is the process's CPU time per command (with one torch thread, the wall time
+a free core would give: on a busy machine the wall time also counts waits for a core).
+``--threads N`` sets the grounder's torch threads for its forward passes (default 1, the
+library's default; ``0``: torch's own setting, as before the grounder set it).
 
 ``--fuzz N`` runs the fuzz strategies of ``tests/python/test_nl_challenge_fuzz.py`` on N
 inputs in all, a quarter each (phrase sequences, mutated challenge sentences, commands
@@ -161,16 +164,12 @@ def bench_town(embeddings: bool, threads: int | None) -> dict[str, dict[str, flo
     proper names (lexical grounding).  With: commands whose place phrase only the
     embedding model can ground, timed with the model loaded and the town's region
     matrix encoded, the phrase caches emptied before each command (every phrase new, as in
-    use) and again with them kept (a phrase seen before)."""
+    use) and again after an untimed pass with them kept (every phrase seen before)."""
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
     from nl_town import PLACES, town
 
     regions = town()
     out: dict[str, dict[str, float]] = {}
-    if threads is not None:
-        import torch
-
-        torch.set_num_threads(threads)  # the application's choice, made here, not by the library
     if not embeddings:
         texts = [t.format(x=k, p=p) for t in TOWN_TEMPLATES for _r, p, k in PLACES]
         for t in texts:
@@ -188,6 +187,8 @@ def bench_town(embeddings: bool, threads: int | None) -> dict[str, dict[str, flo
 
     t0 = time.perf_counter()
     emb = default_grounder(required=True)
+    if threads is not None:
+        emb.threads = threads or None  # 0: leave torch's setting alone
     emb._encode(["warm up"])
     out["town_model_load"] = {"n": 1, "median_ms": (time.perf_counter() - t0) * 1e3}
     from ltlplan.nl.grounding import coerce_regions, region_index
@@ -220,11 +221,18 @@ def bench_town(embeddings: bool, threads: int | None) -> dict[str, dict[str, flo
         used = 0
         calls0 = emb.encode_calls
         index = region_index(regions)
+        if not clear:  # every phrase seen before: one untimed pass fills the caches
+            for t in texts:
+                with contextlib.suppress(ValueError):
+                    translate(t, regions, embeddings=emb)
+            calls0 = emb.encode_calls
+        cpu = []
         for t in texts:
             if clear:  # the phrase new to the embedding and the fuzzy-match caches
                 emb._phrases.clear()
                 index._fuzzy_cache.clear()
             model_s[0] = 0.0
+            c0 = time.process_time()
             t0 = time.perf_counter()
             try:
                 tr = translate(t, regions, embeddings=emb)
@@ -232,6 +240,7 @@ def bench_town(embeddings: bool, threads: int | None) -> dict[str, dict[str, flo
             except ValueError:
                 pass
             times.append(time.perf_counter() - t0)
+            cpu.append(time.process_time() - c0)
             rest.append(times[-1] - model_s[0])
         out[label] = {
             **_stats(times),
@@ -240,6 +249,9 @@ def bench_town(embeddings: bool, threads: int | None) -> dict[str, dict[str, flo
         }
         r = _stats(rest)
         out[label + "_without_model"] = {k: r[k] for k in ("n", "median_ms", "p95_ms", "mean_ms", "max_ms")}
+        # CPU time of this process per command: what the wall time would be on a free core
+        # with one thread (on a busy machine the wall time also counts the waits for a core)
+        out[label + "_cpu"] = _stats(cpu)
     emb._call_model = call_model  # type: ignore[method-assign]
     return out
 
@@ -322,7 +334,9 @@ def main(argv: list[str] | None = None) -> int:
         help="time commands over a town of ~100 places (--embeddings: phrases only the model grounds)",
     )
     ap.add_argument(
-        "--threads", type=int, help="torch intra-op threads for the embedding model (default: torch's)"
+        "--threads",
+        type=int,
+        help="torch threads for the embedding model's forward passes (default 1; 0: torch's own setting)",
     )
     ap.add_argument("--json", action="store_true", help="print JSON only")
     args = ap.parse_args(argv)
