@@ -294,3 +294,19 @@ def test_a_commands_phrases_for_the_model_go_in_one_batch_with_the_same_answer(m
     monkeypatch.setattr(translation, "_rules_batched", translation.translate_rules)
     slow = [_outcome(t, EmbeddingGrounder(model(), margin=0.01)) for t in MANY_PHRASES]
     assert fast == slow
+
+
+def test_phrases_already_encoded_need_no_collecting_pass(monkeypatch) -> None:
+    from ltlplan.nl import translation
+
+    g = EmbeddingGrounder(WordModel(), margin=0.01)
+    passes: list[int] = []
+    real = translation.translate_rules
+    monkeypatch.setattr(translation, "translate_rules", lambda *a: passes.append(1) or real(*a))
+    first = _outcome(MANY_PHRASES[0], g)
+    n_first = len(passes)
+    passes.clear()
+    assert _outcome(MANY_PHRASES[0], g) == first
+    assert len(passes) == n_first - 2  # neither the stopped pass nor the collecting one
+    assert not g.needs_vector("the vet", TOWN) and g.needs_vector("the zebra stable", TOWN)
+    assert not g.needs_vector("room 12", TOWN) and not g.needs_vector("  ", TOWN)

@@ -271,6 +271,13 @@ class EmbeddingGrounder:
         if phrases:
             self.phrase_vectors(phrases)
 
+    def needs_vector(self, phrase: str, regions: Sequence[RegionInfo]) -> bool:
+        """Whether :meth:`rank` would ask the model for ``phrase``: it is not in the phrase
+        cache, not blank, and not an identifier that no region carries."""
+        if not phrase.strip() or region_index(tuple(regions)).compatible(phrase) == set():
+            return False
+        return self._phrases.get(phrase_text(phrase)) is None
+
     def rank(self, phrase: str, regions: Sequence[RegionInfo]) -> list[tuple[str, float]]:
         """Regions sorted by cosine similarity to ``phrase`` (best first; equal scores by
         name).

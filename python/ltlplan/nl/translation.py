@@ -74,8 +74,8 @@ class _PhraseResolver:
             if self.collect is not None:
                 self.collect.append(phrase)
                 return Mention(-1, -1, (self.index.names[0],), phrase, 0.0, "embedding")
-            if self.deferring:
-                raise _NeedVectors
+            if self.deferring and getattr(emb, "needs_vector", lambda p, r: True)(phrase, self.index.regions):
+                raise _NeedVectors  # (a phrase already encoded is ranked at once)
             ranked = emb.rank(phrase, self.index.regions)
             if ranked:
                 best, score = ranked[0]
