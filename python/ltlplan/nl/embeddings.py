@@ -176,6 +176,7 @@ class EmbeddingGrounder:
             self._set_model(model)
         self._maps = _LRU(map_cache)
         self._last: tuple[Any, Any] = (None, None)  # the last regions tuple and its matrix
+        self._order: tuple[Any, list[str], Any] = (None, [], None)  # see rank_many
         self._phrases = _LRU(phrase_cache)
         self.encoded_texts = 0
         self.encode_calls = 0
@@ -309,9 +310,12 @@ class EmbeddingGrounder:
             return out
         mat = self.region_matrix(regions)
         sims = self.phrase_vectors([phrases[k] for k, _a in todo]) @ mat.T
-        names = [r.name for r in regions]
-        by_name = np.empty(len(names), dtype=np.intp)
-        by_name[np.argsort(np.array(names))] = np.arange(len(names))
+        if self._order[0] is not regions:  # the names, and each one's place in name order
+            names = [r.name for r in regions]
+            by_name = np.empty(len(names), dtype=np.intp)
+            by_name[np.argsort(np.array(names))] = np.arange(len(names))
+            self._order = (regions, names, by_name)
+        _r, names, by_name = self._order
         everyone = np.arange(len(names))
         for row, (k, allowed) in zip(sims, todo, strict=True):
             cand = everyone if allowed is None else np.array([i for i, n in enumerate(names) if n in allowed])
@@ -336,6 +340,7 @@ class EmbeddingGrounder:
         self._maps.clear()
         self._phrases.clear()
         self._last = (None, None)
+        self._order = (None, [], None)
 
 
 #: Texts encoded by one direct forward pass (a SentenceTransformer's own batch size);
