@@ -22,8 +22,8 @@ model can ground ("the sushi place"), each with its phrase new to the cache (tar
 median under 30 ms once the model is loaded), and again with every phrase seen before;
 ``..._cpu`` is the process's CPU time per command (with one torch thread, the wall time
 a free core would give: on a busy machine the wall time also counts waits for a core).
-``--threads N`` sets the grounder's torch threads for its forward passes (default 1, the
-library's default; ``0``: torch's own setting, as before the grounder set it).
+``--threads N`` sets the grounder's torch threads for its forward passes (default 1; the
+library's default leaves torch's setting alone, which ``0`` does here too).
 
 ``--fuzz N`` runs the fuzz strategies of ``tests/python/test_nl_challenge_fuzz.py`` on N
 inputs in all, a quarter each (phrase sequences, mutated challenge sentences, commands
@@ -336,6 +336,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument(
         "--threads",
         type=int,
+        default=1,
         help="torch threads for the embedding model's forward passes (default 1; 0: torch's own setting)",
     )
     ap.add_argument("--json", action="store_true", help="print JSON only")

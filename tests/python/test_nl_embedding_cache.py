@@ -184,10 +184,10 @@ def test_torch_threads_are_set_for_the_model_call_and_restored() -> None:
     try:
         torch.set_num_threads(2)
         m = Recorder()
-        EmbeddingGrounder(m).rank("the vet", TOWN)  # regions, then the phrase
+        EmbeddingGrounder(m, threads=1).rank("the vet", TOWN)  # regions, then the phrase
         assert m.seen == [1, 1] and torch.get_num_threads() == 2
         m2 = Recorder()
-        EmbeddingGrounder(m2, threads=None).rank("the vet", TOWN)
+        EmbeddingGrounder(m2).rank("the vet", TOWN)  # the default leaves torch alone
         assert m2.seen == [2, 2]
     finally:
         torch.set_num_threads(before)

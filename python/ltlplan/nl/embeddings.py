@@ -120,9 +120,11 @@ class EmbeddingGrounder:
         Phrase vectors kept (least recently used out).
     threads : int or None
         Torch intra-op threads for the forward passes of a torch model: set for each
-        call of the model and restored after it (default 1: the phrases are a few tokens
-        long, and on a machine whose cores are busy more threads make a pass several
-        times slower).  ``None`` leaves torch's setting as it is.
+        call of the model and restored after it.  ``None`` (the default) leaves torch's
+        setting as it is: the library changes no process-wide setting unless asked.
+        ``1`` suits short phrases on a machine whose cores are busy, where more threads
+        make a pass several times slower (docs/nl.md); the setting is process-wide while
+        a call runs.
     lazy : bool
         For a model directory: load it when the first text is encoded, not now (so a
         command whose phrases need no vectors never waits for it).  The packages are
@@ -144,7 +146,7 @@ class EmbeddingGrounder:
         device: str = "cpu",
         map_cache: int = 16,
         phrase_cache: int = 4096,
-        threads: int | None = 1,
+        threads: int | None = None,
         lazy: bool = False,
     ) -> None:
         if threads is not None and (isinstance(threads, bool) or not isinstance(threads, int) or threads < 1):
