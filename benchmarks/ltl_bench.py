@@ -36,19 +36,11 @@ from pathlib import Path
 
 
 def _load_ltl() -> types.ModuleType:
-    """Import ltlplan.ltl, also when the compiled core is not built."""
+    """Import ltlplan.ltl from this checkout's source tree (it needs the compiled core)."""
     root = Path(__file__).resolve().parents[1] / "python"
     if str(root) not in sys.path:
         sys.path.insert(0, str(root))
-    try:
-        return importlib.import_module("ltlplan.ltl")
-    except ImportError:
-        pkg = types.ModuleType("ltlplan")
-        pkg.__path__ = [str(root / "ltlplan")]
-        sys.modules["ltlplan"] = pkg
-        for name in [m for m in sys.modules if m.startswith("ltlplan.")]:
-            del sys.modules[name]
-        return importlib.import_module("ltlplan.ltl")
+    return importlib.import_module("ltlplan.ltl")
 
 
 ltl = _load_ltl()
