@@ -118,7 +118,7 @@ def test_track_and_verify_needs_a_path(paper_map):
         "num_states": 2,
         "initial": 0,
         "accepting": [1],
-        "trap": None,
+        "trap": 0,
         "transitions": [[0, 0], [1, 1]],
     }
     res = ltlplan.plan(paper_map, unsat, seed=1, verify=True)
