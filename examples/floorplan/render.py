@@ -10,31 +10,15 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
-
-import ltlplan
-from ltlplan.plotting import plot_plan
-
 HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent))
+
+from _render import render_task  # noqa: E402  (examples/_render.py, shared by the examples)
 
 
 def main(argv: list[str]) -> int:
     out = Path(argv[0]) if argv else HERE / "floorplan.png"
-    m = ltlplan.Map.from_json(HERE / "floorplan.json")
-    task = m.tasks["rounds"]["ltl"]
-    res = ltlplan.plan(m, task, planner="rrtconnect", seed=1, verify=True)
-    if not res.solved or not res.tracking.passed:
-        print(f"render: {res.status}: {res.message}", file=sys.stderr)
-        return 1
-    fig, ax = plt.subplots(figsize=(10, 6.4))
-    plot_plan(ax, res, title=f"{task}  (path {res.path_length:.1f} m, verified)")
-    fig.savefig(out, dpi=80, bbox_inches="tight")
-    plt.close(fig)
-    print(f"render: wrote {out}")
-    return 0
+    return render_task(HERE / "floorplan.json", "rounds", out)
 
 
 if __name__ == "__main__":
