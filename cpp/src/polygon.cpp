@@ -125,6 +125,37 @@ std::vector<Vec2> normalisedVertices(const std::vector<Vec2>& given, const std::
   return v;
 }
 
+/// The bounding box of a non-empty vertex list.
+Rect boundsOf(const std::vector<Vec2>& v) {
+  double x0 = v[0].x();
+  double x1 = x0;
+  double y0 = v[0].y();
+  double y1 = y0;
+  for (const Vec2& p : v) {
+    x0 = std::min(x0, p.x());
+    x1 = std::max(x1, p.x());
+    y0 = std::min(y0, p.y());
+    y1 = std::max(y1, p.y());
+  }
+  return Rect(x0, y0, x1, y1);
+}
+
+/// Reverses the vertices (clockwise given) if `reverse`, noting it, and sets the bounds.
+template <class Out>
+void orientAndBound(std::vector<Vec2>* v, bool reverse, Out* out) {
+  if (reverse) {
+    std::reverse(v->begin(), v->end());
+    out->reversed = true;
+  }
+  out->bounds = boundsOf(*v);
+}
+
+/// Sorts the values and drops repeats.
+void sortUnique(std::vector<double>* xs) {
+  std::sort(xs->begin(), xs->end());
+  xs->erase(std::unique(xs->begin(), xs->end()), xs->end());
+}
+
 }  // namespace
 
 double shoelaceArea(const std::vector<Vec2>& v) {
@@ -273,21 +304,7 @@ RectilinearPolygon rectilinearPolygon(const std::vector<Vec2>& given, const std:
   for (std::size_t k = 1; k < n; ++k) {
     if (v[k].y() < v[low].y() || (v[k].y() == v[low].y() && v[k].x() < v[low].x())) low = k;
   }
-  if (dir[low] != 0) {
-    std::reverse(v.begin(), v.end());
-    out.reversed = true;
-  }
-  double x0 = v[0].x();
-  double x1 = x0;
-  double y0 = v[0].y();
-  double y1 = y0;
-  for (const Vec2& p : v) {
-    x0 = std::min(x0, p.x());
-    x1 = std::max(x1, p.x());
-    y0 = std::min(y0, p.y());
-    y1 = std::max(y1, p.y());
-  }
-  out.bounds = Rect(x0, y0, x1, y1);
+  orientAndBound(&v, dir[low] != 0, &out);
   // Pieces: sweep the slabs between consecutive vertex x's; a vertical line inside a slab
   // crosses the horizontal edges that span the slab, and the polygon is inside between the
   // first and second crossing, the third and fourth, ... (even-odd).
@@ -302,8 +319,7 @@ RectilinearPolygon rectilinearPolygon(const std::vector<Vec2>& given, const std:
     if (e.horizontal()) spans.push_back({e.xmin(), e.xmax(), e.a.y()});
     xs.push_back(e.a.x());
   }
-  std::sort(xs.begin(), xs.end());
-  xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
+  sortUnique(&xs);
   std::sort(spans.begin(), spans.end(), [](const Span& a, const Span& b) { return a.x0 < b.x0; });
   // The y's of the spans covering the slab, kept sorted (no two are equal: they would overlap).
   std::vector<double> ys;
@@ -347,8 +363,7 @@ std::vector<Rect> subtractRects(const Rect& area, const std::vector<Rect>& block
     xs.push_back(c.xmin);
     xs.push_back(c.xmax);
   }
-  std::sort(xs.begin(), xs.end());
-  xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
+  sortUnique(&xs);
   std::sort(near.begin(), near.end(), [](const Rect& a, const Rect& b) { return a.xmin < b.xmin; });
   std::vector<std::pair<double, double>> ys;
   std::vector<std::pair<double, double>> free;
@@ -523,18 +538,7 @@ PolygonCover polygonCover(const std::vector<Vec2>& given, double resolution, con
   if (!(twice != 0.0L) || !std::isfinite(static_cast<double>(twice))) {
     fail(field, "has no area (its vertices lie on one line, or the coordinates are too large)");
   }
-  if (twice < 0.0L) {
-    std::reverse(v.begin(), v.end());
-    out.reversed = true;
-  }
-  double bx0 = v[0].x(), bx1 = v[0].x(), by0 = v[0].y(), by1 = v[0].y();
-  for (const Vec2& p : v) {
-    bx0 = std::min(bx0, p.x());
-    bx1 = std::max(bx1, p.x());
-    by0 = std::min(by0, p.y());
-    by1 = std::max(by1, p.y());
-  }
-  out.bounds = Rect(bx0, by0, bx1, by1);
+  orientAndBound(&v, twice < 0.0L, &out);
 
   // Non-vertical edges, left end first, sorted by it; vertical edges lie on slab boundaries.
   struct SEdge {
@@ -553,8 +557,7 @@ PolygonCover polygonCover(const std::vector<Vec2>& given, double resolution, con
     if (b.x() < a.x()) std::swap(a, b);
     edges.push_back({a, b, std::abs((b.y() - a.y()) / (b.x() - a.x()))});
   }
-  std::sort(xs.begin(), xs.end());
-  xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
+  sortUnique(&xs);
   std::sort(edges.begin(), edges.end(), [](const SEdge& p, const SEdge& q) { return p.a.x() < q.a.x(); });
 
   // First pass: the number of sub-slabs of each slab, and the guard on the work.

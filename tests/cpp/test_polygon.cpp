@@ -401,18 +401,6 @@ json ptsOf(const std::vector<Vec2>& v) {
   return a;
 }
 
-/// Even-odd ray casting, the slow oracle of point-in-polygon.
-bool inPolygon(const std::vector<Vec2>& v, const Vec2& p) {
-  bool in = false;
-  for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++) {
-    if ((v[i].y() > p.y()) != (v[j].y() > p.y()) &&
-        p.x() < (v[j].x() - v[i].x()) * (p.y() - v[i].y()) / (v[j].y() - v[i].y()) + v[i].x()) {
-      in = !in;
-    }
-  }
-  return in;
-}
-
 double boundaryDistance(const std::vector<Vec2>& v, const Vec2& p) {
   double d = INFINITY;
   for (std::size_t i = 0; i < v.size(); ++i) d = std::min(d, pointSegmentDistance(p, v[i], v[(i + 1) % v.size()]));
@@ -432,7 +420,7 @@ double segmentSegmentDistance(const Vec2& a, const Vec2& b, const Vec2& c, const
 
 /// Distance from the segment to the closed polygon (0 when it enters it).
 double segmentPolygonDistance(const Vec2& a, const Vec2& b, const std::vector<Vec2>& v) {
-  if (inPolygon(v, a) || inPolygon(v, b)) return 0.0;
+  if (rayInside(v, a) || rayInside(v, b)) return 0.0;
   double dist = INFINITY;
   for (std::size_t i = 0; i < v.size(); ++i) dist = std::min(dist, segmentSegmentDistance(a, b, v[i], v[(i + 1) % v.size()]));
   return dist;
@@ -502,7 +490,7 @@ TEST(SlantedPolygon, CoversHoldThePolygonWithinTheResolution) {
     for (const Vec2& p : v) EXPECT_TRUE(inAnyClosed(c.outer, p));
     for (int s = 0; s < 4000; ++s) {
       const Vec2 p(0.5 + 9 * u(rng), 0.5 + 9 * u(rng));
-      const bool in = inPolygon(v, p);
+      const bool in = rayInside(v, p);
       const double bd = boundaryDistance(v, p);
       if (bd < 1e-9) continue;
       if (in) {
@@ -738,7 +726,7 @@ TEST(SlantedPolygon, SlantedMapWithEveryPlannerKeepsClearOfTheTruePolygons) {
       // The centre never enters the true unsafe triangle.
       ASSERT_GT(segmentPolygonDistance(a, b, tri), 0.0) << planner << " segment " << i;
     }
-    for (const Vec2& p : res.path) hex_deep |= inPolygon(hex, p) && boundaryDistance(hex, p) >= r - 1e-9;
+    for (const Vec2& p : res.path) hex_deep |= rayInside(hex, p) && boundaryDistance(hex, p) >= r - 1e-9;
     EXPECT_TRUE(hex_deep) << planner << ": the visit of hex keeps the disc inside the true hexagon";
     EXPECT_TRUE(robustlyAccepted(dfa, *d, res.path)) << planner;
   }
