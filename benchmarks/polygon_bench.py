@@ -8,11 +8,15 @@ upper half; the robot (radius 0.05 m) plans "F r" from the lower-left corner.
     python benchmarks/polygon_bench.py --vertices 10 100 500 1000 2000 --seeds 3
     python benchmarks/polygon_bench.py --vertices 10 --seeds 1 --combs 500 2500 4999   # worst cases
     python benchmarks/polygon_bench.py --vertices --slanted 10 100 1000 --resolutions 0.2 0.05 0.01
+    python benchmarks/polygon_bench.py --vertices --slanted 10 --resolutions 0.05 0.01 --seeds 1 --clearance_work
 
 Slanted polygons (``--slanted N ...``): a random star-shaped polygon of N vertices (every edge
 slanted) as the obstacle and another as the region, covered at each ``--resolutions`` value
 (``polygon_resolution``, m), and the slanted example map (examples/slanted) at each resolution
-with its task ``tour``.
+with its task ``tour``. ``--clearance_work`` counts instead, per cell of the star maps, the grown
+obstacle rectangles within reach of the planners' per-cell clearance (robot radius + 2 x
+clearance / 0.5, default clearance 0.1 m), by brute force: that computation costs about k^2 for a
+cell with k of them.
 """
 
 from __future__ import annotations
@@ -24,6 +28,8 @@ import random
 import statistics
 import time
 from pathlib import Path
+
+import numpy as np
 
 import ltlplan
 
@@ -155,6 +161,36 @@ def slanted(args: argparse.Namespace) -> None:
         print(f"| {h:g} | {r[0]} | {r[2]:.2f} | {r[3]:.2f} | {r[4]} | {r[5]:.1f} | {int(r[6])}/1 |")
 
 
+def clearance_work(args: argparse.Namespace, clearance: float = 0.1, share: float = 0.5) -> None:
+    """Per cell, the grown obstacle rectangles within reach of the per-cell clearance (brute force)."""
+    print()
+    print("| slanted star vertices | polygon_resolution m | cells | rectangles within reach, mean / max per cell "
+          "| sum of k | sum of k^2 |")
+    print("|---|---|---|---|---|---|")
+    for n in args.slanted:
+        for h in args.resolutions:
+            data = slanted_map(n, 0, h)
+            m = ltlplan.Map.from_dict(data)
+            cells = np.asarray(m.decompose().rects, dtype=float)
+            r = float(data["robot_radius"])
+            reach = r + 2.0 * clearance / share
+            grown = np.asarray([list(o.rect) for o in m.obstacles], dtype=float) + np.array([-r, -r, r, r])
+            k = np.zeros(len(cells), dtype=np.int64)
+            for i in range(0, len(cells), 1000):
+                b = cells[i : i + 1000]
+                near = (
+                    (grown[None, :, 0] < b[:, None, 2] + reach)
+                    & (grown[None, :, 2] > b[:, None, 0] - reach)
+                    & (grown[None, :, 1] < b[:, None, 3] + reach)
+                    & (grown[None, :, 3] > b[:, None, 1] - reach)
+                )
+                k[i : i + 1000] = near.sum(axis=1)
+            print(
+                f"| {n} | {h:g} | {len(cells)} | {k.mean():.1f} / {k.max()} | {int(k.sum()):,} "
+                f"| {int((k.astype(float) ** 2).sum()):,} |"
+            )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--vertices", type=int, nargs="*", default=[10, 50, 100, 500, 1000, 2000])
@@ -165,7 +201,13 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--planner", default="rrtconnect")
     ap.add_argument("--combs", type=int, nargs="*", default=[], help="also read combs of these many teeth")
+    ap.add_argument(
+        "--clearance_work", action="store_true", help="count the rectangles within reach of each cell's clearance"
+    )
     args = ap.parse_args()
+    if args.clearance_work:
+        clearance_work(args)
+        return
     if args.slanted:
         slanted(args)
     if not args.vertices:
