@@ -22,7 +22,7 @@ def render_task(map_path: Path, task_name: str, out: Path) -> int:
     m = ltlplan.Map.from_json(map_path)
     task = m.tasks[task_name]["ltl"]
     res = ltlplan.plan(m, task, planner="rrtconnect", seed=1, verify=True)
-    if not res.solved or not res.tracking.passed:
+    if not res.solved or res.tracking is None or not res.tracking.passed:
         print(f"render: {res.status}: {res.message}", file=sys.stderr)
         return 1
     fig, ax = plt.subplots(figsize=(10, 6.4))
