@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <set>
+#include <utility>
 #include <stdexcept>
 
 namespace ltlplan {
@@ -43,39 +45,82 @@ double smallestOf(const std::vector<double>& clearances, const std::vector<int>&
 
 namespace {
 
+/// Reused buffers of halfWidthAcross.
+struct SweepScratch {
+  std::vector<double> cuts;
+  std::vector<std::pair<double, int>> enter;
+  std::vector<std::pair<double, int>> leave;
+  std::multiset<double> left;
+  std::multiset<double> right;
+};
+
 /// Half the free width across a cell along one axis: for every line through the cell parallel
 /// to `axis` (0: rows at fixed y, measured in x; 1: columns at fixed x, measured in y), the free
 /// interval on it between the nearest grown obstacles beside the cell and the bounds, halved; the
 /// smallest over all lines (the width only changes where a grown obstacle's edge starts or ends,
-/// so one line per interval between those edges is exact).
-double halfWidthAcross(const Rect& cell, const std::vector<Rect>& grown, const Rect& bounds, int axis, std::vector<double>* cuts) {
+/// so one line per interval between those edges is exact). One sweep along the cell: the grown
+/// obstacles wholly on one side enter the active sets where their span starts and leave where it
+/// ends, so a cell with k candidates costs O(k log k), not one scan of all k per interval.
+double halfWidthAcross(const Rect& cell, const std::vector<Rect>& grown, const Rect& bounds, int axis, SweepScratch* s) {
   const double lo = axis == 0 ? cell.ymin : cell.xmin;
   const double hi = axis == 0 ? cell.ymax : cell.xmax;
-  cuts->assign({lo, hi});
-  for (const Rect& g : grown) {
-    const double v0 = axis == 0 ? g.ymin : g.xmin;
-    const double v1 = axis == 0 ? g.ymax : g.xmax;
-    if (v0 > lo && v0 < hi) cuts->push_back(v0);
-    if (v1 > lo && v1 < hi) cuts->push_back(v1);
+  const double cmin = axis == 0 ? cell.xmin : cell.ymin;
+  const double cmax = axis == 0 ? cell.xmax : cell.ymax;
+  s->cuts.assign({lo, hi});
+  s->enter.clear();
+  s->leave.clear();
+  for (std::size_t i = 0; i < grown.size(); ++i) {
+    const Rect& g = grown[i];
+    const double a0 = axis == 0 ? g.ymin : g.xmin;
+    const double a1 = axis == 0 ? g.ymax : g.xmax;
+    if (a0 > lo && a0 < hi) s->cuts.push_back(a0);
+    if (a1 > lo && a1 < hi) s->cuts.push_back(a1);
+    const double b0 = axis == 0 ? g.xmin : g.ymin;
+    const double b1 = axis == 0 ? g.xmax : g.ymax;
+    const bool left = b1 <= cmin + 1e-12;
+    const bool right = b0 >= cmax - 1e-12;
+    if (!left && !right) continue;  // overlaps the cell's extent across: it never bounds a line
+    if (!(a1 > lo) || !(a0 < hi) || !(a0 < a1)) continue;  // no line of the cell crosses it
+    s->enter.push_back({a0, static_cast<int>(i)});
+    s->leave.push_back({a1, static_cast<int>(i)});
   }
-  std::sort(cuts->begin(), cuts->end());
+  std::sort(s->cuts.begin(), s->cuts.end());
+  std::sort(s->enter.begin(), s->enter.end());
+  std::sort(s->leave.begin(), s->leave.end());
+  s->left.clear();
+  s->right.clear();
+  auto sideOf = [&](int i, double* v) {
+    const Rect& g = grown[static_cast<std::size_t>(i)];
+    const double b1 = axis == 0 ? g.xmax : g.ymax;
+    if (b1 <= cmin + 1e-12) {
+      *v = b1;
+      return 0;
+    }
+    *v = axis == 0 ? g.xmin : g.ymin;
+    return 1;
+  };
+  std::size_t ei = 0;
+  std::size_t li = 0;
   double smallest = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k + 1 < cuts->size(); ++k) {
-    if ((*cuts)[k + 1] <= (*cuts)[k]) continue;
-    const double at = 0.5 * ((*cuts)[k] + (*cuts)[k + 1]);
+  for (std::size_t k = 0; k + 1 < s->cuts.size(); ++k) {
+    if (s->cuts[k + 1] <= s->cuts[k]) continue;
+    const double at = 0.5 * (s->cuts[k] + s->cuts[k + 1]);
+    // Active on the line at `at`: a0 < at < a1. Every a0 or a1 inside (lo, hi) is a cut, so the
+    // comparisons with `at` decide exactly as the scan of all candidates did.
+    for (; ei < s->enter.size() && s->enter[ei].first < at; ++ei) {
+      double v = 0.0;
+      if (sideOf(s->enter[ei].second, &v) == 0) s->left.insert(v); else s->right.insert(v);
+    }
+    for (; li < s->leave.size() && !(s->leave[li].first > at); ++li) {
+      double v = 0.0;
+      auto& set = sideOf(s->leave[li].second, &v) == 0 ? s->left : s->right;
+      const auto it = set.find(v);
+      if (it != set.end()) set.erase(it);  // absent when it left before it entered (a1 <= a0 is skipped)
+    }
     double left = axis == 0 ? bounds.xmin : bounds.ymin;
     double right = axis == 0 ? bounds.xmax : bounds.ymax;
-    const double cmin = axis == 0 ? cell.xmin : cell.ymin;
-    const double cmax = axis == 0 ? cell.xmax : cell.ymax;
-    for (const Rect& g : grown) {
-      const double a0 = axis == 0 ? g.ymin : g.xmin;
-      const double a1 = axis == 0 ? g.ymax : g.xmax;
-      if (!(a0 < at && at < a1)) continue;
-      const double b0 = axis == 0 ? g.xmin : g.ymin;
-      const double b1 = axis == 0 ? g.xmax : g.ymax;
-      if (b1 <= cmin + 1e-12) left = std::max(left, b1);
-      if (b0 >= cmax - 1e-12) right = std::min(right, b0);
-    }
+    if (!s->left.empty()) left = std::max(left, *s->left.rbegin());
+    if (!s->right.empty()) right = std::min(right, *s->right.begin());
     smallest = std::min(smallest, 0.5 * (right - left));
   }
   return smallest;
@@ -92,13 +137,13 @@ std::vector<double> cellClearances(const Decomposition& d, double clearance) {
   const double reach = cc.robotRadius() + 2.0 * cap;
   std::vector<int> cand;
   std::vector<Rect> grown;
-  std::vector<double> cuts;
+  SweepScratch scratch;
   for (int c = 0; c < d.numCells(); ++c) {
     const Rect& r = d.cell(c).rect;
     cc.candidates(Rect(r.xmin - reach, r.ymin - reach, r.xmax + reach, r.ymax + reach), &cand);
     grown.clear();
     for (int k : cand) grown.push_back(cc.obstacles()[static_cast<std::size_t>(k)].inflated(cc.robotRadius()));
-    const double half = std::min(halfWidthAcross(r, grown, bounds, 0, &cuts), halfWidthAcross(r, grown, bounds, 1, &cuts));
+    const double half = std::min(halfWidthAcross(r, grown, bounds, 0, &scratch), halfWidthAcross(r, grown, bounds, 1, &scratch));
     out[static_cast<std::size_t>(c)] = std::min(clearance, kClearanceShare * std::max(half, 0.0));
   }
   return out;

@@ -2,9 +2,11 @@
 // search finds a route, the plan is solved and every segment passes the exact check for the
 // robot's radius; narrow doors and slots stay open; the clearance is kept where there is room.
 
+#include <limits>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "ltlplan/path_shortening.hpp"
@@ -214,6 +216,81 @@ TEST(Channel, OfficeDoorsForARobotOfRealSize) {
     EXPECT_GE(clearance, 0.3 + 0.5 * 0.05 - 1e-6) << planner << " " << seed;
     EXPECT_LE(clearance, 0.3 + 0.05) << planner << " " << seed;
   });
+}
+
+namespace {
+
+/// The clearance of one cell by the direct scan: every line between two consecutive edge
+/// coordinates of the grown candidates, each line checked against every candidate.
+double directCellClearance(const Decomposition& d, int c, double clearance) {
+  const CollisionChecker& cc = d.collision();
+  const Rect& bounds = cc.bounds();
+  const double cap = clearance / kClearanceShare;
+  const double reach = cc.robotRadius() + 2.0 * cap;
+  const Rect& r = d.cell(c).rect;
+  std::vector<int> cand;
+  cc.candidates(Rect(r.xmin - reach, r.ymin - reach, r.xmax + reach, r.ymax + reach), &cand);
+  std::vector<Rect> grown;
+  for (int k : cand) grown.push_back(cc.obstacles()[static_cast<std::size_t>(k)].inflated(cc.robotRadius()));
+  double half = std::numeric_limits<double>::infinity();
+  for (int axis = 0; axis < 2; ++axis) {
+    const double lo = axis == 0 ? r.ymin : r.xmin;
+    const double hi = axis == 0 ? r.ymax : r.xmax;
+    std::vector<double> cuts{lo, hi};
+    for (const Rect& g : grown) {
+      for (double v : {axis == 0 ? g.ymin : g.xmin, axis == 0 ? g.ymax : g.xmax}) {
+        if (v > lo && v < hi) cuts.push_back(v);
+      }
+    }
+    std::sort(cuts.begin(), cuts.end());
+    for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
+      if (cuts[k + 1] <= cuts[k]) continue;
+      const double at = 0.5 * (cuts[k] + cuts[k + 1]);
+      double left = axis == 0 ? bounds.xmin : bounds.ymin;
+      double right = axis == 0 ? bounds.xmax : bounds.ymax;
+      for (const Rect& g : grown) {
+        const double a0 = axis == 0 ? g.ymin : g.xmin;
+        const double a1 = axis == 0 ? g.ymax : g.xmax;
+        if (!(a0 < at && at < a1)) continue;
+        const double b0 = axis == 0 ? g.xmin : g.ymin;
+        const double b1 = axis == 0 ? g.xmax : g.ymax;
+        if (b1 <= (axis == 0 ? r.xmin : r.ymin) + 1e-12) left = std::max(left, b1);
+        if (b0 >= (axis == 0 ? r.xmax : r.ymax) - 1e-12) right = std::min(right, b0);
+      }
+      half = std::min(half, 0.5 * (right - left));
+    }
+  }
+  return std::min(clearance, kClearanceShare * std::max(half, 0.0));
+}
+
+}  // namespace
+
+TEST(Channel, CellClearancesEqualTheDirectScanOfEveryLine) {
+  // The sweep over the candidates' edges against the scan of every candidate for every line:
+  // identical values, on random maps and on a map of many thin obstacles in a row (the shape
+  // that made the scan quadratic).
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    const auto d = Decomposition::build(randomRealMap(seed + 300));
+    const std::vector<double> soft = cellClearances(*d, 0.2);
+    for (int c = 0; c < d->numCells(); ++c) {
+      EXPECT_EQ(soft[static_cast<std::size_t>(c)], directCellClearance(*d, c, 0.2)) << "seed " << seed << " cell " << c;
+    }
+  }
+  auto m = std::make_shared<Map>();
+  m->workspace = Rect(0, 0, 10, 10);
+  m->start = Vec2(0.5, 0.5);
+  for (int i = 0; i < 40; ++i) {
+    const double x = 2.0 + 0.1 * i;
+    m->obstacles.push_back({"s" + std::to_string(i), ObstacleShape::Rectangle, Rect(x, 5.0 + 0.01 * i, x + 0.1, 6.0 + 0.02 * i)});
+  }
+  m->validate();
+  const auto d = Decomposition::build(m);
+  for (double clearance : {0.05, 0.3}) {
+    const std::vector<double> soft = cellClearances(*d, clearance);
+    for (int c = 0; c < d->numCells(); ++c) {
+      EXPECT_EQ(soft[static_cast<std::size_t>(c)], directCellClearance(*d, c, clearance)) << "cell " << c;
+    }
+  }
 }
 
 TEST(Channel, CellClearancesAgreeWithABruteForceFreeRadius) {
