@@ -1,8 +1,9 @@
 """Fuzzing the English translator: phrase sequences and mutated challenge sentences.
 
 Whatever the input, ``translate`` either answers a formula over the map's regions or
-raises one of its documented errors (a ``ValueError`` subclass of ``ltlplan.nl`` that was
-not raised from another kind of exception; see ``ltlplan.nl.evaluate.classify_error``).
+raises one of its documented errors: a ``TranslationError`` (every refusal of the
+translator is one; see ``ltlplan.nl.errors``) that was not raised from another kind of
+exception (``ltlplan.nl.evaluate.classify_error``).
 The maps are the challenge set's and an invented town of about a hundred places with
 proper names and kinds (``nl_town.py``), with commands over the town built from templates.
 The tests run ``LTLPLAN_NL_FUZZ_EXAMPLES`` inputs per strategy (150 by default);
@@ -99,13 +100,13 @@ def _names(regions) -> set[str]:
 
 def check(text: str, regions, embeddings=False) -> str:
     """Translate; return the outcome ("answered" or "refused"); raise on any other outcome."""
-    from ltlplan.nl import translate
+    from ltlplan.nl import TranslationError, translate
 
     try:
         tr = translate(text, regions, embeddings=embeddings)
     except Exception as e:  # the assertion is on the kind of exception
         kind, name = classify_error(e)
-        if kind != "refused":
+        if kind != "refused" or not isinstance(e, TranslationError):
             raise AssertionError(f"{name} on {text!r}: {e}") from e
         return "refused"
     try:
@@ -198,6 +199,35 @@ def test_town_commands_raise_only_documented_errors(case) -> None:
 @given(st.text(max_size=60), st.integers(0, len(ROWS) - 1))
 def test_arbitrary_text_raises_only_documented_errors(text, k) -> None:
     check(text, REGIONS[k])
+
+
+def test_every_refusal_on_the_challenge_set_is_a_translation_error() -> None:
+    from ltlplan.nl import TranslationError, translate
+
+    # the commands the set expects refused, and every 20th other one (nl-eval runs them all)
+    picked = [i for i, r in enumerate(ROWS) if r.get("expect") == "refuse" or i % 20 == 0]
+    kinds: set[type] = set()
+    for text, regions in ((SENTENCES[i], REGIONS[i]) for i in picked):
+        try:
+            translate(text, regions, embeddings=False)
+        except Exception as e:  # the assertion is on the kind of exception
+            assert isinstance(e, TranslationError), (type(e).__name__, text, str(e))
+            kinds.add(type(e))
+    # the set has refusals of each kind, so the check above saw each one
+    assert {k.__name__ for k in kinds} >= {"AmbiguousTaskError", "UnknownReferenceError", "TranslationError"}
+
+
+def test_the_errors_are_one_tree_of_value_errors() -> None:
+    import ltlplan.nl as nl
+    from ltlplan.nl import errors
+
+    assert issubclass(nl.TranslationError, ValueError)
+    for name in errors.__all__:
+        cls = getattr(nl, name)
+        assert cls is getattr(errors, name) and issubclass(cls, nl.TranslationError), name
+    assert issubclass(nl.UnknownReferenceError, nl.GroundingError)
+    assert issubclass(nl.AmbiguousReferenceError, nl.GroundingError)
+    assert not issubclass(nl.GroundingError, nl.AmbiguousTaskError)
 
 
 def test_the_checker_tells_crashes_from_refusals(monkeypatch) -> None:

@@ -234,7 +234,7 @@ def test_the_model_is_not_loaded_for_places_the_rules_ground(unloadable, embeddi
 @pytest.mark.parametrize("text", ["Visit g7.", "go to room 12", "go to goal 9, then g1"])
 def test_an_identifier_no_region_carries_fails_without_loading_the_model(unloadable, text) -> None:
     # the numbers rule refuses these before any vector is needed, so the model stays unloaded
-    with pytest.raises((UnknownReferenceError, TranslationError)):  # an unknown place, or none
+    with pytest.raises(TranslationError):  # an unknown place (UnknownReferenceError), or none
         translate(text, ["g1", "g2", "g3", "kitchen"], embeddings="auto")
     assert not unloadable.loaded and unloadable.encode_calls == 0
 

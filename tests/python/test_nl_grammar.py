@@ -9,7 +9,6 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ltlplan.nl import (
-    AmbiguousReferenceError,
     AmbiguousTaskError,
     TranslationError,
     UnknownReferenceError,
@@ -608,8 +607,8 @@ _PHRASES = [*sorted(" ".join(p) for p in lexicon().phrases)[::7], "g1", "g2", "t
 def test_phrase_sequences_raise_only_documented_errors(text: str) -> None:
     try:
         tr = translate(text, REGIONS, embeddings=False)
-    except (TranslationError, AmbiguousReferenceError, UnknownReferenceError):
-        return  # AmbiguousTaskError is a TranslationError
+    except TranslationError:
+        return  # every refusal is one (AmbiguousTaskError, the grounding errors)
     assert tr.formula.propositions <= {r if isinstance(r, str) else r["name"] for r in REGIONS}
     assert parse(tr.ltl) == tr.formula
 
@@ -676,7 +675,7 @@ def test_crowd_phrasings_outside_the_grammar_are_refused(text: str) -> None:
     ],
 )
 def test_tasks_on_things_and_negated_tasks_are_refused(text: str) -> None:
-    with pytest.raises((TranslationError, UnknownReferenceError)):
+    with pytest.raises(TranslationError):
         translate(text, REGIONS, embeddings=False)
 
 

@@ -275,7 +275,7 @@ def test_an_unknown_identifier_is_refused_even_when_an_embedding_is_close(text: 
     ranked = grounder.rank("g7", coerce_regions(["g1", "g2", "g3"]))
     assert ranked == []
     # refused: unknown place, or no place at all ("goal 9" is no phrase of this map)
-    with pytest.raises((UnknownReferenceError, TranslationError)) as ei:
+    with pytest.raises(TranslationError) as ei:
         translate(text, ["g1", "g2", "g3"], embeddings=grounder)
     assert not isinstance(ei.value, AmbiguousReferenceError)
     if isinstance(ei.value, UnknownReferenceError):

@@ -378,7 +378,7 @@ def test_list_cut_off_at_the_end_with_ordinal_names(text: str, ltl: str | None) 
 )
 def test_broken_commands_raise_only_documented_errors(text: str) -> None:
     regions = ["g1", "g2", "first", "second", "first_floor"]
-    with pytest.raises((TranslationError, AmbiguousReferenceError, UnknownReferenceError)):
+    with pytest.raises(TranslationError):
         translate(text, regions, embeddings=False)
 
 

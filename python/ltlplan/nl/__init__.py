@@ -7,15 +7,14 @@
 
 from __future__ import annotations
 
-from .grounding import (
+from .errors import (
     AmbiguousReferenceError,
-    Grounding,
+    AmbiguousTaskError,
     GroundingError,
-    RegionInfo,
+    TranslationError,
     UnknownReferenceError,
-    coerce_regions,
 )
-from .rules import AmbiguousTaskError, TranslationError
+from .grounding import Grounding, RegionInfo, coerce_regions
 from .translation import METHODS, Translation, translate
 
 __all__ = [

@@ -12,8 +12,9 @@ that must be refused.  Every command ends in one of four outcomes:
   share no accepting trace (their conjunction is unsatisfiable: the answer forbids what the
   command asks, or asks what it forbids);
 * **refused**: the translator raised one of its documented errors (a ``ValueError``
-  subclass of :mod:`ltlplan.nl`: ``TranslationError``, ``AmbiguousTaskError``,
-  ``AmbiguousReferenceError``, ``UnknownReferenceError``);
+  subclass of :mod:`ltlplan.nl`: a ``TranslationError`` such as ``AmbiguousTaskError``,
+  ``AmbiguousReferenceError``, ``UnknownReferenceError``, or a model endpoint's
+  ``EndpointError``);
 * **crash**: any other exception, including a documented error raised *from* another
   exception (a defect wrapped as a refusal); recorded with its type and message, and the
   run goes on.

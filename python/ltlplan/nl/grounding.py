@@ -30,6 +30,7 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Any, TypeVar
 
+from .errors import AmbiguousReferenceError, GroundingError, UnknownReferenceError
 from .lexicon import (
     ADJECTIVES,
     COMMON_WORDS,
@@ -289,31 +290,6 @@ class Grounding:
     region: str
     score: float
     method: str
-
-
-class GroundingError(ValueError):
-    """A phrase of the command could not be resolved to exactly one region.
-
-    Attributes
-    ----------
-    phrase : str
-        The phrase.
-    candidates : list of (str, float)
-        Regions it may mean, best first, with scores.
-    """
-
-    def __init__(self, message: str, phrase: str, candidates: Sequence[tuple[str, float]] = ()) -> None:
-        super().__init__(message)
-        self.phrase = phrase
-        self.candidates = list(candidates)
-
-
-class UnknownReferenceError(GroundingError):
-    """The command refers to a place that is not a region of the map."""
-
-
-class AmbiguousReferenceError(GroundingError):
-    """The command refers to a place that several regions match about equally well."""
 
 
 def _fmt_candidates(cands: Sequence[tuple[str, float]]) -> str:

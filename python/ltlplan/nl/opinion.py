@@ -15,7 +15,7 @@ from ..ltl.checks import equivalent
 from .api import translate_api
 from .grounding import coerce_regions
 from .llm import translate_llm
-from .rules import TranslationError
+from .errors import TranslationError
 from .translation import translate
 
 if TYPE_CHECKING:
@@ -117,9 +117,7 @@ def second_opinion(
     merr: Exception | None = None
     try:
         parser = translate(text, regions, method="rules", **parser_kwargs)
-    except TranslationError as e:  # AmbiguousTaskError included
-        perr = e
-    except ValueError as e:  # a place phrase no region or several regions fit
+    except TranslationError as e:  # AmbiguousTaskError and the grounding errors included
         perr = e
     try:
         if method == "llm":

@@ -291,7 +291,7 @@ def run_model_pipeline(
         When no valid formula came back after the retries.
     """
     from .result import Translation
-    from .rules import TranslationError
+    from .errors import TranslationError
 
     if num_samples < 1:
         raise ValueError(f"num_samples must be at least 1, got {num_samples}")

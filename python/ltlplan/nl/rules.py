@@ -27,6 +27,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from ..ltl.formula import TRUE, Ap, Finally, Formula, Globally, Implies, Next, Not, Until
+from .errors import AmbiguousTaskError, TranslationError
 from .grounding import (
     Mention,
     RegionIndex,
@@ -61,34 +62,6 @@ __all__ = [
     "split_sentences",
     "translate_rules",
 ]
-
-
-class TranslationError(ValueError):
-    """The command could not be read as a task (no place, or no pattern recognised)."""
-
-
-class AmbiguousTaskError(TranslationError):
-    """The command has several readings that mean different things, or words the
-    translator could not place: it refuses rather than guess.
-
-    Attributes
-    ----------
-    candidates : list of (str, str)
-        The candidate formulas (Spot syntax) with their English readings, most likely
-        first; empty when no reading used every word.
-    unused : list of str
-        Content words no reading used.
-    """
-
-    def __init__(
-        self,
-        message: str,
-        candidates: Sequence[tuple[str, str]] = (),
-        unused: Sequence[str] = (),
-    ) -> None:
-        super().__init__(message)
-        self.candidates = list(candidates)
-        self.unused = list(unused)
 
 
 # ---------------------------------------------------------------------------------------

@@ -10,9 +10,9 @@ from ..ltl.checks import is_satisfiable
 from ..ltl.formula import Formula
 from .grammar import GrammarResult, parse_task
 from .grammar import lexicon as grammar_lexicon
+from .errors import AmbiguousTaskError, GroundingError, TranslationError
 from .grounding import (
     Grounding,
-    GroundingError,
     Mention,
     RegionIndex,
     ambiguous_error,
@@ -23,7 +23,7 @@ from .grounding import (
 from .logic import english, equivalent
 from .normalize import tokenize
 from .result import Translation
-from .rules import AmbiguousTaskError, Clause, RuleResult, TranslationError, translate_rules
+from .rules import Clause, RuleResult, translate_rules
 
 __all__ = ["METHODS", "Translation", "translate"]
 
@@ -413,15 +413,17 @@ def translate(text: str, regions: Any, *, method: str = "rules", **kwargs: Any) 
 
     Raises
     ------
+    Every refusal is a :class:`~ltlplan.nl.errors.TranslationError` (a ``ValueError``):
+
     AmbiguousReferenceError, UnknownReferenceError
-        (subclasses of ``ValueError``) when a place phrase matches several regions or
+        (``GroundingError`` subclasses) when a place phrase matches several regions or
         none; ``.candidates`` lists the regions it may mean.
     AmbiguousTaskError
         (a ``TranslationError``) when the command has readings that mean different
         things (``.candidates``: formulas with English readings) or words no reading
         uses (``.unused``).
     TranslationError
-        (``ValueError``) when no task can be read from the text, or a model gives no
+        itself when no task can be read from the text, or a model gives no
         valid formula.
     """
     if not isinstance(text, str) or not text.strip():
