@@ -167,8 +167,14 @@ def test_phrase_numbers() -> None:
 
 def _compatible_oracle(phrase: str, regions) -> set[str] | None:
     """Which regions a phrase with numbers may mean, by brute force over the region's own
-    words (name, aliases, description, tokenised)."""
+    words (name, aliases, description, tokenised): every number of the phrase among the
+    region's numbers and, for an identifier ``g7``, an identifier of the region with the
+    same number whose word starts with (or is spelled out by) the letters."""
+    from ltlplan.nl.grounding import ABBREVIATIONS
     from ltlplan.nl.lexicon import NUMBER_WORDS, ORDINAL_WORDS
+
+    def value(w: str) -> int | None:
+        return int(w) if w.isdigit() else NUMBER_WORDS.get(w)
 
     toks = phrase.split()
     want = {int(t) for t in toks if t.isdigit()} | {
@@ -179,34 +185,29 @@ def _compatible_oracle(phrase: str, regions) -> set[str] | None:
         letters = t.rstrip("0123456789")
         if letters and letters != t and letters.isalpha():
             want.add(int(t[len(letters) :]))
-            ids.append(letters)
+            ids.append((letters, int(t[len(letters) :])))
     if not want:
         return None
     out = set()
     for r in coerce_regions(regions):
-        words: list[str] = []
-        for text in (r.name, r.description, *r.aliases):
-            words += tokenize(text)
         have = set()
-        letters_of = set()
-        for w in words:
-            if w.isdigit():
-                have.add(int(w))
-            elif w in NUMBER_WORDS:
-                have.add(NUMBER_WORDS[w])
-            elif w in ORDINAL_WORDS:
-                have.add(ORDINAL_WORDS[w])
-            else:
+        idents = set()
+        for text in (r.name, r.description, *r.aliases):
+            words = tokenize(text)
+            for i, w in enumerate(words):
                 head = w.rstrip("0123456789")
-                if head != w and head.isalpha():
+                if value(w) is not None:
+                    have.add(value(w))
+                    if i > 0 and words[i - 1].isalpha():
+                        idents.add((words[i - 1], value(w)))
+                elif w in ORDINAL_WORDS:
+                    have.add(ORDINAL_WORDS[w])
+                elif head != w and head.isalpha():
                     have.add(int(w[len(head) :]))
-                    letters_of.add(head)
-            letters_of.add(w)
-        from ltlplan.nl.grounding import ABBREVIATIONS
-
+                    idents.add((head, int(w[len(head) :])))
         if want <= have and all(
-            any(w.startswith(p) for w in letters_of) or any(a in letters_of for a in ABBREVIATIONS.get(p, ()))
-            for p in ids
+            any(m == n and (w.startswith(p) or w in ABBREVIATIONS.get(p, ())) for w, m in idents)
+            for p, n in ids
         ):
             out.add(r.name)
     return out
@@ -218,6 +219,9 @@ MAPS_WITH_NUMBERS = [
     ["landmark_1", "landmark_2", "landmark_12"],
     [{"name": "bay", "description": "loading bay 4"}, {"name": "dock", "aliases": ["dock seven"]}],
     town(25),
+    # a number and an initial found apart are no identifier: "g7" is not seven_oaks_golf
+    ["seven_oaks_golf", "three_gables", {"name": "gate_house", "description": "building 7"}],
+    ["gate_seven", "goal7", {"name": "lobby", "aliases": ["r 12"]}, "room_3_annex"],
 ]
 
 
@@ -228,7 +232,11 @@ MAPS_WITH_NUMBERS = [
         "g7",
         "g1",
         "g12",
+        "g3",
+        "b7",
         "r3",
+        "r12",
+        "o7",
         "goal 2",
         "room 3",
         "room 2",
@@ -245,6 +253,37 @@ def test_compatible_regions_match_a_brute_force_oracle(regions, phrase: str) -> 
     idx = region_index(regions)
     got = idx.compatible(tokenize(phrase))
     assert got == _compatible_oracle(" ".join(tokenize(phrase)), regions)
+
+
+@pytest.mark.parametrize(
+    ("regions", "phrase", "want"),
+    [
+        # a spelled-out number and a word with the initial, apart: never an identifier
+        (["seven_oaks_golf", "g1"], "g7", set()),
+        (["seven_oaks_golf"], "o7", set()),
+        (["three_gables", "g1"], "g3", set()),
+        ([{"name": "gate_house", "description": "building 7"}], "g7", set()),
+        ([{"name": "gate_house", "description": "building 7"}], "b7", {"gate_house"}),
+        (["golf_course", "hole_7"], "g7", set()),
+        # identifier-like names: the token itself, or the number right after the word
+        (["seven_oaks_golf", "g7"], "g7", {"g7"}),
+        (["goal_7", "goal_seven_b"], "g7", {"goal_7", "goal_seven_b"}),
+        (["room_12", "twelve_rooms"], "r12", {"room_12"}),
+        ([{"name": "dock", "aliases": ["wp 4"]}, "waypoint_4"], "wp4", {"dock", "waypoint_4"}),
+    ],
+)
+def test_an_identifier_matches_only_identifier_like_names(regions, phrase: str, want: set[str]) -> None:
+    idx = region_index(regions)
+    assert idx.compatible(phrase) == want
+    assert _compatible_oracle(phrase, regions) == want
+
+
+def test_an_identifier_is_not_grounded_to_a_number_word_and_an_initial() -> None:
+    regions = ["seven_oaks_golf", "g1", "g2"]
+    with pytest.raises(TranslationError):  # the unknown g7, not the golf course
+        translate("Go to g7.", regions, embeddings=False)
+    assert translate("Go to the seven oaks golf.", regions, embeddings=False).ltl == "F seven_oaks_golf"
+    assert translate("Go to g2.", ["seven_oaks_golf", "g2"], embeddings=False).ltl == "F g2"
 
 
 class TrigramModel:

@@ -416,7 +416,9 @@ class RegionIndex:
     speller: CombinedSpeller | None = None
     ambiguous: dict[tuple[str, ...], set[str]] = field(default_factory=dict)
     numbers: dict[str, set[int]] = field(default_factory=dict)
-    region_words: dict[str, set[str]] = field(default_factory=dict)
+    #: per region, the identifiers its phrases spell: ``("g", 7)`` for the token ``g7``,
+    #: ``("room", 7)`` for "room 7" / "room seven" (a word, then a number right after it)
+    identifiers: dict[str, set[tuple[str, int]]] = field(default_factory=dict)
     _forms: list[tuple[str, str, Counter[str]]] | None = field(default=None, repr=False)
     _fuzzy_cache: dict[tuple[str, int | None], tuple[tuple[str, float], ...]] = field(
         default_factory=dict, repr=False
@@ -445,20 +447,20 @@ class RegionIndex:
             return
         self.display.setdefault(region, []).append(" ".join(toks))
         nums = self.numbers.setdefault(region, set())
-        words = self.region_words.setdefault(region, set())
-        for t in toks:
-            words.add(t)
-            if t.isdigit():
-                nums.add(int(t))
-            elif t in NUMBER_WORDS:
-                nums.add(NUMBER_WORDS[t])
+        idents = self.identifiers.setdefault(region, set())
+        for i, t in enumerate(toks):
+            if t.isdigit() or t in NUMBER_WORDS:
+                n = int(t) if t.isdigit() else NUMBER_WORDS[t]
+                nums.add(n)
+                if i > 0 and toks[i - 1].isalpha():  # "room 7", "goal seven"
+                    idents.add((toks[i - 1], n))
             elif t in ORDINAL_WORDS:
                 nums.add(ORDINAL_WORDS[t])
             else:
                 m = _ID_TOKEN.match(t)
                 if m:
                     nums.add(int(m.group(2)))
-                    words.add(m.group(1))
+                    idents.add((m.group(1), int(m.group(2))))
         # expand digits / number words inside the phrase
         variants: list[list[str]] = [[]]
         for t in toks:
@@ -782,9 +784,12 @@ class RegionIndex:
 
         "g7", "room 12" or "the 3 tower" name a particular place: a region qualifies only
         when it carries every number of the phrase (in its name, aliases or description)
-        and, for an identifier such as ``g7``, a word the letters abbreviate ("goal",
-        "g").  So "visit g7" on a map with g1-g3 names no region, however similar the
-        strings or their embeddings are.
+        and, for an identifier such as ``g7``, an identifier with the same number whose
+        word the letters abbreviate: the token ``g7`` or ``goal7``, or "goal 7" / "goal
+        seven" (the number right after the word).  A number and an initial found apart
+        do not make an identifier: "g7" is not ``seven_oaks_golf``.  So "visit g7" on a
+        map with g1-g3 names no region, however similar the strings or their embeddings
+        are.
         """
         toks = phrase.split() if isinstance(phrase, str) else list(phrase)
         nums, ids = phrase_numbers(toks)
@@ -795,12 +800,10 @@ class RegionIndex:
             have = self.numbers.get(r.name, set())
             if not nums <= have:
                 continue
-            words = self.region_words.get(r.name, set())
+            idents = self.identifiers.get(r.name, set())
             if all(
-                p in words
-                or any(w.startswith(p) for w in words)
-                or any(a in words for a in ABBREVIATIONS.get(p, ()))
-                for p, _n in ids
+                any(m == n and (w.startswith(p) or w in ABBREVIATIONS.get(p, ())) for w, m in idents)
+                for p, n in ids
             ):
                 out.add(r.name)
         return out
