@@ -565,6 +565,18 @@ def test_lexicon_format_and_longest_match() -> None:
     assert kinds == ["AVOID", "REG", "COMMA", "THEN", "GO", "BACK", "TO", "REG", "NUM", "TIMES"]
 
 
+def test_lexicon_words_are_built_once_and_are_every_word_of_every_phrase() -> None:
+    lex = lexicon()
+    assert lexicon() is lex  # read once
+    words = lex.words()
+    assert lex.words() is words  # the same set on each call, not a rebuilt one
+    assert isinstance(words, frozenset)
+    assert words == {w for p in lex.phrases for w in p}  # the direct scan
+    assert {"went", "making", "your", "way", "came", "back", "the"} <= parse_lexicon(
+        "GO = ~go | ~make your way\nGO BACK = ~come back\nDROP = the | please\n"
+    ).words()
+
+
 def test_every_lexicon_terminal_is_a_grammar_terminal() -> None:
     declared = set()
     for line in GRAMMAR.splitlines():

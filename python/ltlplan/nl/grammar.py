@@ -67,9 +67,14 @@ class Lexicon:
 
     phrases: dict[tuple[str, ...], tuple[str, ...]]
     first: dict[str, int]  # first word -> longest phrase length starting with it
+    vocabulary: frozenset[str] = field(init=False, repr=False, compare=False)
 
-    def words(self) -> set[str]:
-        return {w for p in self.phrases for w in p}
+    def __post_init__(self) -> None:  # built once: the lexicon is data, read at load
+        object.__setattr__(self, "vocabulary", frozenset(w for p in self.phrases for w in p))
+
+    def words(self) -> frozenset[str]:
+        """Every word of every phrase (the same set on each call)."""
+        return self.vocabulary
 
 
 def _expand(phrase: str) -> list[str]:
