@@ -14,9 +14,13 @@ from ltlplan.ltl import parse
 from ltlplan.ltl.checks import is_satisfiable
 
 DIR = Path(__file__).resolve().parents[1] / "data" / "nl_challenge"
-ROWS = [
-    json.loads(line) for line in (DIR / "challenge.jsonl").read_text(encoding="utf-8").splitlines() if line
-]
+
+
+def _jsonl(path: Path) -> list[dict]:
+    return [json.loads(line) for line in path.read_text(encoding="utf-8").splitlines() if line]
+
+
+ROWS = _jsonl(DIR / "challenge.jsonl")
 
 CONSTRUCTIONS = {
     "passive",
@@ -55,37 +59,9 @@ def test_size_and_constructions() -> None:
     assert len({r["text"] for r in ROWS}) == len(ROWS)
 
 
-HELDOUT = [
-    json.loads(line)
-    for line in (DIR.parent / "nl_heldout" / "heldout.jsonl").read_text(encoding="utf-8").splitlines()
-    if line
-]
-
-
-HELDOUT2 = [
-    json.loads(line)
-    for line in (DIR.parent / "nl_heldout" / "heldout2.jsonl").read_text(encoding="utf-8").splitlines()
-    if line
-]
-
-
-HELDOUT3 = [
-    json.loads(line)
-    for line in (DIR.parent / "nl_heldout" / "heldout3.jsonl").read_text(encoding="utf-8").splitlines()
-    if line
-]
-
-HELDOUT4 = [
-    json.loads(line)
-    for line in (DIR.parent / "nl_heldout" / "heldout4.jsonl").read_text(encoding="utf-8").splitlines()
-    if line
-]
-
-HELDOUT5 = [
-    json.loads(line)
-    for line in (DIR.parent / "nl_heldout" / "heldout5.jsonl").read_text(encoding="utf-8").splitlines()
-    if line
-]
+HELDOUT, HELDOUT2, HELDOUT3, HELDOUT4, HELDOUT5 = (
+    _jsonl(DIR.parent / "nl_heldout" / f"heldout{n}.jsonl") for n in ("", "2", "3", "4", "5")
+)
 
 ALL_ROWS = ROWS + HELDOUT + HELDOUT2 + HELDOUT3 + HELDOUT4 + HELDOUT5
 
