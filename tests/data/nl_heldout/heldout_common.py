@@ -24,14 +24,19 @@ def exactly(a: str, n: int) -> str:
     return f"({at_least(a, n)}) & {at_most(a, n)}"
 
 
+def avoid_until(b: str, a: str) -> str:
+    """b not entered until a (the strong until: a is reached)."""
+    return f"(!{b} U {a})"
+
+
 def ordered(a: str, b: str) -> str:
     """b, but not before a."""
-    return f"(!{b} U {a}) & F {b}"
+    return f"{avoid_until(b, a)} & F {b}"
 
 
 def strict(a: str, b: str) -> str:
     """a and then b, each only once before the next."""
-    return f"(!{b} U {a}) & F {b} & (!{a} U ({a} U (!{a} U {b})))"
+    return f"{ordered(a, b)} & (!{a} U ({a} U {avoid_until(a, b)}))"
 
 
 def right_after_only(a: str, b: str) -> str:
@@ -40,12 +45,12 @@ def right_after_only(a: str, b: str) -> str:
 
 def stay_not_before(a: str, b: str) -> str:
     """go to a and stay there, but not before b."""
-    return f"(!{a} U {b}) & F G {a}"
+    return f"{avoid_until(a, b)} & F G {a}"
 
 
 def unless(b: str, a: str) -> str:
     """do not enter b unless a has been visited: the weak until ``!b W a``."""
-    return f"(!{b} U {a}) | G !{b}"
+    return f"{avoid_until(b, a)} | G !{b}"
 
 
 def write_set(lines: list[tuple[str, str, str | None, list]], prefix: str, out: Path) -> None:
