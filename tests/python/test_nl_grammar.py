@@ -9,7 +9,6 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ltlplan.nl import (
-    AmbiguousReferenceError,
     AmbiguousTaskError,
     TranslationError,
     UnknownReferenceError,
@@ -566,6 +565,18 @@ def test_lexicon_format_and_longest_match() -> None:
     assert kinds == ["AVOID", "REG", "COMMA", "THEN", "GO", "BACK", "TO", "REG", "NUM", "TIMES"]
 
 
+def test_lexicon_words_are_built_once_and_are_every_word_of_every_phrase() -> None:
+    lex = lexicon()
+    assert lexicon() is lex  # read once
+    words = lex.words()
+    assert lex.words() is words  # the same set on each call, not a rebuilt one
+    assert isinstance(words, frozenset)
+    assert words == {w for p in lex.phrases for w in p}  # the direct scan
+    assert {"went", "making", "your", "way", "came", "back", "the"} <= parse_lexicon(
+        "GO = ~go | ~make your way\nGO BACK = ~come back\nDROP = the | please\n"
+    ).words()
+
+
 def test_every_lexicon_terminal_is_a_grammar_terminal() -> None:
     declared = set()
     for line in GRAMMAR.splitlines():
@@ -608,8 +619,8 @@ _PHRASES = [*sorted(" ".join(p) for p in lexicon().phrases)[::7], "g1", "g2", "t
 def test_phrase_sequences_raise_only_documented_errors(text: str) -> None:
     try:
         tr = translate(text, REGIONS, embeddings=False)
-    except (TranslationError, AmbiguousReferenceError, UnknownReferenceError):
-        return  # AmbiguousTaskError is a TranslationError
+    except TranslationError:
+        return  # every refusal is one (AmbiguousTaskError, the grounding errors)
     assert tr.formula.propositions <= {r if isinstance(r, str) else r["name"] for r in REGIONS}
     assert parse(tr.ltl) == tr.formula
 
@@ -676,7 +687,7 @@ def test_crowd_phrasings_outside_the_grammar_are_refused(text: str) -> None:
     ],
 )
 def test_tasks_on_things_and_negated_tasks_are_refused(text: str) -> None:
-    with pytest.raises((TranslationError, UnknownReferenceError)):
+    with pytest.raises(TranslationError):
         translate(text, REGIONS, embeddings=False)
 
 
