@@ -189,6 +189,38 @@ CASES: dict[str, list[tuple[str, str]]] = {
     ],
     "strictly ordered": [
         ("visit g1 and g2 in this order, each only once", "(!g2 U g1) & F g2 & (!g1 U (g1 U (!g1 U g2)))"),
+        # a count of one in a sequence counts the entries before the next place
+        ("Enter the kitchen exactly once and then head to g3.", "F(kitchen & F g3) & (!kitchen U (kitchen U (!kitchen U g3)))"),
+        (
+            "Stop at the hall a single time, then go on to the garden; do not enter the garden before the hall.",
+            "(!garden U hall) & F garden & (!hall U (hall U (!hall U garden)))",
+        ),
+        (
+            "go to g2 only once and after that the lobby, then the office",
+            "F(g2 & F(lobby & F office)) & (!g2 U (g2 U (!g2 U lobby)))",
+        ),
+        (
+            "Enter the hall a single time before you go to the garden, and keep out of the garden until the hall.",
+            "(!garden U hall) & F garden & (!hall U (hall U (!hall U garden)))",
+        ),
+        ("visit the lobby exactly once before heading to g1", "F(lobby & F g1) & (!lobby U (lobby U (!lobby U g1)))"),
+        # "never return to A on the way to B": no second entry into A before B, read after
+        # a sequence that visits A before B
+        (
+            "Go to the kitchen, then the garden, and never go back to the kitchen before reaching the garden.",
+            "F(kitchen & F garden) & (!kitchen U (kitchen U (!kitchen U garden)))",
+        ),
+        (
+            "Reach g3 and then the office. Do not visit the office before g3, and never return to g3 on the way to the office.",
+            "(!office U g3) & F office & (!g3 U (g3 U (!g3 U office)))",
+        ),
+        (
+            "visit g1, then g2, then the hall, and do not come back to g2 before you reach the hall",
+            "F(g1 & F(g2 & F hall)) & (!g2 U (g2 U (!g2 U hall)))",
+        ),
+        # "a single time" is a count, "one time" and "once" are plain visits
+        ("Pass through the lobby a single time.", "F lobby & !F(lobby & F(!lobby & F lobby))"),
+        ("visit the office one time and then the garden", "F(office & F garden)"),
     ],
     "conditions, permissions, unless": [
         ("Go to the lobby; using the hall on the way is allowed.", "F lobby"),
@@ -497,6 +529,10 @@ def test_ambiguous_commands_are_refused_with_readings(text: str) -> None:
     [
         "Go to g1, but only after visiting g2, and stay there.",  # "there": g1 or g2?
         "Visit g2 exactly once and then g1 exactly once.",  # the order of counted visits
+        "Visit g2 exactly once and then g2 again.",
+        "Go to the hall twice and then the lobby once.",
+        "Go to g1 then g2, and never return to g2 on the way to g1.",  # g2 is not visited before g1
+        "Never go back to the hall before reaching the lobby, and visit the hall and then the lobby.",  # not read fronted
         "Visit the hall twice, then go to the lobby.",
         "Keep visiting them.",  # "them" with no list before it
         "Only move inside the hall to reach g1.",  # "only" restricts nothing the grammar reads

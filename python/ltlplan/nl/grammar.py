@@ -25,7 +25,7 @@ from __future__ import annotations
 import itertools
 import re
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import lru_cache
 from importlib import resources
 from typing import TYPE_CHECKING, Any, cast
@@ -772,6 +772,8 @@ class Task:
     anchor: Formula | None = None  # "avoid A until you reach B": B, where a "then" goes on
     resp: tuple[Formula, Formula] | None = None  # (a, b) of "b right after a": for "only then"
     counted: bool = False  # a count of visits ("A twice"): its place in a sequence is not kept
+    once: Formula | None = None  # the place of "visit A exactly once" (the whole task)
+    noreturn: tuple[Formula, Formula] | None = None  # "never return to A before B": (A, B)
     stay_until: tuple[Formula, Formula] | None = None  # "stay in A until B" (the whole task)
 
 
@@ -882,6 +884,8 @@ def act_task(act: Act, ctx: _Ctx) -> Task:
             for g in np.items:
                 t.cons.append(_count_formula(g, mode, n))
             t.counted = True
+            if mode == "exactly" and n == 1 and len(np.items) == 1 and not flags:
+                t.once = np.items[0]
             return t
         if "last" in flags and len(np.items) > 1 and np.op == "and":
             raise Reject("'last' after a list")
@@ -961,6 +965,18 @@ def _single(t: Task) -> Formula:
 def attach(sub: Sub, act: Act, ctx: _Ctx) -> Task:
     """The task of an act under a subordinate clause (fronted or trailing)."""
     k = sub.kind
+    if act.neg and act.again and act.kind == "visit" and act.np is not None and not act.mods:
+        # "never return to A on the way to B", "do not go back to A before reaching B"
+        b: Formula | None = None
+        if k == "before" and sub.group is None and not sub.state:
+            b = sub.place
+        elif k == "while" and sub.act is not None and sub.act.kind == "visit" and not sub.act.neg:
+            b_np = sub.act.np
+            if b_np is not None and b_np.op == "and" and len(b_np.items) == 1 and not sub.act.mods:
+                b = b_np.items[0]
+        if b is not None and act.np.op == "and" and len(act.np.items) == 1 and act.np.items[0] != b:
+            a = act.np.items[0]
+            return Task(cons=[_no_return(a, b)], noreturn=(a, b))
     if k == "ontheway":  # "go to B; on the way, avoid A": A is avoided throughout
         base = act_task(act, ctx)
         if base.stages or base.stay is not None or base.stay_here or not base.avoid:
@@ -1064,6 +1080,9 @@ def attach(sub: Sub, act: Act, ctx: _Ctx) -> Task:
             return Task(cons=[Until(s, p)], anchor=p, stay_until=(s, p))
         raise Reject("until with a visit")
     if k == "before":
+        if base.once is not None and not sub.state and base.once != p:
+            # "visit A exactly once before going to B": one entry into A before B
+            return Task(stages=[[base.once], [p]], immediate=[False, False], cons=[_no_return(base.once, p)])
         if goal_kind:
             base.stages = [*base.stages, [p]]
             base.immediate = [*base.immediate, False]
@@ -1151,8 +1170,31 @@ def attach(sub: Sub, act: Act, ctx: _Ctx) -> Task:
     raise Reject(k)
 
 
+def _no_return(a: Formula, b: Formula) -> Formula:
+    """One entry into ``a`` at most before ``b``, and ``b``: no return to ``a`` before ``b``."""
+    return Until(Not(a), Until(a, Until(Not(a), b)))
+
+
 def _combine(t1: Task, t2: Task, then: bool, ctx: _Ctx) -> Task:
     """``t1`` and then ``t2`` (clauses joined by "and", "then", commas or sentences)."""
+    if t1.noreturn is not None or t2.noreturn is not None:
+        # "visit A, then B, and never return to A on the way to B": read only with a
+        # sequence that visits A before B; until one is met the clause is carried along
+        if t1.noreturn is not None and t2.noreturn is not None:
+            raise Reject("two 'never return' clauses")
+        nr = t1.noreturn or t2.noreturn
+        assert nr is not None
+        other = t1 if t2.noreturn is not None else t2
+        left: tuple[Formula, Formula] | None = nr
+        if other.stages:
+            a, b = nr
+            goals = [st[0] for st in other.stages if len(st) == 1]
+            if len(goals) != len(other.stages) or a not in goals or b not in goals or goals.index(a) > goals.index(b):
+                raise Reject("'never return to A before B' without a visit to A before B")
+            left = None
+        out = _combine(replace(t1, noreturn=None), replace(t2, noreturn=None), then, ctx)
+        out.noreturn = left
+        return out
     if t2.stay_until is not None and t1.stages:
         s, p = t2.stay_until
         last = t1.stages[-1]
@@ -1163,6 +1205,19 @@ def _combine(t1: Task, t2: Task, then: bool, ctx: _Ctx) -> Task:
             return Task(cons=[Finally(conj([s, Until(s, p)]))], anchor=p)
         if then:  # "go to C, then stay in A until B": from C on
             raise Reject("'then stay in A until B' after a goal")
+    if (
+        then
+        and t1.once is not None
+        and len(t2.stages) == 1
+        and t2.stages[0] != [t1.once]
+        and len(t2.stages[0]) == 1
+        and not (t2.counted or t2.cons or t2.avoid or t2.stay is not None or t2.stay_here or t2.permits)
+        and not (t2.first or t2.last or t2.back or any(t2.immediate) or t2.waypoint)
+    ):
+        # "visit A exactly once, then B": one entry into A before B, as in "A, then B,
+        # each only once" (the count is of the visits before the next place)
+        a, b = t1.once, t2.stages[0][0]
+        return Task(stages=[[a], [b]], immediate=[False, False], cons=[_no_return(a, b)])
     if then and (t1.counted or t2.counted) and (t1.stages or t2.stages or (t1.counted and t2.counted)):
         raise Reject("'then' with a count of visits: the order of the counted visits is not kept")
     out = Task(
@@ -1288,6 +1343,8 @@ def _parallel(t1: Task, t2: Task) -> Task:
 
 
 def task_formula(t: Task, ctx: _Ctx) -> Formula:
+    if t.noreturn is not None:
+        raise Reject("'never return to A' before any visit to A")
     parts: list[Formula] = []
     if t.stay_here and not t.stages:
         raise Reject("stay where?")
@@ -1387,9 +1444,13 @@ def _mods_of(tree: Tree[Token], ctx: _Ctx) -> tuple[Mod, ...]:
         if m.data == "mod":  # a count
             c = _tree(m.children[0])
             n = 0
+            single = False
             for ch in c.children:
                 if getattr(ch, "data", None) in ("num", "num_times"):
                     n = _num(_tree(ch), ctx)
+                    single = single or any(
+                        "single" in _tok(ctx, t).words for t in _tree(ch).children if getattr(t, "type", None)
+                    )
             mode = {
                 "c_atmost": "atmost",
                 "c_atleast": "atleast",
@@ -1398,6 +1459,9 @@ def _mods_of(tree: Tree[Token], ctx: _Ctx) -> tuple[Mod, ...]:
                 "c_more": "more",
                 "c_fewer": "fewer",
             }[c.data]
+            if c.data == "c_plain" and single:
+                # "a single time" says the count ("one time", "once" are plain visits)
+                mode = "exactly"
             if mode == "more":
                 out.append(("count", "more", n))
                 continue
