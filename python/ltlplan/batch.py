@@ -247,6 +247,9 @@ def _iter_ray(
             ray.shutdown()
 
 
+_DASK_START_TIMEOUT_S = 120
+
+
 def _iter_dask(
     problems: list[dict[str, Any]], workers: int, base_dir: str, include_path: bool
 ) -> Iterator[dict[str, Any]]:
@@ -254,16 +257,27 @@ def _iter_dask(
         from dask.distributed import Client, LocalCluster, as_completed
     except ImportError:
         raise ValueError("executor 'dask' needs Dask: pip install 'dask[distributed]'") from None
+    import dask
+
     address = os.environ.get("DASK_SCHEDULER_ADDRESS")
-    cluster = (
-        None
-        if address
-        else LocalCluster(
-            n_workers=max(1, workers), threads_per_worker=1, processes=True, dashboard_address=None
-        )
-    )
+    cluster = None
+    if not address:
+        # A local cluster whose workers fail to start, or all die, would leave the tasks waiting
+        # without end: its scheduler fails tasks that stay without a worker for this long.
+        with dask.config.set({"distributed.scheduler.no-workers-timeout": f"{_DASK_START_TIMEOUT_S}s"}):
+            cluster = LocalCluster(
+                n_workers=max(1, workers), threads_per_worker=1, processes=True, dashboard_address=None
+            )
     client = Client(address or cluster)
     try:
+        if cluster is not None:
+            try:
+                client.wait_for_workers(max(1, workers), timeout=_DASK_START_TIMEOUT_S)
+            except TimeoutError:
+                raise RuntimeError(
+                    f"executor 'dask': the local cluster's {max(1, workers)} workers did not start "
+                    f"within {_DASK_START_TIMEOUT_S} s"
+                ) from None
         futures = [client.submit(solve_problem, p, base_dir, include_path, pure=False) for p in problems]
         for f in as_completed(futures):
             yield f.result()

@@ -207,3 +207,15 @@ def test_dask_executor_on_a_local_cluster(tmp_path):
     write_problems(tmp_path / "p.jsonl", 8)
     s = run_batch(tmp_path / "p.jsonl", tmp_path / "r.jsonl", workers=2, executor="dask")
     assert s.solved == 8
+
+
+def test_dask_local_cluster_whose_workers_do_not_start_is_an_error_not_a_hang(tmp_path, monkeypatch):
+    distributed = pytest.importorskip("dask.distributed")
+
+    def never(self, n_workers=0, timeout=None):
+        raise TimeoutError(f"only 0/{n_workers} workers arrived after {timeout}")
+
+    monkeypatch.setattr(distributed.Client, "wait_for_workers", never)
+    write_problems(tmp_path / "p.jsonl", 2)
+    with pytest.raises(RuntimeError, match="workers did not start"):
+        run_batch(tmp_path / "p.jsonl", tmp_path / "r.jsonl", workers=1, executor="dask")
