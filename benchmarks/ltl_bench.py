@@ -36,11 +36,17 @@ from pathlib import Path
 
 
 def _load_ltl() -> types.ModuleType:
-    """Import ltlplan.ltl from this checkout's source tree (it needs the compiled core)."""
-    root = Path(__file__).resolve().parents[1] / "python"
-    if str(root) not in sys.path:
-        sys.path.insert(0, str(root))
-    return importlib.import_module("ltlplan.ltl")
+    """Import ltlplan.ltl: the installed package, else this checkout's source tree (whose
+    compiled core must be built). sys.path is changed only when nothing is installed, so
+    importing this file (the tests do) never puts the source tree before the installed package
+    for processes started later."""
+    try:
+        return importlib.import_module("ltlplan.ltl")
+    except ImportError:
+        root = Path(__file__).resolve().parents[1] / "python"
+        if str(root) not in sys.path:
+            sys.path.insert(0, str(root))
+        return importlib.import_module("ltlplan.ltl")
 
 
 ltl = _load_ltl()
