@@ -107,25 +107,8 @@ def test_second_heldout_set_is_separate_and_is_what_its_generator_writes(tmp_pat
         assert (row["construction"], row["text"], row["ltl"]) == (construction, text, ltl)
 
 
-def test_third_heldout_set_is_separate_and_is_what_its_generator_writes() -> None:
-    import importlib.util
-
-    assert len(HELDOUT3) >= 150
-    texts = {r["text"] for r in HELDOUT3}
-    assert len(texts) == len(HELDOUT3)
-    assert not texts & {r["text"] for r in ROWS + HELDOUT + HELDOUT2}
-    assert len({r["id"] for r in HELDOUT3}) == len(HELDOUT3)
-    path = DIR.parent / "nl_heldout" / "make_heldout3.py"
-    spec = importlib.util.spec_from_file_location("make_heldout3", path)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    assert len(HELDOUT3) == len(mod.LINES)
-    for row, (construction, text, ltl, regions) in zip(HELDOUT3, mod.LINES, strict=True):
-        assert (row["construction"], row["text"], row["ltl"]) == (construction, text, ltl)
-        assert row["regions"] == regions
-
-
 @pytest.mark.parametrize(("rows", "earlier", "script", "minimum"), [
+    ("HELDOUT3", ("ROWS", "HELDOUT", "HELDOUT2"), "make_heldout3.py", 150),
     ("HELDOUT4", ("ROWS", "HELDOUT", "HELDOUT2", "HELDOUT3"), "make_heldout4.py", 200),
     ("HELDOUT5", ("ROWS", "HELDOUT", "HELDOUT2", "HELDOUT3", "HELDOUT4"), "make_heldout5.py", 80),
 ])
