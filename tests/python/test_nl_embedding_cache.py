@@ -310,3 +310,29 @@ def test_phrases_already_encoded_need_no_collecting_pass(monkeypatch) -> None:
     assert len(passes) == n_first - 2  # neither the stopped pass nor the collecting one
     assert not g.needs_vector("the vet", TOWN) and g.needs_vector("the zebra stable", TOWN)
     assert not g.needs_vector("room 12", TOWN) and not g.needs_vector("  ", TOWN)
+
+
+def test_a_grounder_without_batching_grounds_as_the_batching_one() -> None:
+    # A grounder object with only `rank`, `threshold` and `margin` (no `prefetch`): each phrase
+    # ranked alone, the same answers and refusals as the grounder that batches a command.
+    def rank_only(g: EmbeddingGrounder) -> object:
+        class RankOnly:
+            threshold = g.threshold
+            margin = g.margin
+
+            def rank(self, phrase, regions):
+                return g.rank(phrase, regions)
+
+        return RankOnly()
+
+    def outcome(text: str, grounder: object) -> tuple[object, ...]:
+        try:
+            tr = translate(text, list(TOWN), embeddings=grounder)
+        except ValueError as e:
+            return (type(e).__name__, str(e))
+        return (tr.ltl, {p: g.region for p, g in tr.groundings.items()})
+
+    batching = [outcome(t, EmbeddingGrounder(WordModel(), margin=0.01)) for t in MANY_PHRASES]
+    alone = [outcome(t, rank_only(EmbeddingGrounder(WordModel(), margin=0.01))) for t in MANY_PHRASES]
+    assert sum(isinstance(o[1], dict) for o in batching) >= 3  # answers among them
+    assert alone == batching

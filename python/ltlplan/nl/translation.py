@@ -74,7 +74,11 @@ class _PhraseResolver:
             if self.collect is not None:
                 self.collect.append(phrase)
                 return Mention(-1, -1, (self.index.names[0],), phrase, 0.0, "embedding")
-            if self.deferring and getattr(emb, "needs_vector", lambda p, r: True)(phrase, self.index.regions):
+            if (
+                self.deferring
+                and hasattr(emb, "prefetch")  # a grounder without batching ranks each phrase alone
+                and getattr(emb, "needs_vector", lambda p, r: True)(phrase, self.index.regions)
+            ):
                 raise _NeedVectors  # (a phrase already encoded is ranked at once)
             ranked = emb.rank(phrase, self.index.regions)
             if ranked:
@@ -194,7 +198,7 @@ def _rules_batched(toks: list[str], index: RegionIndex, resolver: _PhraseResolve
         del resolver.notes[n0:]
     resolver.batched = True
     emb = resolver._embedder()
-    if emb is not None and len(set(phrases)) > 1:  # one phrase is encoded alone, as without this
+    if emb is not None and hasattr(emb, "prefetch") and len(set(phrases)) > 1:  # one phrase: alone
         emb.prefetch(phrases, index.regions)
     return translate_rules(toks, index, resolver)
 
